@@ -70,6 +70,7 @@ TEST_CASE("each estimator's error falls as spp^-1/2 (fitted slope in [-0.6, -0.4
     std::vector<ConvergencePoint> pts;
     for (int spp = 4; spp <= 256; spp *= 2) {
       RenderSettings st;
+      st.sampler = SamplerKind::kIndependent;  // the MC rate; sobol's is below
       st.estimator = e;
       st.spp = spp;
       st.seed = 100 + spp;
@@ -91,6 +92,7 @@ TEST_CASE("each estimator's error falls as spp^-1/2 (fitted slope in [-0.6, -0.4
   std::vector<ConvergencePoint> pts;
   for (int spp = 4; spp <= 256; spp *= 2) {
     RenderSettings st;
+    st.sampler = SamplerKind::kIndependent;
     st.spp = spp;
     st.seed = 100 + spp;
     ConvergencePoint p = measure_error(render(*biased, st).image, exact, Image());

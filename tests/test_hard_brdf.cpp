@@ -40,7 +40,7 @@ Estimate sampled_albedo(const Bsdf& b, const Vec3& wo, int n_samples, std::uint6
   double sum = 0, sum2 = 0;
   std::size_t bad = 0;
   for (int i = 0; i < n_samples; ++i) {
-    BounceSampler rng(seed, 0, std::uint64_t(i), 0);
+    BounceSampler rng(SamplerKind::kIndependent, seed, 0, std::uint64_t(i), 0);
     BsdfSample s = std::visit([&](const auto& x) { return x.sample(wo, rng.get(kDimLobe), rng.get2(kDimBsdfU)); }, b);
     double w = s ? double(s.weight.y) : 0.0;
     if (!std::isfinite(w) || w < 0.0) {

@@ -151,9 +151,10 @@ TEST_CASE("flat shading is constant over each triangle", "[local]") {
     for (int y = 0; y < cam.height; ++y)
       for (int x = 0; x < cam.width; ++x) {
         std::uint64_t pixel = std::uint64_t(y) * cam.width + x;
-        BounceSampler film(st.seed, pixel, 0, 0);
+        BounceSampler film(st.sampler, st.seed, pixel, 0, 0);
+        const Vec2 j = film.get2(kDimFilmX);
         SurfaceHit hit;
-        if (!intersect(model.geometry(), cam.generate(x + film.get(kDimFilmX), y + film.get(kDimFilmY)), hit)) continue;
+        if (!intersect(model.geometry(), cam.generate(x + j.x, y + j.y), hit)) continue;
         const Color& c = r.image.at(x, y);
         groups[{hit.geom, hit.prim}].insert({c.x, c.y, c.z});
       }

@@ -16,16 +16,15 @@ TEST_CASE("film sums are exact: any order or split of samples gives identical bi
   std::vector<Color> samples(1000);
   for (auto& s : samples) s = Color(d(gen), d(gen), d(gen) * 1e-6f);
   Film a(1, 1), b(1, 1), c(1, 1);
-  for (auto& s : samples) a.add(0, s);
-  for (auto it = samples.rbegin(); it != samples.rend(); ++it) b.add(0, *it);
+  for (std::size_t i = 0; i < samples.size(); ++i) a.add(0, samples[i], i);
+  for (std::size_t i = samples.size(); i-- > 0;) b.add(0, samples[i], i);
   // Two "partial renders" merged by integer addition.
   Film c1(1, 1), c2(1, 1);
-  for (std::size_t i = 0; i < 333; ++i) c1.add(0, samples[i]);
-  for (std::size_t i = 333; i < samples.size(); ++i) c2.add(0, samples[i]);
-  for (int k = 0; k < 3; ++k) {
-    c.sums(0).s[k] = c1.sums(0).s[k] + c2.sums(0).s[k];
-    c.sums(0).s2[k] = c1.sums(0).s2[k] + c2.sums(0).s2[k];
-  }
+  for (std::size_t i = 0; i < 333; ++i) c1.add(0, samples[i], i);
+  for (std::size_t i = 333; i < samples.size(); ++i) c2.add(0, samples[i], i);
+  c.add_sums(c1);
+  c.add_sums(c2);
+  CHECK(std::memcmp(&a.sums(0), &c.sums(0), sizeof(PixelSums)) == 0);
   Image ma = a.mean(1000), mb = b.mean(1000), mc = c.mean(1000);
   CHECK(std::memcmp(&ma.px[0], &mb.px[0], sizeof(Color)) == 0);
   CHECK(std::memcmp(&ma.px[0], &mc.px[0], sizeof(Color)) == 0);

@@ -3,6 +3,7 @@
 #include <memory>
 #include "cli/commands.hpp"
 #include "rendeq/io/output.hpp"
+#include "rendeq/integrators/render.hpp"
 #include "rendeq/io/partial.hpp"
 
 namespace rendeq::cli {
@@ -20,11 +21,13 @@ int run(const MergeArgs& a) {
   if (!a.png.empty()) check_writable(a.png);
   PartialInfo info;
   Film film = merge_partials(a.parts, info);
-  Image mean = film.mean(info.end), var = film.variance(info.end);
+  const SamplerKind sampler = info.sampler == "independent" ? SamplerKind::kIndependent : SamplerKind::kSobol;
+  Image mean = film.mean(info.end), var = error_variance(film, info.end, sampler);
   std::vector<ExrLayer> layers{{"", &mean}};
   if (a.variance) layers.push_back({"variance.", &var});
   write_exr(a.out, layers,
             {{"rendeq:spp", std::to_string(info.end)}, {"rendeq:seed", std::to_string(info.seed)},
+             {"rendeq:sampler", info.sampler},
              {"rendeq:scene", info.scene}, {"rendeq:merged_parts", std::to_string(a.parts.size())},
              {"rendeq:version", RENDEQ_VERSION}, {"rendeq:command_line", command_line()}});
   if (!a.png.empty()) write_png(a.png, mean, a.exposure);

@@ -21,7 +21,7 @@ struct RenderArgs {
   std::string scene, out = "out.exr", png, stats;
   int spp = 16, threads = 0, max_depth = -1;
   std::uint64_t seed = 0;
-  std::string resolution, integrator = "path", estimator = "mis";
+  std::string resolution, integrator = "path", estimator = "mis", sampler = "sobol";
   float exposure = 0.f;
   bool quiet = false;
   bool variance = false;
@@ -74,6 +74,7 @@ int run(const RenderArgs& a) {
   st.estimator = a.estimator == "nee" ? Estimator::kNee : a.estimator == "bsdf" ? Estimator::kBsdf : Estimator::kMis;
   st.spp = a.spp;
   st.seed = a.seed;
+  st.sampler = a.sampler == "independent" ? SamplerKind::kIndependent : SamplerKind::kSobol;
   st.max_depth = a.max_depth;
   st.threads = a.threads;
   st.progress = !a.quiet;
@@ -136,8 +137,8 @@ int run(const RenderArgs& a) {
     key << std::hex
         << fnv1a(text.str() + "|" + std::to_string(cam.width) + "x" + std::to_string(cam.height) + "|" + a.integrator +
                  "|" + a.estimator + "|" + std::to_string(st.max_depth) + "|" + a.effects + "|" + a.kernel + "|" +
-                 RENDEQ_VERSION);
-    PartialInfo info{std::uint64_t(st.sample_begin), range_end, key.str(), st.seed, a.scene};
+                 a.sampler + "|" + RENDEQ_VERSION);
+    PartialInfo info{std::uint64_t(st.sample_begin), range_end, key.str(), st.seed, a.sampler, a.scene};
     write_partial(a.out, res.film, info, {{"rendeq:command_line", command_line()}});
     if (!a.stats.empty()) write_text(a.stats, stats_json(res.stats, st, *scene).dump(2) + "\n");
     if (!a.quiet)
@@ -151,6 +152,7 @@ int run(const RenderArgs& a) {
       {"rendeq:stop_reason", res.stats.stop_reason},
       {"rendeq:estimated_relative_rmse", std::to_string(res.stats.estimated_rel_error)},
       {"rendeq:seed", std::to_string(st.seed)},
+      {"rendeq:sampler", a.sampler},
       {"rendeq:render_seconds", std::to_string(res.stats.seconds)},
       {"rendeq:scene", a.scene},
       {"rendeq:integrator", a.integrator},
@@ -208,6 +210,8 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--target-error", a->target_error, "progressive: stop when the estimated relative RMSE is below E")
       ->check(CLI::Range(1e-9, 10.0));
   c->add_option("--seed", a->seed, "random seed");
+  c->add_option("--sampler", a->sampler, "sobol (default: Owen-scrambled Sobol points) or independent (PCG32)")
+      ->check(CLI::IsMember({"sobol", "independent"}));
   c->add_option("--samples", a->samples, "partial render of sample indices A:B of every pixel, for rendeq merge");
   c->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 4096));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");

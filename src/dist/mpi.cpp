@@ -48,8 +48,8 @@ class MpiShare final : public SampleShare {
   }
   void reduce_film(Film& f) override {
     // Integer sums: the order of the reduction does not matter, the result is exact.
-    static_assert(sizeof(PixelSums) == 6 * sizeof(u128));
-    const std::size_t count = f.size() * 6;
+    static_assert(sizeof(PixelSums) == 9 * sizeof(u128));
+    const std::size_t count = f.size() * 9;
     u128* data = reinterpret_cast<u128*>(&f.sums(0));
     constexpr std::size_t kChunk = 1 << 22;  // stay below INT_MAX elements per call
     for (std::size_t off = 0; off < count; off += kChunk) {

@@ -26,6 +26,20 @@ Image Film::variance(std::uint64_t n) const {
   return img;
 }
 
+Image Film::replica_variance(std::uint64_t n) const {
+  Image img(width_, height_);
+  if (n < 2) return img;
+  const double n_odd = double(n / 2), n_even = double(n - n / 2);
+  for (std::size_t i = 0; i < px_.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      double odd = from_fixed(px_[i].odd[c], kValueBits);
+      double even = from_fixed(px_[i].s[c] - px_[i].odd[c], kValueBits);
+      double d = even / n_even - odd / n_odd;
+      img.px[i][c] = float(0.25 * d * d);
+    }
+  return img;
+}
+
 double estimated_relative_rmse(const Image& mean, const Image& variance) {
   double v = 0, m = 0;
   for (std::size_t i = 0; i < mean.px.size(); ++i)

@@ -74,10 +74,10 @@ std::vector<LocalLight> make_local_lights(const Scene& scene) {
     DVec3 csum(0.0);
     double area = 0.0;
     for (std::size_t t = 0; t < m.light.size(); ++t) {
-      if (m.light[t] < 0) continue;
+      if (m.light[t] < 0 || (t > 0 && m.light[t] == m.light[t - 1])) continue;  // a quad light counts once
       const Light& l = scene.lights[m.light[t]];
       if (ll.source < 0) ll.source = m.light[t];
-      csum += double(l.area) * (DVec3(l.p) + DVec3(l.p1) + DVec3(l.p2)) / 3.0;
+      csum += double(l.area) * light_centroid(l);
       area += l.area;
       Color w = l.value * l.area;
       bool merged = false;
@@ -331,10 +331,11 @@ RenderResult render_local(const Scene& scene, const RenderSettings& st, const Lo
       for (int y = y0; y < std::min(y0 + kTile, H); ++y)
         for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
           const std::uint64_t pixel = std::uint64_t(y) * W + x;
-          DVec3 sum(0.0), sum2(0.0);
+          DVec3 sum(0.0), sum2(0.0), odd(0.0);
           for (int s = 0; s < st.spp; ++s) {
-            BounceSampler film(st.seed, pixel, std::uint64_t(s), 0);
-            Ray ray = cam.generate(float(x) + film.get(kDimFilmX), float(y) + film.get(kDimFilmY));
+            BounceSampler film(st.sampler, st.seed, pixel, std::uint64_t(s), 0);
+            const Vec2 j = film.get2(kDimFilmX);
+            Ray ray = cam.generate(float(x) + j.x, float(y) + j.y);
             Color L = model.shade(ray);
             if (!is_finite(L) || L.x < 0.f || L.y < 0.f || L.z < 0.f) {
               ++tile_nans;
@@ -343,10 +344,16 @@ RenderResult render_local(const Scene& scene, const RenderSettings& st, const Lo
             DVec3 l(L);
             sum += l;
             sum2 += l * l;
+            if (s & 1) odd += l;
           }
           const double n = double(std::max(1, st.spp));
           DVec3 mean = sum / n;
           DVec3 var = n > 1.0 ? glm::max(DVec3(0.0), (sum2 - n * mean * mean) / (n - 1.0)) / n : DVec3(0.0);
+          if (st.sampler == SamplerKind::kSobol && n > 1.0) {
+            // QMC: the two replicas' difference (film.hpp, Film::replica_variance).
+            DVec3 d = (sum - odd) / double(st.spp - st.spp / 2) - odd / double(st.spp / 2);
+            var = 0.25 * d * d;
+          }
           res.image.at(x, y) = Color(mean);
           res.variance.at(x, y) = Color(var);
         }

@@ -96,7 +96,7 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
     ShadingPoint sp;
     if (!make_shading_point(hit, wo, sp)) break;
     const Bsdf& bsdf = scene.materials[hit.material].bsdf;
-    BounceSampler rng(kp.seed, pixel, sample, std::uint32_t(depth));
+    BounceSampler rng(kp.sampler, kp.seed, pixel, sample, std::uint32_t(depth));
 
     bool done = std::visit(
         [&](const auto& b) -> bool {

@@ -63,9 +63,10 @@ void render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, 
         for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
           const std::uint64_t pixel = std::uint64_t(y) * W + x;
           for (int s = s0; s < s1; ++s) {
-            BounceSampler film_rng(kp.seed, pixel, std::uint64_t(s), 0);
+            BounceSampler film_rng(kp.sampler, kp.seed, pixel, std::uint64_t(s), 0);
             // Box filter: a uniform position inside the pixel (README, "Pixel reconstruction").
-            Ray ray = cam.generate(float(x) + film_rng.get(kDimFilmX), float(y) + film_rng.get(kDimFilmY));
+            const Vec2 j = film_rng.get2(kDimFilmX);
+            Ray ray = cam.generate(float(x) + j.x, float(y) + j.y);
             counters.nan_vertex = -1;
             Color L = kernel(scene, kp, pixel, std::uint64_t(s), ray, counters);
             if (!is_finite(L) || L.x < 0.f || L.y < 0.f || L.z < 0.f) {
@@ -80,7 +81,7 @@ void render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, 
               }
               continue;
             }
-            clamped += film.add(pixel, L);
+            clamped += film.add(pixel, L, std::uint64_t(s));
           }
         }
       }
@@ -106,6 +107,10 @@ class SoloShare final : public SampleShare {
 
 }  // namespace
 
+Image error_variance(const Film& film, std::uint64_t n, SamplerKind sampler) {
+  return sampler == SamplerKind::kSobol ? film.replica_variance(n) : film.variance(n);
+}
+
 RenderResult render(const Scene& scene, const RenderSettings& st) {
   if (st.integrator == IntegratorKind::kLocal) throw std::invalid_argument("render(): the local models render with render_local()");
   const Camera& cam = scene.camera;
@@ -122,6 +127,7 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
   EffectPlan plan = plan_effects(scene, st.estimator, max_depth, limits);
   KernelParams kp;
   kp.seed = st.seed;
+  kp.sampler = st.sampler;
   kp.continue_lobes = plan.continue_lobes;
   kp.debug_nan = st.debug_nan;
   PathKernel kernel;
@@ -180,8 +186,8 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
     if (st.target_error > 0 && done >= 2) {
       Film total = film;
       share.reduce_film(total);
-      if (rank == 0 &&
-          estimated_relative_rmse(total.mean(std::uint64_t(done)), total.variance(std::uint64_t(done))) <= st.target_error)
+      if (rank == 0 && estimated_relative_rmse(total.mean(std::uint64_t(done)),
+                                               error_variance(total, std::uint64_t(done), st.sampler)) <= st.target_error)
         stop = kError;
     }
     double frac = st.time_budget > 0 ? elapsed / st.time_budget : double(done) / max_spp;
@@ -203,7 +209,7 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
   share.reduce_sum(counts, 4);
   res.stats.rank_seconds = share.gather(busy);
   res.image = film.mean(std::uint64_t(done));
-  res.variance = film.variance(std::uint64_t(done));
+  res.variance = error_variance(film, std::uint64_t(done), st.sampler);
   RenderStats& s = res.stats;
   s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   s.spp = done;

@@ -12,9 +12,12 @@
 namespace rendeq {
 
 namespace {
-// 2 moments x 3 channels x 4 little-endian 32-bit limbs of the 128-bit sums.
+// 3 sums (values, squares, values of the odd samples) x 3 channels x 4 little-endian 32-bit limbs
+// of the 128-bit sums.
+constexpr int kMoments = 3;
+constexpr int kPlanes = kMoments * 3 * 4;
 std::string limb_name(int moment, int c, int limb) {
-  static const char* m[2] = {"sum.", "sum2."};
+  static const char* m[kMoments] = {"sum.", "sum2.", "sum_odd."};
   static const char* ch[3] = {"R", "G", "B"};
   return std::string(m[moment]) + ch[c] + "." + std::to_string(limb);
 }
@@ -24,13 +27,14 @@ void write_partial(const std::string& path, const Film& film, const PartialInfo&
                    const std::map<std::string, std::string>& extra) {
   const int w = film.width(), h = film.height();
   // Limbs as planes of uint32, one per channel.
-  std::vector<std::vector<std::uint32_t>> planes(24, std::vector<std::uint32_t>(film.size()));
+  std::vector<std::vector<std::uint32_t>> planes(kPlanes, std::vector<std::uint32_t>(film.size()));
   for (std::size_t i = 0; i < film.size(); ++i) {
     const PixelSums& p = film.sums(i);
     for (int c = 0; c < 3; ++c)
       for (int l = 0; l < 4; ++l) {
         planes[(0 * 3 + c) * 4 + l][i] = std::uint32_t(p.s[c] >> (32 * l));
         planes[(1 * 3 + c) * 4 + l][i] = std::uint32_t(p.s2[c] >> (32 * l));
+        planes[(2 * 3 + c) * 4 + l][i] = std::uint32_t(p.odd[c] >> (32 * l));
       }
   }
   write_atomically(path, [&](const std::string& tmp) {
@@ -41,10 +45,11 @@ void write_partial(const std::string& path, const Film& film, const PartialInfo&
     header.insert("rendeq:samples_end", Imf::StringAttribute(std::to_string(info.end)));
     header.insert("rendeq:key", Imf::StringAttribute(info.key));
     header.insert("rendeq:seed", Imf::StringAttribute(std::to_string(info.seed)));
+    header.insert("rendeq:sampler", Imf::StringAttribute(info.sampler));
     header.insert("rendeq:scene", Imf::StringAttribute(info.scene));
     for (auto& [k, v] : extra) header.insert(k, Imf::StringAttribute(v));
     Imf::FrameBuffer fb;
-    for (int m = 0; m < 2; ++m)
+    for (int m = 0; m < kMoments; ++m)
       for (int c = 0; c < 3; ++c)
         for (int l = 0; l < 4; ++l) {
           std::string name = limb_name(m, c, l);
@@ -73,12 +78,13 @@ Film read_partial(const std::string& path, PartialInfo& info) {
     info.key = attr("rendeq:key");
     info.seed = std::stoull(attr("rendeq:seed"));
     info.scene = attr("rendeq:scene");
+    info.sampler = attr("rendeq:sampler");
     const Imath::Box2i dw = hd.dataWindow();
     const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
     Film film(w, h);
-    std::vector<std::vector<std::uint32_t>> planes(24, std::vector<std::uint32_t>(film.size()));
+    std::vector<std::vector<std::uint32_t>> planes(kPlanes, std::vector<std::uint32_t>(film.size()));
     Imf::FrameBuffer fb;
-    for (int m = 0; m < 2; ++m)
+    for (int m = 0; m < kMoments; ++m)
       for (int c = 0; c < 3; ++c)
         for (int l = 0; l < 4; ++l) {
           std::string name = limb_name(m, c, l);
@@ -92,10 +98,11 @@ Film read_partial(const std::string& path, PartialInfo& info) {
     for (std::size_t i = 0; i < film.size(); ++i) {
       PixelSums& p = film.sums(i);
       for (int c = 0; c < 3; ++c) {
-        p.s[c] = p.s2[c] = 0;
+        p.s[c] = p.s2[c] = p.odd[c] = 0;
         for (int l = 0; l < 4; ++l) {
           p.s[c] |= u128(planes[(0 * 3 + c) * 4 + l][i]) << (32 * l);
           p.s2[c] |= u128(planes[(1 * 3 + c) * 4 + l][i]) << (32 * l);
+          p.odd[c] |= u128(planes[(2 * 3 + c) * 4 + l][i]) << (32 * l);
         }
       }
     }
@@ -125,6 +132,9 @@ Film merge_partials(const std::vector<std::string>& paths, PartialInfo& merged) 
     if (p.info.key != first.info.key)
       throw IoError("merge: " + p.path + " was rendered from a different scene or with different settings than " +
                     first.path);
+    if (p.info.sampler != first.info.sampler)
+      throw IoError("merge: " + p.path + " was rendered with the " + p.info.sampler + " sampler, " + first.path +
+                    " with the " + first.info.sampler + " sampler");
     if (p.info.seed != first.info.seed)
       throw IoError("merge: " + p.path + " has seed " + std::to_string(p.info.seed) + ", " + first.path + " seed " +
                     std::to_string(first.info.seed));
@@ -144,12 +154,7 @@ Film merge_partials(const std::vector<std::string>& paths, PartialInfo& merged) 
     next = in.end;
   }
   Film sum(first.film.width(), first.film.height());
-  for (const Part& p : parts)
-    for (std::size_t i = 0; i < sum.size(); ++i)
-      for (int c = 0; c < 3; ++c) {
-        sum.sums(i).s[c] += p.film.sums(i).s[c];
-        sum.sums(i).s2[c] += p.film.sums(i).s2[c];
-      }
+  for (const Part& p : parts) sum.add_sums(p.film);
   merged = first.info;
   merged.begin = 0;
   merged.end = next;

@@ -33,6 +33,7 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   for (const auto& r : s.plan.rules) rules.push_back({{"rule", r.name}, {"decision", r.decision}, {"reason", r.reason}});
   j["effect_plan"] = {{"kernel", s.plan.kernel_name()}, {"rules", rules}};
   j["seed"] = st.seed;
+  j["sampler"] = sampler_name(st.sampler);
   j["integrator"] = integrator_name(st.integrator);
   j["max_depth"] = st.max_depth;
   j["estimator"] = st.estimator == Estimator::kMis ? "mis" : st.estimator == Estimator::kNee ? "nee" : "bsdf";

@@ -34,6 +34,7 @@ inline double from_fixed(u128 v, int frac_bits) { return std::ldexp(double(v), -
 struct PixelSums {
   u128 s[3] = {0, 0, 0};   // sum of values, 2^-64 units
   u128 s2[3] = {0, 0, 0};  // sum of squares, 2^-32 units
+  u128 odd[3] = {0, 0, 0};  // sum of the values of the odd-numbered samples (the second replica)
 };
 
 class Film {
@@ -47,25 +48,43 @@ class Film {
   int height() const { return height_; }
   std::size_t size() const { return px_.size(); }
 
-  // Adds one sample (finite, non-negative; clamped to kMaxSample). Returns true if it was clamped.
-  bool add(std::size_t pixel, const Color& L) {
+  // Adds one sample (finite, non-negative; clamped to kMaxSample) of sample index `sample`.
+  // Returns true if it was clamped.
+  bool add(std::size_t pixel, const Color& L, std::uint64_t sample) {
     PixelSums& p = px_[pixel];
     bool clamped = false;
+    const bool odd = sample & 1u;
     for (int c = 0; c < 3; ++c) {
       float v = L[c];
       if (v > kMaxSample) v = kMaxSample, clamped = true;
       double d = double(v);
-      p.s[c] += to_fixed(d, kValueBits);
+      u128 f = to_fixed(d, kValueBits);
+      p.s[c] += f;
+      if (odd) p.odd[c] += f;
       p.s2[c] += to_fixed(d * d, kSquareBits);  // exact: a float's square fits a double
     }
     return clamped;
   }
+  void add_sums(const Film& o) {
+    for (std::size_t i = 0; i < px_.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        px_[i].s[c] += o.px_[i].s[c];
+        px_[i].s2[c] += o.px_[i].s2[c];
+        px_[i].odd[c] += o.px_[i].odd[c];
+      }
+  }
   PixelSums& sums(std::size_t pixel) { return px_[pixel]; }
   const PixelSums& sums(std::size_t pixel) const { return px_[pixel]; }
 
-  // Mean and variance of the mean per pixel after n samples each.
+  // Mean and variance of the mean per pixel after n samples each (indices [0, n)), from the
+  // per-sample variance: the error of independent samples.
   Image mean(std::uint64_t n) const;
   Image variance(std::uint64_t n) const;
+  // Variance of the mean per pixel from the two replicas (even and odd sample indices of [0, n)),
+  // for samples that are correlated within a replica (QMC) but independent between them:
+  // (A - B)^2 / 4 for replica means A and B [Owen, "Monte Carlo theory, methods and examples",
+  // ch. 17; L'Ecuyer & Lemieux 2002]. One degree of freedom per pixel: unbiased, noisy per pixel.
+  Image replica_variance(std::uint64_t n) const;
 
  private:
   int width_ = 0, height_ = 0;

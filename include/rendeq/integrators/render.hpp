@@ -6,6 +6,7 @@
 #include <vector>
 #include "rendeq/film/film.hpp"
 #include "rendeq/integrators/effects.hpp"
+#include "rendeq/math/rng.hpp"
 #include "rendeq/scene/scene.hpp"
 
 namespace rendeq {
@@ -39,6 +40,7 @@ struct RenderSettings {
   int spp = 16;               // samples per pixel (the most, with a time budget or target error)
   int sample_begin = 0;       // first sample index: renders indices [sample_begin, sample_begin + spp)
   std::uint64_t seed = 0;
+  SamplerKind sampler = SamplerKind::kSobol;  // README, "Random numbers"
   int max_depth = -1;         // -1: unlimited. 0: emission seen directly, 1: direct lighting, 2: one bounce...
   EffectLimits effects;       // restrictions of the effect plan (--effects)
   bool shadows = true;        // false: lights are never occluded (same as effects.shadows = false)
@@ -78,16 +80,22 @@ struct RenderStats {
 
 struct RenderResult {
   Image image;     // mean radiance per pixel
-  Image variance;  // per-pixel variance of the mean, per channel
+  Image variance;  // per-pixel variance of the mean, per channel (error_variance)
   Film film;       // the exact per-pixel sums (for partial renders and merges)
   RenderStats stats;
 };
 
 RenderResult render(const Scene& scene, const RenderSettings& settings);
 
+// The per-pixel variance of the mean that measures the error of a film of n samples (indices
+// [0, n)) made with `sampler`: the per-sample variance for independent samples, the replica
+// variance for QMC (film.hpp).
+Image error_variance(const Film& film, std::uint64_t n, SamplerKind sampler);
+
 // What one path kernel needs per render; decided once from the plan.
 struct KernelParams {
   std::uint64_t seed = 0;
+  SamplerKind sampler = SamplerKind::kSobol;
   int max_depth = -1;
   unsigned continue_lobes = kDiffuse | kGlossy | kSpecular;
   bool debug_nan = false;

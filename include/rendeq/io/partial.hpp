@@ -14,6 +14,7 @@ struct PartialInfo {
   std::uint64_t begin = 0, end = 0;  // sample indices [begin, end) of every pixel
   std::string key;                   // hash of the scene text and every setting that changes the image
   std::uint64_t seed = 0;
+  std::string sampler;               // "sobol" or "independent" (math/rng.hpp)
   std::string scene;
 };
 

@@ -1,14 +1,23 @@
 #pragma once
-// Random numbers drawn per (pixel, sample, bounce, dimension).
+// Random numbers drawn per (pixel, sample, bounce, dimension slot): the samplers.
 //
-// Every bounce of every path gets its own PCG32 generator [O'Neill 2014, "PCG: A Family of Simple Fast
-// Space-Efficient Statistically Good Algorithms for Random Number Generation"], its state a hash of
-// (seed, pixel, sample index, bounce), and draws a fixed set of kDims numbers. Each use of a random
-// number has a fixed dimension slot, so a kernel that skips work (no NEE, no Russian roulette) draws
-// exactly the same numbers for everything else, and the image does not depend on the thread count.
+// Every use of a random number has a fixed slot (Dim) in its bounce, so a kernel that skips work (no
+// NEE, no Russian roulette) draws exactly the same numbers for everything else, and every number is a
+// pure function of (seed, pixel, sample index, bounce, slot): the image does not depend on the thread
+// count, the pass split, the MPI rank count or a merge of sample ranges (README, "Random numbers").
+//
+//  - independent: each bounce of each sample gets its own PCG32 generator [O'Neill 2014, "PCG: A
+//    Family of Simple Fast Space-Efficient Statistically Good Algorithms for Random Number
+//    Generation"], its state a hash of (seed, pixel, sample, bounce).
+//  - sobol (default): each (pixel, bounce, slot pair) draws from its own shuffled, Owen-scrambled 2D
+//    Sobol sequence indexed by the sample number (math/sobol.hpp; pbrt-v4's PaddedSobolSampler, book
+//    sec. 8.7). The samples are split into two interleaved replicas (even and odd sample indices), each
+//    with its own scrambles, so that the error can be estimated from two independent randomizations
+//    [Owen, "Monte Carlo theory, methods and examples", ch. 17] (film.hpp, qmc_variance).
 #include <pcg_random.hpp>
 #include <array>
 #include <cstdint>
+#include "rendeq/math/sobol.hpp"
 #include "rendeq/math/vec.hpp"
 
 namespace rendeq {
@@ -26,7 +35,13 @@ inline std::uint64_t mix64(std::uint64_t k) {
 // Converts 32 random bits to a float in [0, 1): the top 24 bits times 2^-24 [pbrt-v4, sec. B.2.2].
 inline float to_unit_float(std::uint32_t bits) { return float(bits >> 8) * 0x1p-24f; }
 
-// Dimension slots of one bounce.
+enum class SamplerKind { kSobol, kIndependent };
+inline const char* sampler_name(SamplerKind k) { return k == SamplerKind::kSobol ? "sobol" : "independent"; }
+// Number of independent randomizations the sobol sampler interleaves (sample index mod kReplicas).
+inline constexpr int kReplicas = 2;
+
+// Dimension slots of one bounce. Pairs (film, light, BSDF) start at an even-numbered 2D slot;
+// LightPick, Lobe and Roulette are 1D slots.
 enum Dim : int {
   kDimFilmX = 0, kDimFilmY,       // bounce 0 only: jitter inside the pixel
   kDimLightPick, kDimLightU, kDimLightV,  // next-event estimation
@@ -37,19 +52,46 @@ enum Dim : int {
 
 class BounceSampler {
  public:
-  BounceSampler(std::uint64_t seed, std::uint64_t pixel, std::uint64_t sample, std::uint32_t bounce) {
-    std::uint64_t key = mix64(seed ^ mix64(pixel * 0x9E3779B97F4A7C15ULL ^ mix64(sample + 0x632BE59BD9B4E019ULL)));
-    // The bounce goes into the hashed state, not the PCG stream selector: PCG streams that share a
-    // state are correlated [O'Neill 2014, sec. 4.3.2; Vigna 2018], which biased long paths.
-    key = mix64(key ^ (0xD1B54A32D192ED03ULL * (std::uint64_t(bounce) + 1)));
-    pcg32 rng(key);
-    for (auto& v : u_) v = to_unit_float(rng());
+  BounceSampler(SamplerKind kind, std::uint64_t seed, std::uint64_t pixel, std::uint64_t sample,
+                std::uint32_t bounce)
+      : kind_(kind) {
+    if (kind == SamplerKind::kIndependent) {
+      std::uint64_t key = mix64(seed ^ mix64(pixel * 0x9E3779B97F4A7C15ULL ^ mix64(sample + 0x632BE59BD9B4E019ULL)));
+      // The bounce goes into the hashed state, not the PCG stream selector: PCG streams that share a
+      // state are correlated [O'Neill 2014, sec. 4.3.2; Vigna 2018], which biased long paths.
+      key = mix64(key ^ (0xD1B54A32D192ED03ULL * (std::uint64_t(bounce) + 1)));
+      pcg32 rng(key);
+      for (auto& v : u_) v = to_unit_float(rng());
+    } else {
+      // Replica r = sample mod 2 has its own scrambles; its points are indexed by sample / 2.
+      index_ = std::uint32_t(sample / kReplicas);
+      const std::uint64_t replica = sample % kReplicas;
+      key_ = mix64(seed ^ mix64(pixel * 0x9E3779B97F4A7C15ULL ^
+                                mix64((std::uint64_t(bounce) * kReplicas + replica) + 0x632BE59BD9B4E019ULL)));
+    }
   }
-  float get(Dim d) const { return u_[d]; }
-  Vec2 get2(Dim d) const { return Vec2(u_[d], u_[d + 1]); }
+  float get(Dim d) const {
+    if (kind_ == SamplerKind::kIndependent) return u_[d];
+    return sobol::bits_to_unit(sobol::point1(index_, seeds(d)));
+  }
+  Vec2 get2(Dim d) const {
+    if (kind_ == SamplerKind::kIndependent) return Vec2(u_[d], u_[d + 1]);
+    std::uint32_t x, y;
+    sobol::point2(index_, seeds(d), x, y);
+    return Vec2(sobol::bits_to_unit(x), sobol::bits_to_unit(y));
+  }
 
  private:
-  std::array<float, kDims> u_;
+  sobol::StreamSeeds seeds(Dim d) const {
+    std::uint64_t h = mix64(key_ ^ (0xD1B54A32D192ED03ULL * (std::uint64_t(d) + 1)));
+    std::uint64_t h2 = h * 0x9E3779B97F4A7C15ULL;
+    return {std::uint32_t(h), std::uint32_t(h >> 32), std::uint32_t(h2 >> 32)};
+  }
+
+  SamplerKind kind_;
+  std::uint32_t index_ = 0;
+  std::uint64_t key_ = 0;
+  std::array<float, kDims> u_{};
 };
 
 }  // namespace rendeq

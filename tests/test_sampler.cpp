@@ -1,0 +1,175 @@
+// The samplers (math/rng.hpp, math/sobol.hpp): the net property of every stream, uniformity of the
+// scramble, independence between slots, bounces, pixels and replicas, and a broken variant caught.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+#include "rendeq/math/rng.hpp"
+#include "support.hpp"
+
+using namespace rendeq;
+using namespace rendeq::test;
+
+namespace {
+
+// The points of one 2D slot of one bounce of one pixel for the samples of one replica:
+// sample indices replica, replica + 2, replica + 4, ...
+std::vector<Vec2> stream2(std::uint64_t seed, std::uint64_t pixel, std::uint32_t bounce, Dim d, int replica,
+                          std::uint64_t first, int n) {
+  std::vector<Vec2> pts;
+  for (int k = 0; k < n; ++k) {
+    BounceSampler s(SamplerKind::kSobol, seed, pixel, (first + std::uint64_t(k)) * kReplicas + replica, bounce);
+    pts.push_back(s.get2(d));
+  }
+  return pts;
+}
+
+// Every elementary interval of area 2^-m holds exactly one of the 2^m points: a (0,m,2)-net in base 2
+// [Niederreiter 1992, def. 4.1].
+bool is_net(const std::vector<Vec2>& pts, int m) {
+  const std::size_t n = std::size_t(1) << m;
+  if (pts.size() != n) return false;
+  for (int a = 0; a <= m; ++a) {
+    const int b = m - a;
+    std::vector<int> count(n, 0);
+    for (const Vec2& p : pts) {
+      std::size_t i = std::size_t(p.x * float(1 << a)), j = std::size_t(p.y * float(1 << b));
+      if (++count[(i << b) | j] > 1) return false;
+    }
+  }
+  return true;
+}
+
+// Pearson chi-square statistic of the independence of two [0,1) variables on a k x k table
+// with fixed marginals; (k-1)^2 degrees of freedom [Cochran 1952].
+double independence_chi2(const std::vector<float>& a, const std::vector<float>& b, int k) {
+  std::vector<double> cell(std::size_t(k * k), 0.0), ra(std::size_t(k), 0.0), rb(std::size_t(k), 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    int x = std::min(k - 1, int(a[i] * float(k))), y = std::min(k - 1, int(b[i] * float(k)));
+    cell[std::size_t(x * k + y)] += 1, ra[std::size_t(x)] += 1, rb[std::size_t(y)] += 1;
+  }
+  const double n = double(a.size());
+  double chi2 = 0;
+  for (int x = 0; x < k; ++x)
+    for (int y = 0; y < k; ++y) {
+      double e = ra[std::size_t(x)] * rb[std::size_t(y)] / n;
+      if (e > 0) chi2 += (cell[std::size_t(x * k + y)] - e) * (cell[std::size_t(x * k + y)] - e) / e;
+    }
+  return chi2;
+}
+
+// Upper quantile of the chi-square distribution by the Wilson-Hilferty approximation
+// [Wilson & Hilferty 1931; Johnson, Kotz & Balakrishnan, vol. 1, eq. 18.24].
+double chi2_quantile(double df, double alpha) {
+  double z = z_threshold(2 * alpha);  // one-sided
+  double h = 2.0 / (9.0 * df);
+  return df * std::pow(1.0 - h + z * std::sqrt(h), 3.0);
+}
+
+}  // namespace
+
+TEST_CASE("sobol: every 2D slot of every bounce and replica is a (0,m,2)-net at each power of two", "[sampler][sanitize]") {
+  int nets = 0;
+  for (std::uint64_t seed : {0ull, 7ull})
+    for (std::uint64_t pixel : {0ull, 12345ull})
+      for (std::uint32_t bounce : {0u, 3u})
+        for (Dim d : {kDimFilmX, kDimLightU, kDimBsdfU})
+          for (int replica = 0; replica < kReplicas; ++replica)
+            for (int m = 0; m <= 10; m += 2) {
+              // The first 2^m points and an aligned later block (a pass that starts at 2^m * 3).
+              CHECK(is_net(stream2(seed, pixel, bounce, d, replica, 0, 1 << m), m));
+              CHECK(is_net(stream2(seed, pixel, bounce, d, replica, std::uint64_t(3) << m, 1 << m), m));
+              nets += 2;
+            }
+  CHECK(nets == 2 * 2 * 2 * 3 * 2 * 6 * 2);
+}
+
+TEST_CASE("sobol: every 1D slot is stratified at each power of two", "[sampler][sanitize]") {
+  for (Dim d : {kDimLightPick, kDimLobe, kDimRoulette})
+    for (int m : {1, 4, 9}) {
+      std::vector<int> count(std::size_t(1) << m, 0);
+      for (int k = 0; k < (1 << m); ++k) {
+        BounceSampler s(SamplerKind::kSobol, 5, 77, std::uint64_t(k) * kReplicas + 1, 2);
+        ++count[std::size_t(s.get(d) * float(1 << m))];
+      }
+      for (int c : count) CHECK(c == 1);
+    }
+}
+
+TEST_CASE("sobol: the scramble makes each point uniform (chi-square over pixels)", "[sampler]") {
+  // The point of sample 5 of slot BsdfU, bounce 1, over 64 k pixels: uniform on an 8x8 grid.
+  // Significance 0.01, Sidak-corrected over the 2 slots tested.
+  const int k = 8, n = 1 << 16;
+  const double crit = chi2_quantile(k * k - 1, sidak(0.01, 2));
+  for (Dim d : {kDimFilmX, kDimBsdfU}) {
+    std::vector<double> cell(k * k, 0.0);
+    for (int p = 0; p < n; ++p) {
+      Vec2 u = BounceSampler(SamplerKind::kSobol, 3, std::uint64_t(p), 5, 1).get2(d);
+      cell[std::size_t(int(u.x * k) * k + int(u.y * k))] += 1;
+    }
+    double chi2 = 0, e = double(n) / (k * k);
+    for (double c : cell) chi2 += (c - e) * (c - e) / e;
+    INFO("slot " << d << " chi2 " << chi2 << " critical " << crit);
+    CHECK(chi2 < crit);
+  }
+}
+
+TEST_CASE("sobol: slots, bounces, pixels and replicas are independent streams", "[sampler]") {
+  // Pairs of streams over the first 4096 samples of a pixel: a chi-square test of independence on
+  // a 16x16 table, significance 0.01, Sidak-corrected over the pairs. Identical or mirrored
+  // streams (the correlated-PCG-streams bug of an earlier version) give chi2 in the thousands.
+  const int n = 4096, k = 16;
+  struct Pair {
+    const char* what;
+    std::uint64_t pix_b;
+    std::uint32_t bounce_b;
+    Dim da, db;
+    int replica_shift;
+  };
+  const Pair pairs[] = {
+      {"x of two slots", 0, 0, kDimLightU, kDimBsdfU, 0}, {"1D slots", 0, 0, kDimLightPick, kDimRoulette, 0},
+      {"bounce 0 and 1", 0, 1, kDimBsdfU, kDimBsdfU, 0},  {"bounce 1 and 9", 0, 9, kDimLightU, kDimLightU, 0},
+      {"pixel and next", 1, 0, kDimFilmX, kDimFilmX, 0},  {"replicas", 0, 0, kDimBsdfU, kDimBsdfU, 1}};
+  const double crit = chi2_quantile((k - 1) * (k - 1), sidak(0.01, std::size(pairs)));
+  for (const Pair& p : pairs) {
+    std::vector<float> a, b;
+    const std::uint32_t bounce_a = p.bounce_b == 9 ? 1 : 0;
+    for (int i = 0; i < n; ++i) {
+      std::uint64_t s = std::uint64_t(i) * kReplicas;
+      bool one_d = p.da == kDimLightPick;
+      BounceSampler sa(SamplerKind::kSobol, 11, 40, s, bounce_a);
+      BounceSampler sb(SamplerKind::kSobol, 11, 40 + p.pix_b, s + std::uint64_t(p.replica_shift), p.bounce_b);
+      a.push_back(one_d ? sa.get(p.da) : sa.get2(p.da).x);
+      b.push_back(one_d ? sb.get(p.db) : sb.get2(p.db).x);
+    }
+    double chi2 = independence_chi2(a, b, k);
+    INFO(p.what << ": chi2 " << chi2 << ", critical " << crit);
+    CHECK(chi2 < crit);
+  }
+}
+
+TEST_CASE("sobol: the independence test catches streams that share their scramble", "[sampler]") {
+  // Broken variant: two slots with the same seeds (as if the slot were left out of the hash).
+  const int n = 4096, k = 16;
+  sobol::StreamSeeds same{0x1234u, 0x5678u, 0x9abcu}, shifted{0x1234u, 0x5678u ^ 1u, 0x9abcu};
+  std::vector<float> a, b, c;
+  for (int i = 0; i < n; ++i) {
+    std::uint32_t x, y;
+    sobol::point2(std::uint32_t(i), same, x, y);
+    a.push_back(sobol::bits_to_unit(x));
+    b.push_back(sobol::bits_to_unit(x));
+    sobol::point2(std::uint32_t(i), shifted, x, y);  // same shuffle, a different scramble
+    c.push_back(sobol::bits_to_unit(x));
+  }
+  const double crit = chi2_quantile((k - 1) * (k - 1), 0.01);
+  CHECK(independence_chi2(a, b, k) > crit);
+  CHECK(independence_chi2(a, c, k) > crit);  // a shared shuffle is enough to correlate them
+}
+
+TEST_CASE("independent sampler: the same numbers as before (PCG32 per bounce)", "[sampler][sanitize]") {
+  // The slots of one bounce are the first kDims outputs of one PCG32 generator.
+  BounceSampler s(SamplerKind::kIndependent, 1, 2, 3, 4);
+  std::uint64_t key = mix64(1 ^ mix64(2 * 0x9E3779B97F4A7C15ULL ^ mix64(3 + 0x632BE59BD9B4E019ULL)));
+  key = mix64(key ^ (0xD1B54A32D192ED03ULL * 5));
+  pcg32 rng(key);
+  for (int d = 0; d < kDims; ++d) CHECK(s.get(Dim(d)) == to_unit_float(rng()));
+}
