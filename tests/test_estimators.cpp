@@ -31,6 +31,8 @@ std::pair<double, double> block_z(const RenderResult& a, const RenderResult& b, 
 TEST_CASE("MIS, NEE-only and BSDF-only estimators converge to the same image", "[estimators][render]") {
   auto scene = load_scene(source_path("scenes/cornell-box.json"), {std::make_pair(32, 32)});
   RenderSettings st;
+  st.sampler = GENERATE(SamplerKind::kSobol, SamplerKind::kIndependent);  // both samplers
+  INFO("sampler " << sampler_name(st.sampler));
   st.spp = 256;
   st.seed = 1;
   st.estimator = Estimator::kMis;
@@ -100,4 +102,41 @@ TEST_CASE("each estimator's error falls as spp^-1/2 (fitted slope in [-0.6, -0.4
     pts.push_back(p);
   }
   CHECK(summarize("biased", pts, "").slope > -0.4);
+}
+
+TEST_CASE("sobol converges faster than spp^-1/2 on a smooth direct-light scene (slope < -0.6)", "[estimators][converge][sampler]") {
+  // A Lambert floor under a large square area light, seen from between them with an orthographic
+  // camera: direct lighting only, no shadows, smooth over every pixel. Reference: 64x the largest spp.
+  const std::string json = R"({
+    "camera": {"type": "orthographic", "position": [0,0.5,0], "look_at": [0,0,0], "up": [0,0,-1],
+               "height": 2, "resolution": [16,16]},
+    "materials": {"m": {"type": "lambert", "albedo": 0.8}, "black": {"type": "lambert", "albedo": 0}},
+    "shapes": [{"type": "quad", "vertices": [[-10,0,-10],[-10,0,10],[10,0,10],[10,0,-10]], "material": "m"},
+               {"type": "quad", "vertices": [[-1.5,1,-1.5],[1.5,1,-1.5],[1.5,1,1.5],[-1.5,1,1.5]],
+                "material": "black", "emission": {"radiance": 5}}]})";
+  auto scene = load_scene_from_string(json, "smooth.json");
+  RenderSettings rs;
+  rs.spp = 1 << 14;
+  rs.seed = 5;
+  rs.max_depth = 1;
+  RenderResult ref = render(*scene, rs);
+  auto slope = [&](SamplerKind k) {
+    std::vector<ConvergencePoint> pts;
+    for (int spp = 4; spp <= 256; spp *= 2) {
+      RenderSettings st;
+      st.sampler = k;
+      st.spp = spp;
+      st.seed = 200 + spp;
+      st.max_depth = 1;
+      ConvergencePoint p = measure_error(render(*scene, st).image, ref.image, ref.variance);
+      p.seconds = spp;
+      pts.push_back(p);
+    }
+    return summarize("s", pts, "").slope;
+  };
+  const double sobol = slope(SamplerKind::kSobol), indep = slope(SamplerKind::kIndependent);
+  INFO("slope sobol " << sobol << ", independent " << indep);
+  CHECK(sobol < -0.6);
+  CHECK(indep > -0.6);
+  CHECK(indep < -0.4);
 }

@@ -1,6 +1,6 @@
 // Analytic oracles for the path tracer (shared/notes/brdf-facts.md, "Analytic scenes"). Each
 // tolerance is a z-score on the estimator's own standard error, at level 0.01 with a Sidak
-// correction over the checks of the test case.
+// correction over the checks of the test case. Each runs with both samplers (sobol and independent).
 #include <catch2/catch.hpp>
 #include "support.hpp"
 
@@ -15,6 +15,8 @@ TEST_CASE("furnace: a convex Lambert object of albedo rho in environment L rende
     "shapes": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "m"}],
     "lights": [{"type": "environment", "radiance": [1, 2, 0.5]}]})";
   RenderSettings st;
+  st.sampler = GENERATE(SamplerKind::kSobol, SamplerKind::kIndependent);  // both samplers
+  INFO("sampler " << sampler_name(st.sampler));
   st.spp = 64;
   st.seed = 7;
   RenderResult r = render_json(scene, st);
@@ -38,6 +40,8 @@ TEST_CASE("closed Lambert sphere of albedo rho emitting Le has radiance Le/(1-rh
     "shapes": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "m",
                 "emission": {"radiance": [1, 0.5, 2], "two_sided": true}}]})";
   RenderSettings st;
+  st.sampler = GENERATE(SamplerKind::kSobol, SamplerKind::kIndependent);  // both samplers
+  INFO("sampler " << sampler_name(st.sampler));
   st.spp = 256;
   st.seed = 3;
   RenderResult r = render_json(scene, st);
@@ -60,6 +64,8 @@ TEST_CASE("point light at the centre of a Lambert sphere: rho I/(pi R^2)/(1-rho)
     "shapes": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "m"}],
     "lights": [{"type": "point", "position": [0,0,0], "intensity": 3.14159265358979}]})";
   RenderSettings st;
+  st.sampler = GENERATE(SamplerKind::kSobol, SamplerKind::kIndependent);  // both samplers
+  INFO("sampler " << sampler_name(st.sampler));
   st.spp = 4096;
   st.seed = 11;
   const double z = z_threshold(sidak(0.01, 2));
@@ -90,6 +96,8 @@ TEST_CASE("Lambert plane under a point light: (rho/pi) I/h^2 at the foot point",
     "shapes": [{"type": "quad", "vertices": [[-10,0,-10],[-10,0,10],[10,0,10],[10,0,-10]], "material": "m"}],
     "lights": [{"type": "point", "position": [0,2,0], "intensity": [10, 20, 5]}]})";
   RenderSettings st;
+  st.sampler = GENERATE(SamplerKind::kSobol, SamplerKind::kIndependent);  // both samplers
+  INFO("sampler " << sampler_name(st.sampler));
   st.spp = 16;
   RenderResult r = render_json(scene, st);
   const Color expect = Color(0.7f, 0.3f, 0.9f) / kPi * Color(10.f, 20.f, 5.f) / 4.f;
