@@ -10,6 +10,8 @@ using namespace rendeq::test;
 TEST_CASE("same seed, 1 vs 2 threads: bit-identical pixels", "[determinism][render]") {
   auto scene = load_scene(source_path("scenes/cornell-box-spheres.json"), {std::make_pair(48, 48)});
   RenderSettings st;
+  st.sampler = GENERATE(SamplerKind::kSobol, SamplerKind::kIndependent);
+  INFO("sampler " << sampler_name(st.sampler));
   st.spp = 8;
   st.seed = 42;
   st.threads = 1;
@@ -19,6 +21,14 @@ TEST_CASE("same seed, 1 vs 2 threads: bit-identical pixels", "[determinism][rend
   REQUIRE(a.image.px.size() == b.image.px.size());
   CHECK(std::memcmp(a.image.px.data(), b.image.px.data(), a.image.px.size() * sizeof(Color)) == 0);
   CHECK(std::memcmp(a.variance.px.data(), b.variance.px.data(), a.variance.px.size() * sizeof(Color)) == 0);
+  // The same samples in passes of uneven size (a time budget's schedule) give the same bits.
+  RenderSettings p1 = st, p2 = st;
+  p1.spp = 3;
+  p2.sample_begin = 3, p2.spp = 5;
+  Film split = render(*scene, p1).film;
+  split.add_sums(render(*scene, p2).film);
+  Image m = split.mean(8);
+  CHECK(std::memcmp(a.image.px.data(), m.px.data(), m.px.size() * sizeof(Color)) == 0);
   // A different seed gives a different image (the seed is really used).
   st.seed = 43;
   RenderResult c = render(*scene, st);

@@ -26,14 +26,21 @@ TEST_CASE("merge of three uneven sample ranges equals the single run, bit for bi
   const std::string scene = source_path("scenes/cornell-box-spheres.json");
   const std::string common = " -q --resolution 20x20 --seed 17 ";
   auto p = [&](const std::string& f) { return (d / f).string(); };
-  REQUIRE(sh("render " + scene + common + "--spp 11 -o " + p("full.exr")) == 0);
+  REQUIRE(sh("render " + scene + common + "--spp 11 --variance -o " + p("full.exr")) == 0);
   REQUIRE(sh("render " + scene + common + "--samples 0:2 -o " + p("a.exr")) == 0);
   REQUIRE(sh("render " + scene + common + "--samples 2:9 -o " + p("b.exr")) == 0);
   REQUIRE(sh("render " + scene + common + "--samples 9:11 -o " + p("c.exr")) == 0);
-  REQUIRE(sh("merge " + p("c.exr") + " " + p("a.exr") + " " + p("b.exr") + " -o " + p("merged.exr")) == 0);
+  REQUIRE(sh("merge " + p("c.exr") + " " + p("a.exr") + " " + p("b.exr") + " --variance -o " + p("merged.exr")) == 0);
   Image full = read_exr(p("full.exr")), merged = read_exr(p("merged.exr"));
   REQUIRE(full.px.size() == merged.px.size());
   CHECK(std::memcmp(full.px.data(), merged.px.data(), full.px.size() * sizeof(Color)) == 0);
+  // The error estimate (the two sobol replicas' sums travel in the parts) is the same too.
+  Image vfull = read_exr(p("full.exr"), "variance."), vmerged = read_exr(p("merged.exr"), "variance.");
+  CHECK(std::memcmp(vfull.px.data(), vmerged.px.data(), vfull.px.size() * sizeof(Color)) == 0);
+  // A part made with the other sampler is refused.
+  REQUIRE(sh("render " + scene + common + "--sampler independent --samples 9:11 -o " + p("indep.exr")) == 0);
+  CHECK(sh("merge " + p("a.exr") + " " + p("b.exr") + " " + p("indep.exr") + " -o " + p("i.exr")) == 2);
+  CHECK_FALSE(fs::exists(d / "i.exr"));
 
   // Refused: a gap, an overlap, another seed, another scene; nothing is written.
   CHECK(sh("merge " + p("a.exr") + " " + p("c.exr") + " -o " + p("gap.exr")) == 2);
