@@ -1,5 +1,6 @@
 #include "rendeq/scene/lights.hpp"
 #include "rendeq/math/frame.hpp"
+#include "rendeq/math/spherical.hpp"
 #include "rendeq/math/warp.hpp"
 
 namespace rendeq {
@@ -9,6 +10,103 @@ namespace {
 float area_to_solid_angle(float pdf_area, float dist, float cos_l) {
   float c = std::fabs(cos_l);
   return c > 0.f ? pdf_area * dist * dist / c : 0.f;
+}
+
+// A one-sided planar light emits nothing towards a point behind or in its plane.
+bool faces(const Light& l, const Vec3& p_ref) {
+  return l.two_sided || glm::dot(DVec3(p_ref) - DVec3(l.p), DVec3(l.n)) > 0.0;
+}
+
+// A triangle light relative to p_ref: vertices a, b, c, edges e1, e2, a.(e1 x e2) and the solid angle.
+struct TriangleView {
+  DVec3 a, b, c, e1, e2;
+  double triple, omega;
+};
+TriangleView view_triangle(const Light& l, const Vec3& p_ref) {
+  TriangleView v;
+  DVec3 o(p_ref), p0(l.p), p1(l.p1), p2(l.p2);
+  v.a = p0 - o, v.b = p1 - o, v.c = p2 - o, v.e1 = p1 - p0, v.e2 = p2 - p0;
+  v.triple = spherical::triple_product(v.a, v.e1, v.e2);
+  v.omega = spherical::triangle_solid_angle(v.a, v.b, v.c, v.triple);
+  return v;
+}
+
+// A quad light relative to p_ref, in the frame of its edges.
+spherical::Rectangle view_quad(const Light& l, const Vec3& p_ref) {
+  DVec3 p0(l.p), e0 = DVec3(l.p1) - p0, e1 = DVec3(l.p3) - p0;
+  double lx = glm::length(e0);
+  DVec3 ex = e0 / lx, ez = glm::normalize(glm::cross(e0, e1)), ey = glm::cross(ez, ex);
+  return spherical::make_rectangle(p0 - DVec3(p_ref), ex, ey, ez, lx, glm::dot(e1, ey));
+}
+
+// Barycentrics (b1, b2) of the point where the ray p_ref + t w meets the triangle's plane, clamped
+// to the triangle [Moller & Trumbore 1997, by Cramer's rule on p - v0 = b1 e1 + b2 e2].
+Vec2 barycentrics_along(const TriangleView& v, const DVec3& w) {
+  DVec3 n = glm::cross(v.e1, v.e2);
+  double n2 = glm::dot(n, n), wn = glm::dot(w, n);
+  if (!(n2 > 0.0) || wn == 0.0) return Vec2(1.f / 3.f);
+  DVec3 rel = (glm::dot(v.a, n) / wn) * w - v.a;  // the hit point minus v0
+  double b1 = std::max(0.0, glm::dot(glm::cross(rel, v.e2), n) / n2);
+  double b2 = std::max(0.0, glm::dot(glm::cross(v.e1, rel), n) / n2);
+  if (!std::isfinite(b1) || !std::isfinite(b2)) return Vec2(1.f / 3.f);
+  if (b1 + b2 > 1.0) b1 /= b1 + b2, b2 = 1.0 - b1;
+  return Vec2(float(b1), float(b2));
+}
+
+// The rest of a triangle or quad sample from its point p (error p_err): direction, radiance and
+// pdf, which is 1/omega for solid-angle sampling (omega > 0) and converted from 1/area otherwise.
+bool finish_planar(const Light& l, const Vec3& p_ref, const Vec3& p, const Vec3& p_err, double omega,
+                   LightSample& ls) {
+  ls.p = p, ls.p_err = p_err, ls.n = l.n;
+  Vec3 d = p - p_ref;
+  float dist = glm::length(d);
+  if (!(dist > 0.f)) return false;
+  ls.wi = d / dist;
+  ls.Li = area_emission(l, l.n, -ls.wi);
+  if (is_black(ls.Li)) return false;
+  ls.pdf = omega > 0.0 ? float(1.0 / omega) : area_to_solid_angle(1.f / l.area, dist, glm::dot(l.n, ls.wi));
+  return ls.pdf > 0.f && std::isfinite(ls.pdf);
+}
+
+bool sample_triangle_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSample& ls) {
+  if (!faces(l, p_ref)) return false;
+  TriangleView v = view_triangle(l, p_ref);
+  float b0, b1, b2;
+  double omega = 0.0;
+  if (spherical::use_solid_angle(v.omega)) {
+    spherical::Triangle st;
+    if (!spherical::make_triangle(v.a, v.b, v.c, v.triple, v.omega, st)) return false;
+    Vec2 b = barycentrics_along(v, spherical::sample_triangle(st, u));
+    b1 = b.x, b2 = b.y, b0 = 1.f - b1 - b2;
+    omega = v.omega;
+  } else {
+    Vec2 b = warp::uniform_triangle(u);
+    b0 = b.x, b1 = b.y, b2 = 1.f - b0 - b1;
+  }
+  Vec3 p = b0 * l.p + b1 * l.p1 + b2 * l.p2;
+  Vec3 err = interpolation_error(glm::abs(b0 * l.p), glm::abs(b1 * l.p1), glm::abs(b2 * l.p2));
+  return finish_planar(l, p_ref, p, err, omega, ls);
+}
+
+bool sample_quad_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSample& ls) {
+  if (!faces(l, p_ref)) return false;
+  spherical::Rectangle r = view_quad(l, p_ref);
+  double a = u.x, b = u.y, omega = 0.0;
+  if (spherical::use_solid_angle(r.area)) {
+    spherical::DVec2 xy = spherical::sample_rectangle(r, u);
+    a = std::clamp((xy.x - r.x0) / (r.x1 - r.x0), 0.0, 1.0);
+    b = std::clamp((xy.y - r.y0) / (r.y1 - r.y0), 0.0, 1.0);
+    omega = r.area;
+  }
+  // v0 + a e0 + b e1 on the mesh triangle that holds it, (v0,v1,v2) if a >= b, else (v0,v2,v3), so
+  // that the point and its error box are those of a hit on the mesh.
+  float w0, w1, w2;
+  const Vec3 *q1, *q2;
+  if (a >= b) w0 = float(1.0 - a), w1 = float(a - b), w2 = float(b), q1 = &l.p1, q2 = &l.p2;
+  else w0 = float(1.0 - b), w1 = float(a), w2 = float(b - a), q1 = &l.p2, q2 = &l.p3;
+  Vec3 p = w0 * l.p + w1 * *q1 + w2 * *q2;
+  Vec3 err = interpolation_error(glm::abs(w0 * l.p), glm::abs(w1 * *q1), glm::abs(w2 * *q2));
+  return finish_planar(l, p_ref, p, err, omega, ls);
 }
 // 1 - cos(theta_max) of the cone a sphere subtends, stable for distant spheres: sin^2/(1+cos).
 float sphere_cone_one_minus_cos(double dist2, double r) {
@@ -45,21 +143,8 @@ bool sample_light(const Scene& s, int li, const Vec3& p_ref, Vec2 u, LightSample
       ls.pdf = warp::uniform_sphere_pdf();
       ls.infinite = true;
       return true;
-    case Light::Type::kTriangle: {
-      Vec2 b = warp::uniform_triangle(u);
-      float b0 = b.x, b1 = b.y, b2 = 1.f - b0 - b1;
-      ls.p = b0 * l.p + b1 * l.p1 + b2 * l.p2;
-      ls.p_err = interpolation_error(glm::abs(b0 * l.p), glm::abs(b1 * l.p1), glm::abs(b2 * l.p2));
-      ls.n = l.n;
-      Vec3 d = ls.p - p_ref;
-      float dist = glm::length(d);
-      if (!(dist > 0.f)) return false;
-      ls.wi = d / dist;
-      ls.Li = area_emission(l, l.n, -ls.wi);
-      if (is_black(ls.Li)) return false;
-      ls.pdf = area_to_solid_angle(1.f / l.area, dist, glm::dot(l.n, ls.wi));
-      return ls.pdf > 0.f && std::isfinite(ls.pdf);
-    }
+    case Light::Type::kTriangle: return sample_triangle_light(l, p_ref, u, ls);
+    case Light::Type::kQuad: return sample_quad_light(l, p_ref, u, ls);
     case Light::Type::kSphere: {
       DVec3 c(l.p), pr(p_ref);
       double r = l.radius;
@@ -106,7 +191,14 @@ float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float
     case Light::Type::kPoint:
     case Light::Type::kDirectional: return 0.f;
     case Light::Type::kEnvironment: return warp::uniform_sphere_pdf();
-    case Light::Type::kTriangle: return area_to_solid_angle(1.f / l.area, dist, glm::dot(n_light, wi));
+    case Light::Type::kTriangle:
+    case Light::Type::kQuad: {
+      // The sampler's rule, decided at p_ref alone: uniform in solid angle, or by area.
+      if (!faces(l, p_ref)) return 0.f;
+      double omega = light_solid_angle(l, p_ref);
+      if (spherical::use_solid_angle(omega)) return float(1.0 / omega);
+      return area_to_solid_angle(1.f / l.area, dist, glm::dot(n_light, wi));
+    }
     case Light::Type::kSphere: {
       DVec3 dc = DVec3(l.p) - DVec3(p_ref);
       double dist2 = glm::dot(dc, dc);
@@ -116,6 +208,50 @@ float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float
     }
   }
   return 0.f;
+}
+
+double light_solid_angle(const Light& l, const Vec3& p_ref) {
+  if (l.type == Light::Type::kTriangle) return view_triangle(l, p_ref).omega;
+  if (l.type == Light::Type::kQuad) return view_quad(l, p_ref).area;
+  return 0.0;
+}
+
+DVec3 light_centroid(const Light& l) {
+  if (l.type == Light::Type::kQuad) return 0.25 * (DVec3(l.p) + DVec3(l.p1) + DVec3(l.p2) + DVec3(l.p3));
+  return (DVec3(l.p) + DVec3(l.p1) + DVec3(l.p2)) / 3.0;
+}
+
+bool make_triangle_light(const Vec3& a, const Vec3& b, const Vec3& c, const Emission& em, Light& l) {
+  DVec3 n = glm::cross(DVec3(b) - DVec3(a), DVec3(c) - DVec3(a));
+  double len = glm::length(n);
+  if (!(len > 0.0)) return false;
+  l = Light{};
+  l.type = Light::Type::kTriangle;
+  l.value = em.radiance;
+  l.two_sided = em.two_sided;
+  l.p = a, l.p1 = b, l.p2 = c;
+  l.n = std::isfinite(len) ? Vec3(n / len) : Vec3(0.f);
+  l.area = float(0.5 * len);
+  return true;
+}
+
+bool make_quad_light(const Vec3 (&v)[4], const Emission& em, Light& l) {
+  DVec3 v0(v[0]), e0 = DVec3(v[1]) - v0, e1 = DVec3(v[3]) - v0, diag = DVec3(v[2]) - v0;
+  double l0 = glm::length(e0), l1 = glm::length(e1);
+  if (!(l0 > 0.0 && l1 > 0.0) || !std::isfinite(l0 * l1)) return false;
+  if (std::fabs(glm::dot(e0, e1)) > kRectangleTol * l0 * l1) return false;           // a right angle
+  if (glm::length(diag - e0 - e1) > kRectangleTol * std::max(l0, l1)) return false;  // a parallelogram
+  DVec3 n = glm::cross(e0, e1);
+  double len = glm::length(n);
+  if (!(len > 0.0) || !std::isfinite(len)) return false;
+  l = Light{};
+  l.type = Light::Type::kQuad;
+  l.value = em.radiance;
+  l.two_sided = em.two_sided;
+  l.p = v[0], l.p1 = v[1], l.p2 = v[2], l.p3 = v[3];
+  l.n = Vec3(n / len);
+  l.area = float(len);
+  return true;
 }
 
 }  // namespace rendeq

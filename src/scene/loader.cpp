@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include "rendeq/scene/lights.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq {
@@ -458,8 +459,11 @@ struct Loader {
     return em;
   }
 
-  // Adds a triangle mesh; emission (if any) turns every non-degenerate triangle into a light.
-  void add_mesh(Mesh mesh, const std::vector<std::optional<Emission>>& tri_emission, const Node& where) {
+  // Adds a triangle mesh; emission (if any) turns every non-degenerate triangle into a light. With
+  // `quads`, triangles 2k and 2k+1 are the quad (v0,v1,v2), (v0,v2,v3) and become one kQuad light
+  // when the quad is a rectangle (make_quad_light).
+  void add_mesh(Mesh mesh, const std::vector<std::optional<Emission>>& tri_emission, const Node& where,
+                bool quads = false) {
     std::size_t nt = mesh.idx.size() / 3;
     mesh.ng.resize(nt);
     mesh.light.assign(nt, -1);
@@ -468,15 +472,22 @@ struct Loader {
       DVec3 n = glm::cross(DVec3(b) - DVec3(a), DVec3(c) - DVec3(a));
       double len = glm::length(n);
       mesh.ng[t] = len > 0.0 && std::isfinite(len) ? Vec3(n / len) : Vec3(0.f);
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
       const auto& em = tri_emission[tri_emission.size() == 1 ? 0 : t];
-      if (em && len > 0.0) {
-        Light l;
-        l.type = Light::Type::kTriangle;
-        l.value = em->radiance;
-        l.two_sided = em->two_sided;
-        l.p = a, l.p1 = b, l.p2 = c;
-        l.n = mesh.ng[t];
-        l.area = float(0.5 * len);
+      if (!em) continue;
+      const std::uint32_t* ix = &mesh.idx[3 * t];
+      Light l;
+      if (quads && t % 2 == 0 && t + 1 < nt && tri_emission.size() == 1 && ix[3] == ix[0] && ix[4] == ix[2]) {
+        const Vec3 v[4] = {mesh.p[ix[0]], mesh.p[ix[1]], mesh.p[ix[2]], mesh.p[ix[5]]};
+        if (make_quad_light(v, *em, l)) {
+          mesh.light[t] = mesh.light[t + 1] = std::int32_t(scene.lights.size());
+          scene.lights.push_back(l);
+          ++t;
+          continue;
+        }
+      }
+      if (make_triangle_light(mesh.p[ix[0]], mesh.p[ix[1]], mesh.p[ix[2]], *em, l)) {
         mesh.light[t] = std::int32_t(scene.lights.size());
         scene.lights.push_back(l);
       }
@@ -494,7 +505,7 @@ struct Loader {
     // Split along the v0-v2 diagonal: (v0,v1,v2) and (v0,v2,v3) (README, "Conventions").
     m.idx = {0, 1, 2, 0, 2, 3};
     m.material.assign(2, mat);
-    add_mesh(std::move(m), {em}, s);
+    add_mesh(std::move(m), {em}, s, true);
   }
 
   void shape_triangles(const Node& s, const Transform& tr, std::uint32_t mat, const std::optional<Emission>& em) {
@@ -531,7 +542,7 @@ struct Loader {
       }
     m.material.assign(12, mat);
     m.convex = true;  // affine maps keep the cube convex
-    add_mesh(std::move(m), {em}, s);
+    add_mesh(std::move(m), {em}, s, true);
   }
 
   void shape_sphere(const Node& s, const Transform& tr, std::uint32_t mat, const std::optional<Emission>& em) {

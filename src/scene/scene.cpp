@@ -87,6 +87,7 @@ float light_power(const Light& l, float scene_radius) {
     case Light::Type::kPoint: return 4.f * kPi * y;
     case Light::Type::kDirectional: return kPi * scene_radius * scene_radius * y;
     case Light::Type::kTriangle:
+    case Light::Type::kQuad:
     case Light::Type::kSphere: return (l.two_sided ? 2.f : 1.f) * kPi * l.area * y;
     case Light::Type::kEnvironment: return 4.f * kPi * kPi * scene_radius * scene_radius * y;
   }

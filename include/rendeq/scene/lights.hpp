@@ -20,6 +20,22 @@ bool sample_light(const Scene& s, int li, const Vec3& p_ref, Vec2 u, LightSample
 // `hit` on the light, hit at distance `dist` along unit direction `wi` (not including the pmf).
 float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float dist, const Vec3& n_light);
 
+// The light on triangle (a, b, c), front face counter-clockwise; false if it has no area.
+bool make_triangle_light(const Vec3& a, const Vec3& b, const Vec3& c, const Emission& em, Light& l);
+
+// One kQuad light for the quad (v0, v1, v2, v3) (triangles (v0,v1,v2), (v0,v2,v3)) when it is a
+// rectangle: edges v1 - v0 and v3 - v0 orthogonal and v2 = v1 + v3 - v0 (so planar), both to a
+// relative kRectangleTol of the edge lengths; false otherwise (it is then two triangle lights).
+inline constexpr double kRectangleTol = 1e-5;
+bool make_quad_light(const Vec3 (&v)[4], const Emission& em, Light& l);
+
+// The solid angle (sr) a triangle or quad light subtends at p_ref; sample_light and light_pdf sample
+// it uniformly when spherical::use_solid_angle() holds for it, and by area otherwise.
+double light_solid_angle(const Light& l, const Vec3& p_ref);
+
+// The centroid of a triangle or quad light.
+DVec3 light_centroid(const Light& l);
+
 // Radiance an area light emits from a point with geometric normal ng towards direction w.
 inline Color area_emission(const Light& l, const Vec3& ng, const Vec3& w) {
   float c = glm::dot(ng, w);

@@ -44,12 +44,14 @@ struct Sphere {
 };
 
 struct Light {
-  enum class Type { kPoint, kDirectional, kTriangle, kSphere, kEnvironment } type;
+  // kQuad: a rectangle (a quad shape's two triangles (v0,v1,v2), (v0,v2,v3) as one light).
+  enum class Type { kPoint, kDirectional, kTriangle, kSphere, kEnvironment, kQuad } type;
   Color value{0.f};  // point: intensity W/sr; directional: irradiance; area/environment: radiance
-  Vec3 p{0.f};       // point: position; triangle: v0; sphere: centre
-  Vec3 p1{0.f}, p2{0.f};  // triangle: v1, v2
-  Vec3 n{0.f};            // triangle: unit normal; directional: unit direction of travel
-  float area = 0.f;       // triangle/sphere area
+  Vec3 p{0.f};       // point: position; triangle, quad: v0 (the quad's corner); sphere: centre
+  Vec3 p1{0.f}, p2{0.f};  // triangle, quad: v1, v2
+  Vec3 p3{0.f};           // quad: v3; its edges are p1 - p and p3 - p (orthogonal), v2 = v1 + v3 - v0
+  Vec3 n{0.f};            // triangle, quad: unit normal; directional: unit direction of travel
+  float area = 0.f;       // triangle/quad/sphere area
   float radius = 0.f;     // sphere radius
   bool two_sided = false;
   bool is_delta() const { return type == Type::kPoint || type == Type::kDirectional; }
