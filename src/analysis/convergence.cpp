@@ -54,7 +54,7 @@ EstimatorSummary summarize(const std::string& estimator, const std::vector<Conve
     sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
     eff.push_back(1.0 / (p.rmse * p.rmse * p.seconds));
   }
-  if (n >= 2 && n * sxx - sx * sx > 0) s.slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  if (n >= 2 && n * sxx - sx * sx > 0) s.slope = (n * sxy - sx * sy) / (n * sxx - sx * sx), s.fitted = n;
   if (!eff.empty()) {
     std::sort(eff.begin(), eff.end());
     s.efficiency = eff[eff.size() / 2];
