@@ -2,44 +2,79 @@
 """Log-log plot of relative RMSE against render time from a `rendeq converge` CSV.
 
 usage: plot_convergence.py convergence.csv out.png [title]
-Estimators are lines; the local models (estimator names local-*) are labelled single points; a dashed
-t^(-1/2) line through the first point of the first estimator shows the ideal Monte Carlo slope.
+
+Each (estimator, sampler) series is a line: one colour per estimator, solid for the sobol sampler,
+dashed for independent samples. The local models (estimator names local-*) are single points with
+their own markers. A thin dotted t^(-1/2) guide per estimator, through its first point (of the
+independent series when there is one), spans only that estimator's own time range and shows the ideal
+Monte Carlo slope. Every series and local point has a legend entry; the legend sits outside the axes,
+so no label covers the data. Reads CSVs without the series/sampler columns (older runs) too.
 """
 import csv, sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.lines import Line2D
+
+ESTIMATOR_COLOURS = {"bsdf": "tab:blue", "nee": "tab:orange", "mis": "tab:green"}
+EXTRA_COLOURS = ["tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan"]
+LOCAL_STYLE = {"local-flat": ("s", "tab:red"), "local-gouraud": ("D", "tab:gray"), "local-phong": ("^", "black")}
+SAMPLER_LINES = {"sobol": "-", "independent": "--"}
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 title = sys.argv[3] if len(sys.argv) > 3 else ""
-series = {}
+series = {}  # name -> (estimator, sampler, points)
 for r in rows:
-    series.setdefault(r["estimator"], []).append((float(r["seconds"]), float(r["rel_rmse"]), int(r["spp"])))
-fig, ax = plt.subplots(figsize=(7, 5), dpi=110)
-first = None
-for name, pts in series.items():
-    pts = [p for p in pts if p[0] > 0 and p[1] > 0]
-    if not pts:
+    est = r["estimator"]
+    name = r.get("series") or est
+    sampler = r.get("sampler") or ""
+    t, e = float(r["seconds"]), float(r["rel_rmse"])
+    if t > 0 and e > 0:
+        series.setdefault(name, (est, sampler, []))[2].append((t, e, int(r["spp"])))
+
+colours = dict(ESTIMATOR_COLOURS)
+for est, _, _ in series.values():
+    if not est.startswith("local") and est not in colours:
+        colours[est] = EXTRA_COLOURS[len(colours) % len(EXTRA_COLOURS)]
+
+fig, ax = plt.subplots(figsize=(8.6, 5), dpi=110)
+guides = {}  # estimator -> (anchor point, t_min, t_max)
+local_k = 0
+for name, (est, sampler, pts) in series.items():
+    pts.sort(key=lambda p: p[2])  # in sample-count order: timing noise must not reorder the curve
+    if est.startswith("local"):  # a local model: one fast, biased point
+        marker, colour = LOCAL_STYLE.get(est, ("P", EXTRA_COLOURS[local_k % len(EXTRA_COLOURS)]))
+        local_k += 1
+        for t, e, spp in pts:
+            ax.scatter([t], [e], marker=marker, color=colour, s=30, zorder=3,
+                       label=f"{name} ({spp} spp, biased)")
         continue
-    if name.startswith("local"):  # a local model: one fast, biased point
-        for t, e, _ in pts:
-            ax.scatter([t], [e], marker="s", zorder=3)
-            ax.annotate(name, (t, e), textcoords="offset points", xytext=(5, 4), fontsize=8)
-        continue
-    pts.sort()
-    ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", ms=3, label=name)
-    if first is None:
-        first = pts[0]
-if first:
-    t0, e0, _ = first
-    ts = [t0, t0 * 1e4]
-    ax.plot(ts, [e0 * (t / t0) ** -0.5 for t in ts], "k--", lw=0.8, label="ideal $t^{-1/2}$")
+    ls = SAMPLER_LINES.get(sampler, ":")
+    ax.plot([p[0] for p in pts], [p[1] for p in pts], ls, marker="o", ms=3, lw=1.3, color=colours[est], label=name
+            if sampler == "" or name.endswith("/" + sampler) else f"{name} ({sampler})")
+    t0, t1 = min(p[0] for p in pts), max(p[0] for p in pts)
+    g = guides.get(est)
+    anchor = pts[0] if g is None or sampler == "independent" else g[0]
+    guides[est] = (anchor, min(t0, g[1]) if g else t0, max(t1, g[2]) if g else t1)
+
+for est, ((ta, ea, _), tmin, tmax) in guides.items():
+    ts = [tmin, tmax]
+    ax.plot(ts, [ea * (t / ta) ** -0.5 for t in ts], ":", color=colours[est], lw=0.9, alpha=0.8)
+handles, labels = ax.get_legend_handles_labels()
+if guides:
+    handles.append(Line2D([], [], ls=":", color="0.3", lw=0.9))
+    labels.append("ideal $t^{-1/2}$ (per estimator)")
+if any(s for _, s, _ in series.values()):
+    handles += [Line2D([], [], ls="-", color="0.3"), Line2D([], [], ls="--", color="0.3")]
+    labels += ["solid: sobol", "dashed: independent"]
+
 ax.set_xscale("log")
 ax.set_yscale("log")
 ax.set_xlabel("render time (s)")
 ax.set_ylabel("relative RMSE (RMSE / mean of reference)")
 ax.set_title(f"error against time: {title}")
 ax.grid(True, which="both", lw=0.3)
-ax.legend(fontsize=8)
+ax.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+          frameon=False)
 fig.tight_layout()
 fig.savefig(sys.argv[2])
