@@ -4,8 +4,42 @@
   scripts/bench.py speed   [--runs 5]   Cornell box, 256x256, 2 threads (the README's speed figures)
   scripts/bench.py effects [--runs 5]   planned vs general kernel for each effect-plan rule, same run
   scripts/bench.py mpi     [--runs 5]   1 -> 2 threads in one process against 1 -> 2 MPI ranks, same run
+  scripts/bench.py sampling [--seeds 5] [--spp 64] [--max-spp 2048] [--scenes cornell-box,cornell-box-spheres]
+                                        the sobol sampler against independent samples (below)
+
+Every mode runs `--bin` (default build/rendeq).
+
+sampling: for each scene (scenes/NAME.json, 256x256, 2 threads, estimator mis) and each sampler
+(independent, sobol):
+  1. error at a fixed sample count: --seeds renders of --spp samples (seeds 7000000 + k; never the
+     references' seed 1000003), each measured with `rendeq compare IMAGE reference/NAME.exr --json`
+     (overall.rel_rmse, overall.relmse). The reference is itself a Monte Carlo estimate (8192 spp): its
+     noise adds to every measured MSE. When the reference has variance.R/G/B channels (the tracked ones
+     do) their mean is subtracted from the MSE and their mean of v / (b^2 + 0.01) from the relMSE (as
+     `rendeq converge` does; `compare` does not), read by the small EXR reader below (ZIP/ZIPS/none,
+     float/half scanline files, as rendeq writes them; needs numpy). Without them the raw figures are
+     reported, flagged "raw". Reported: relative RMSE as the RMS over the seeds and min - max; relMSE as
+     the mean over the seeds and min - max; the median time per run (stats "seconds", the render loop).
+  2. per-path cost: the ratio sobol / independent of seconds per path (1 / paths_per_second from the
+     --stats JSON), median over runs paired at the same spp (the fixed-spp runs and the sweep below).
+     The two samplers alternate run by run (A B, B A, ...), so a drift of the machine's load hits both
+     alike.
+  3. time to 2 % and 1 % relative RMSE: one render at each of 16, 32, ..., --max-spp samples (seeds
+     8000000 + spp), the samplers interleaved; the (log time, log corrected relative RMSE) curve is
+     interpolated linearly where it first crosses the target. If the sweep ends above the target the
+     table says "not reached" and gives in parentheses the time extrapolated from the least-squares slope
+     of the whole sweep ("~"). These are measured errors against the reference, not the renderer's own
+     estimate (--target-error).
+  The gain of sobol at equal error is (MSE_ind / MSE_sobol) * (t_ind / t_sobol) at --spp, and the same
+  with relMSE (which weights dark pixels more).
+  --budget (minutes, default 14, 0: none) caps the whole run: a sweep step (predicted as twice the
+  previous one) that would not fit in its scene's share of the time left is not started, and the table's
+  "sweep" column shows where each sweep ended.
+  The default run (2 scenes x 2 samplers x (5 x 64 + 16 + 32 + ... + 2048) spp at 256x256, about
+  1.2e9 camera paths) takes 8 - 9 minutes on 2 idle cores at the README's ~2.9 M paths/s; a smoke
+  test: --seeds 2 --max-spp 256 (1.6e8 paths, about 1.5 minutes idle), or --scenes cornell-box.
 """
-import argparse, json, os, statistics, subprocess, sys, tempfile
+import argparse, json, math, os, statistics, struct, subprocess, sys, tempfile, time, zlib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "build", "rendeq")
@@ -90,9 +124,218 @@ def mpi(args):
     print(f"  speed-up 1 -> 2 ranks:   {med['1 rank x 1 thread'] / med['2 ranks x 1 thread']:.2f}")
 
 
-ap = argparse.ArgumentParser()
-ap.add_argument("what", choices=["speed", "effects", "mpi"])
+# --- sampling --------------------------------------------------------------------------------------
+
+def read_exr(path):
+    """The channels of a scanline OpenEXR file as {name: 2D numpy float64 array}. Handles what rendeq
+    writes: compression NONE, ZIPS or ZIP, HALF or FLOAT channels, no subsampling, one part."""
+    import numpy as np
+    with open(path, "rb") as f:
+        data = f.read()
+    if data[:4] != b"\x76\x2f\x31\x01":
+        raise ValueError("not an OpenEXR file")
+    if struct.unpack_from("<I", data, 4)[0] & 0x1A00:  # tiled, deep or multi-part
+        raise ValueError("not a single-part scanline file")
+    pos, attrs = 8, {}
+    while data[pos] != 0:
+        end = data.index(b"\0", pos)
+        name = data[pos:end].decode()
+        end2 = data.index(b"\0", end + 1)
+        typ = data[end + 1:end2].decode()
+        size = struct.unpack_from("<i", data, end2 + 1)[0]
+        attrs[name] = (typ, data[end2 + 5:end2 + 5 + size])
+        pos = end2 + 5 + size
+    pos += 1
+    chans, raw = [], attrs["channels"][1]
+    p = 0
+    while raw[p] != 0:
+        end = raw.index(b"\0", p)
+        ptype, _, xs, ys = struct.unpack_from("<iB3xii", raw, end + 1)
+        if (xs, ys) != (1, 1) or ptype not in (1, 2):
+            raise ValueError("subsampled or UINT channel")
+        chans.append((raw[p:end].decode(), ptype))
+        p = end + 17
+    comp = attrs["compression"][1][0]
+    lines = {0: 1, 2: 1, 3: 16}.get(comp)
+    if lines is None:
+        raise ValueError(f"compression {comp} not supported")
+    x0, y0, x1, y1 = struct.unpack("<iiii", attrs["dataWindow"][1])
+    w, h = x1 - x0 + 1, y1 - y0 + 1
+    nchunks = (h + lines - 1) // lines
+    offsets = struct.unpack_from(f"<{nchunks}Q", data, pos)
+    out = {n: np.zeros((h, w)) for n, _ in chans}
+    for off in offsets:
+        y, size = struct.unpack_from("<ii", data, off)
+        chunk = data[off + 8:off + 8 + size]
+        nl = min(lines, y1 - y + 1)
+        expect = nl * w * sum(2 if t == 1 else 4 for _, t in chans)
+        if comp != 0 and size < expect:
+            t = np.frombuffer(zlib.decompress(chunk), np.uint8).astype(np.int64)
+            t[1:] -= 128
+            t = (np.cumsum(t) & 0xFF).astype(np.uint8)  # undo the predictor
+            half = (len(t) + 1) // 2
+            b = np.empty_like(t)
+            b[0::2], b[1::2] = t[:half], t[half:]  # undo the byte split
+            chunk = b.tobytes()
+        q = 0
+        for line in range(nl):
+            for n, ptype in chans:
+                dt, nb = ("<f2", 2) if ptype == 1 else ("<f4", 4)
+                out[n][y - y0 + line] = np.frombuffer(chunk, dt, w, q)
+                q += nb * w
+    return out
+
+
+def reference_noise(path):
+    """(mean of the variance, mean of variance / (b^2 + 0.01), estimated relative RMSE) of a reference
+    with variance.R/G/B channels, or None."""
+    try:
+        import numpy as np
+        ch = read_exr(path)
+        b = np.stack([ch[c] for c in "RGB"])
+        v = np.stack([ch["variance." + c] for c in "RGB"])
+    except (ImportError, KeyError, ValueError, OSError, zlib.error) as e:
+        print(f"note: the reference's variance could not be read ({e}): errors are raw", file=sys.stderr)
+        return None
+    ok = np.isfinite(b) & np.isfinite(v)
+    mv, mvrel = float(v[ok].mean()), float((v[ok] / (b[ok] ** 2 + 0.01)).mean())
+    return mv, mvrel, math.sqrt(mv) / float(b[ok].mean())
+
+
+def measure(img, ref, noise, tmp):
+    """(relative RMSE, relMSE) of img against ref, the reference's noise removed when known."""
+    js = os.path.join(tmp, "cmp.json")
+    subprocess.run([BIN, "compare", img, ref, "--json", js, "-q"], check=True)
+    with open(js) as f:
+        o = json.load(f)["overall"]
+    if noise is None:
+        return o["rel_rmse"], o["relmse"]
+    mv, mvrel, _ = noise
+    return math.sqrt(max(0.0, o["mse"] - mv)) / o["mean_ref"], max(0.0, o["relmse"] - mvrel)
+
+
+def crossing(curve, target):
+    """Time where the log-log curve [(seconds, error)] first falls to target: (seconds, how)."""
+    for i, (t, e) in enumerate(curve):
+        if e <= target:
+            if i == 0:
+                return t, "<="
+            (ta, ea), (tb, eb) = curve[i - 1], curve[i]
+            f = (math.log(target) - math.log(ea)) / (math.log(eb) - math.log(ea))
+            return math.exp(math.log(ta) + f * (math.log(tb) - math.log(ta))), ""
+    pts = [(math.log(t), math.log(e)) for t, e in curve if t > 0 and e > 0]
+    if len(pts) >= 2:
+        mx, my = statistics.fmean(p[0] for p in pts), statistics.fmean(p[1] for p in pts)
+        sxx = sum((x - mx) ** 2 for x, _ in pts)
+        slope = sum((x - mx) * (y - my) for x, y in pts) / sxx if sxx > 0 else 0
+        if slope < 0:
+            return math.exp(mx + (math.log(target) - my) / slope), "~"
+    return None, "~"
+
+
+def fmt_time(t, how):
+    if how == "~":
+        return "not reached" + (f" (~{t:.0f} s)" if t is not None else "")
+    return f"{how}{t:.3g} s"
+
+
+def sampling(args):
+    samplers = ["independent", "sobol"]
+    names = [n.strip() for n in args.scenes.split(",") if n.strip()]
+    res = ["--resolution", "256x256", "--threads", "2", "--estimator", "mis"]
+    rows, gains = [], []
+    deadline = time.monotonic() + args.budget * 60 if args.budget > 0 else math.inf
+    with tempfile.TemporaryDirectory() as tmp:
+        for idx, name in enumerate(names):
+            scene = name if name.endswith(".json") else os.path.join(ROOT, "scenes", name + ".json")
+            stem = os.path.splitext(os.path.basename(scene))[0]
+            ref = os.path.join(ROOT, "reference", stem + ".exr")
+            if not os.path.exists(ref):
+                sys.exit(f"no reference {ref} for {scene}")
+            noise = reference_noise(ref)
+            img = os.path.join(tmp, "o.exr")  # what run() writes
+
+            def one(sampler, spp, seed):
+                st = run(scene, res + ["--sampler", sampler, "--spp", str(spp), "--seed", str(seed)], tmp)
+                return st, measure(img, ref, noise, tmp)
+
+            run(scene, res + ["--spp", "4"], tmp)  # warm-up
+            fixed = {s: [] for s in samplers}  # (stats, (rel_rmse, relmse))
+            cost = []
+            t_fixed = time.monotonic()
+            for k in range(args.seeds):
+                order = samplers if k % 2 == 0 else samplers[::-1]
+                r = {s: one(s, args.spp, 7000000 + k) for s in order}
+                for s in samplers:
+                    fixed[s].append(r[s])
+                    print(f"  {stem} {s:11s} {args.spp:5d} spp seed {k} {r[s][0]['seconds']:8.3f} s  "
+                          f"rel RMSE {r[s][1][0]:.4g}  relMSE {r[s][1][1]:.4g}", file=sys.stderr)
+                cost.append(r["independent"][0]["paths_per_second"] / r["sobol"][0]["paths_per_second"])
+            t_fixed = time.monotonic() - t_fixed
+            curve = {s: [] for s in samplers}
+            spp, k, last, top = 16, 0, 0.0, 0
+            while spp <= args.max_spp:
+                # The budget: the next step (twice the last) must fit in this scene's share of the time left,
+                # after the fixed-spp runs of the scenes still to come.
+                later = len(names) - idx - 1
+                share = (deadline - time.monotonic() - later * t_fixed) / (later + 1)
+                if k > 0 and 2 * last > share:
+                    print(f"  {stem}: the sweep stops at {top} spp (--budget)", file=sys.stderr)
+                    break
+                t_step = time.monotonic()
+                order = samplers if k % 2 == 0 else samplers[::-1]
+                r = {s: one(s, spp, 8000000 + spp) for s in order}
+                for s in samplers:
+                    curve[s].append((r[s][0]["seconds"], r[s][1][0]))
+                    print(f"  {stem} {s:11s} {spp:5d} spp {r[s][0]['seconds']:8.3f} s  rel RMSE {r[s][1][0]:.4g}  "
+                          f"relMSE {r[s][1][1]:.4g}", file=sys.stderr)
+                cost.append(r["independent"][0]["paths_per_second"] / r["sobol"][0]["paths_per_second"])
+                last, top = time.monotonic() - t_step, spp
+                spp, k = spp * 2, k + 1
+            ratio = statistics.median(cost)
+            summary = {}
+            for s in samplers:
+                e = [m[0] for _, m in fixed[s]]
+                q = [m[1] for _, m in fixed[s]]
+                t = statistics.median(st["seconds"] for st, _ in fixed[s])
+                pps = statistics.median(st["paths_per_second"] for st, _ in fixed[s])
+                rms = math.sqrt(statistics.fmean(x * x for x in e))
+                summary[s] = (rms, statistics.fmean(q), t)
+                rows.append((stem, s, top, rms, min(e), max(e), statistics.fmean(q), min(q), max(q), t, pps,
+                             ratio if s == "sobol" else None, crossing(curve[s], 0.02), crossing(curve[s], 0.01),
+                             noise))
+            (ei, qi, ti), (es, qs, ts) = summary["independent"], summary["sobol"]
+            gains.append((stem, (ei / es) ** 2, qi / qs, ti / ts, len(cost), noise))
+    corr = "reference noise subtracted" if all(r[13] for r in rows) else "raw: reference noise included"
+    print(f"\nSamplers at 256x256, 2 threads, estimator mis; {args.spp} spp x {args.seeds} seeds; time to a target "
+          f"from one render per spp at 16, 32, ... ({corr}; binary {os.path.relpath(BIN, ROOT)})\n")
+    print(f"| scene | sampler | rel. RMSE at {args.spp} spp (RMS) | min – max | relMSE (mean) | min – max | "
+          "time per run (median s) | paths/s | per-path cost sobol/independent | sweep | time to 2 % | time to 1 % |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for (stem, s, top, rms, emin, emax, q, qmin, qmax, t, pps, ratio, c2, c1, noise) in rows:
+        print(f"| {stem} | {s} | {rms:.4f} | {emin:.4f} – {emax:.4f} | {q:.4g} | {qmin:.4g} – {qmax:.4g} | {t:.3f} | "
+              f"{pps / 1e6:.2f} M | {'(baseline)' if ratio is None else f'{ratio:.3f}'} | 16–{top} spp | {fmt_time(*c2)} | {fmt_time(*c1)} |")
+    print()
+    for stem, mse, rel, tr, n, noise in gains:
+        ref = f" The reference's own estimated relative RMSE: {noise[2]:.4f}." if noise else ""
+        print(f"- {stem}, at {args.spp} spp, independent / sobol: MSE {mse:.2f}x, relMSE {rel:.2f}x; with the time per run "
+              f"(per-path cost: median of {n} paired runs) sobol reaches equal error in 1/{mse * tr:.2f} of the time "
+              f"(relMSE: 1/{rel * tr:.2f}).{ref}")
+
+
+ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling"])
 ap.add_argument("--runs", type=int, default=5)
 ap.add_argument("--spp", type=int, default=64)
+ap.add_argument("--bin", default=BIN, help="the rendeq binary (default: build/rendeq)")
+ap.add_argument("--seeds", type=int, default=5, help="sampling: seeds per sampler at --spp")
+ap.add_argument("--max-spp", type=int, default=2048, help="sampling: top of the 16, 32, ... sweep")
+ap.add_argument("--budget", type=float, default=14,
+                help="sampling: minutes; a sweep step that would not fit is not started (0: no limit)")
+ap.add_argument("--scenes", default="cornell-box,cornell-box-spheres",
+                help="sampling: comma-separated scene names (scenes/NAME.json, reference/NAME.exr) or paths")
 a = ap.parse_args()
-{"speed": speed, "effects": effects, "mpi": mpi}[a.what](a)
+BIN = os.path.abspath(a.bin)
+if a.what == "sampling" and (a.seeds < 1 or a.max_spp < 16):
+    ap.error("--seeds must be at least 1 and --max-spp at least 16")
+{"speed": speed, "effects": effects, "mpi": mpi, "sampling": sampling}[a.what](a)
