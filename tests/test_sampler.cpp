@@ -39,24 +39,6 @@ bool is_net(const std::vector<Vec2>& pts, int m) {
   return true;
 }
 
-// Pearson chi-square statistic of the independence of two [0,1) variables on a k x k table
-// with fixed marginals; (k-1)^2 degrees of freedom [Cochran 1952].
-double independence_chi2(const std::vector<float>& a, const std::vector<float>& b, int k) {
-  std::vector<double> cell(std::size_t(k * k), 0.0), ra(std::size_t(k), 0.0), rb(std::size_t(k), 0.0);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    int x = std::min(k - 1, int(a[i] * float(k))), y = std::min(k - 1, int(b[i] * float(k)));
-    cell[std::size_t(x * k + y)] += 1, ra[std::size_t(x)] += 1, rb[std::size_t(y)] += 1;
-  }
-  const double n = double(a.size());
-  double chi2 = 0;
-  for (int x = 0; x < k; ++x)
-    for (int y = 0; y < k; ++y) {
-      double e = ra[std::size_t(x)] * rb[std::size_t(y)] / n;
-      if (e > 0) chi2 += (cell[std::size_t(x * k + y)] - e) * (cell[std::size_t(x * k + y)] - e) / e;
-    }
-  return chi2;
-}
-
 // Upper quantile of the chi-square distribution by the Wilson-Hilferty approximation
 // [Wilson & Hilferty 1931; Johnson, Kotz & Balakrishnan, vol. 1, eq. 18.24].
 double chi2_quantile(double df, double alpha) {
@@ -81,6 +63,27 @@ TEST_CASE("sobol: every 2D slot of every bounce and replica is a (0,m,2)-net at 
               nets += 2;
             }
   CHECK(nets == 2 * 2 * 2 * 3 * 2 * 6 * 2);
+}
+
+TEST_CASE("sobol: the dimension-1 tables equal the direction-number recurrence", "[sampler][sanitize]") {
+  for (std::uint32_t i = 0; i < (1u << 16); ++i) REQUIRE(sobol::sobol_dim1_reversed(i) == sobol::reverse_bits(sobol::sobol_dim1(i)));
+  for (std::uint32_t i : {0x12345678u, 0xffffffffu, 0x80000001u})
+    CHECK(sobol::sobol_dim1_reversed(i) == sobol::reverse_bits(sobol::sobol_dim1(i)));
+  // The first points of dimension 1 [Joe & Kuo 2008]: 0, 1/2, 3/4, 1/4.
+  CHECK(sobol::sobol_dim1(1) == 0x80000000u);
+  CHECK(sobol::sobol_dim1(2) == 0xC0000000u);
+  CHECK(sobol::sobol_dim1(3) == 0x40000000u);
+}
+
+TEST_CASE("sobol: the light pick and the lobe together form a (0,m,2)-net", "[sampler][sanitize]") {
+  for (int m : {2, 5, 8}) {
+    std::vector<Vec2> pts;
+    for (int k = 0; k < (1 << m); ++k) {
+      BounceSampler s(SamplerKind::kSobol, 9, 31, std::uint64_t(k) * kReplicas, 1);
+      pts.push_back(Vec2(s.get(kDimLightPick), s.get(kDimLobe)));
+    }
+    CHECK(is_net(pts, m));
+  }
 }
 
 TEST_CASE("sobol: every 1D slot is stratified at each power of two", "[sampler][sanitize]") {
@@ -113,56 +116,79 @@ TEST_CASE("sobol: the scramble makes each point uniform (chi-square over pixels)
   }
 }
 
+namespace {
+// Chi-square statistic of n pairs (a, b) against the uniform distribution on a k x k grid;
+// k^2 - 1 degrees of freedom [Pearson 1900].
+double uniform_chi2(const std::vector<float>& a, const std::vector<float>& b, int k) {
+  std::vector<double> cell(std::size_t(k * k), 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    cell[std::size_t(std::min(k - 1, int(a[i] * float(k))) * k + std::min(k - 1, int(b[i] * float(k))))] += 1;
+  const double e = double(a.size()) / double(k * k);
+  double chi2 = 0;
+  for (double c : cell) chi2 += (c - e) * (c - e) / e;
+  return chi2;
+}
+}  // namespace
+
 TEST_CASE("sobol: slots, bounces, pixels and replicas are independent streams", "[sampler]") {
-  // Pairs of streams over the first 4096 samples of a pixel: a chi-square test of independence on
-  // a 16x16 table, significance 0.01, Sidak-corrected over the pairs. Identical or mirrored
-  // streams (the correlated-PCG-streams bug of an earlier version) give chi2 in the thousands.
-  const int n = 4096, k = 16;
+  // Two streams' values at the same sample index, over 64 k pixels (independent scrambles, so the
+  // pairs are i.i.d. under independence): a chi-square test of the joint against the uniform
+  // distribution on a 16x16 grid, significance 0.01, Sidak-corrected over the pairs and indices.
+  // (Over the samples of one pixel the pairs are not i.i.d.: both streams are nested permutations of
+  // the same index, and the statistic's null distribution is wider than chi-square's.) Identical or
+  // mirrored streams (the correlated-PCG-streams bug of an earlier version) give chi2 in the thousands.
+  const int n = 1 << 16, k = 16;
   struct Pair {
     const char* what;
     std::uint64_t pix_b;
-    std::uint32_t bounce_b;
+    std::uint32_t bounce_a, bounce_b;
     Dim da, db;
-    int replica_shift;
+    int replica_b;
   };
-  const Pair pairs[] = {
-      {"x of two slots", 0, 0, kDimLightU, kDimBsdfU, 0}, {"1D slots", 0, 0, kDimLightPick, kDimRoulette, 0},
-      {"bounce 0 and 1", 0, 1, kDimBsdfU, kDimBsdfU, 0},  {"bounce 1 and 9", 0, 9, kDimLightU, kDimLightU, 0},
-      {"pixel and next", 1, 0, kDimFilmX, kDimFilmX, 0},  {"replicas", 0, 0, kDimBsdfU, kDimBsdfU, 1}};
-  const double crit = chi2_quantile((k - 1) * (k - 1), sidak(0.01, std::size(pairs)));
-  for (const Pair& p : pairs) {
-    std::vector<float> a, b;
-    const std::uint32_t bounce_a = p.bounce_b == 9 ? 1 : 0;
-    for (int i = 0; i < n; ++i) {
-      std::uint64_t s = std::uint64_t(i) * kReplicas;
-      bool one_d = p.da == kDimLightPick;
-      BounceSampler sa(SamplerKind::kSobol, 11, 40, s, bounce_a);
-      BounceSampler sb(SamplerKind::kSobol, 11, 40 + p.pix_b, s + std::uint64_t(p.replica_shift), p.bounce_b);
-      a.push_back(one_d ? sa.get(p.da) : sa.get2(p.da).x);
-      b.push_back(one_d ? sb.get(p.db) : sb.get2(p.db).x);
+  const Pair pairs[] = {{"x of two slots", 0, 0, 0, kDimLightU, kDimBsdfU, 0},
+                        {"1D slots", 0, 0, 0, kDimLightPick, kDimRoulette, 0},
+                        {"bounce 0 and 1", 0, 0, 1, kDimBsdfU, kDimBsdfU, 0},
+                        {"bounce 1 and 9", 0, 1, 9, kDimLightU, kDimLightU, 0},
+                        {"pixel and next", 1, 0, 0, kDimFilmX, kDimFilmX, 0},
+                        {"replicas", 0, 0, 0, kDimBsdfU, kDimBsdfU, 1}};
+  const std::uint64_t indices[] = {0, 5, 1000};
+  const double crit = chi2_quantile(k * k - 1, sidak(0.01, double(std::size(pairs) * std::size(indices))));
+  for (const Pair& p : pairs)
+    for (std::uint64_t idx : indices) {
+      std::vector<float> a, b;
+      for (int q = 0; q < n; ++q) {
+        const std::uint64_t pixel = 2 * std::uint64_t(q);  // pairs (pixel, pixel + 1) stay disjoint
+        const std::uint64_t s = idx * kReplicas;
+        BounceSampler sa(SamplerKind::kSobol, 11, pixel, s, p.bounce_a);
+        BounceSampler sb(SamplerKind::kSobol, 11, pixel + p.pix_b, s + std::uint64_t(p.replica_b), p.bounce_b);
+        const bool one_d = p.da == kDimLightPick;
+        a.push_back(one_d ? sa.get(p.da) : sa.get2(p.da).x);
+        b.push_back(one_d ? sb.get(p.db) : sb.get2(p.db).x);
+      }
+      double chi2 = uniform_chi2(a, b, k);
+      INFO(p.what << ", index " << idx << ": chi2 " << chi2 << ", critical " << crit);
+      CHECK(chi2 < crit);
     }
-    double chi2 = independence_chi2(a, b, k);
-    INFO(p.what << ": chi2 " << chi2 << ", critical " << crit);
-    CHECK(chi2 < crit);
-  }
 }
 
-TEST_CASE("sobol: the independence test catches streams that share their scramble", "[sampler]") {
-  // Broken variant: two slots with the same seeds (as if the slot were left out of the hash).
-  const int n = 4096, k = 16;
-  sobol::StreamSeeds same{0x1234u, 0x5678u, 0x9abcu}, shifted{0x1234u, 0x5678u ^ 1u, 0x9abcu};
+TEST_CASE("sobol: the independence test catches streams that share a scramble", "[sampler]") {
+  // Broken variant, over 64 k pixels with random seeds: two streams with the same seeds (as if the
+  // bounce or the slot were left out of the hash), read at the same index and at the next one.
+  const int n = 1 << 16, k = 16;
+  pcg32 rng(2024);
   std::vector<float> a, b, c;
-  for (int i = 0; i < n; ++i) {
+  for (int q = 0; q < n; ++q) {
+    sobol::StreamSeeds same{rng(), rng(), rng()};
     std::uint32_t x, y;
-    sobol::point2(std::uint32_t(i), same, x, y);
+    sobol::point2(5, same, x, y);
     a.push_back(sobol::bits_to_unit(x));
     b.push_back(sobol::bits_to_unit(x));
-    sobol::point2(std::uint32_t(i), shifted, x, y);  // same shuffle, a different scramble
+    sobol::point2(4, same, x, y);  // indices 4 and 5: one aligned pair, so never in the same half
     c.push_back(sobol::bits_to_unit(x));
   }
-  const double crit = chi2_quantile((k - 1) * (k - 1), 0.01);
-  CHECK(independence_chi2(a, b, k) > crit);
-  CHECK(independence_chi2(a, c, k) > crit);  // a shared shuffle is enough to correlate them
+  const double crit = chi2_quantile(k * k - 1, 0.01);
+  CHECK(uniform_chi2(a, b, k) > crit);
+  CHECK(uniform_chi2(a, c, k) > crit);
 }
 
 TEST_CASE("independent sampler: the same numbers as before (PCG32 per bounce)", "[sampler][sanitize]") {

@@ -105,7 +105,8 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
           // Next-event estimation: one light chosen by power, sampled from this point.
           if constexpr (kNee) {
             if (flags & (kDiffuse | kGlossy)) {
-              int li = scene.pick_light(rng.get(kDimLightPick));
+              // One light: nothing to choose (and no number to draw).
+              int li = scene.lights.size() == 1 ? 0 : scene.pick_light(rng.get(kDimLightPick));
               LightSample ls;
               if (sample_light(scene, li, hit.p, rng.get2(kDimLightU), ls)) {
                 Vec3 wi_local;

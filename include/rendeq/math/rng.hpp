@@ -40,8 +40,9 @@ inline const char* sampler_name(SamplerKind k) { return k == SamplerKind::kSobol
 // Number of independent randomizations the sobol sampler interleaves (sample index mod kReplicas).
 inline constexpr int kReplicas = 2;
 
-// Dimension slots of one bounce. Pairs (film, light, BSDF) start at an even-numbered 2D slot;
-// LightPick, Lobe and Roulette are 1D slots.
+// Dimension slots of one bounce (the independent sampler's order of draws). The sobol sampler groups
+// them in 2D streams: (FilmX, FilmY), (LightPick, Lobe), (LightU, LightV), (BsdfU, BsdfV) and the 1D
+// stream Roulette.
 enum Dim : int {
   kDimFilmX = 0, kDimFilmY,       // bounce 0 only: jitter inside the pixel
   kDimLightPick, kDimLightU, kDimLightV,  // next-event estimation
@@ -64,32 +65,44 @@ class BounceSampler {
       for (auto& v : u_) v = to_unit_float(rng());
     } else {
       // Replica r = sample mod 2 has its own scrambles; its points are indexed by sample / 2.
-      index_ = std::uint32_t(sample / kReplicas);
+      rev_index_ = sobol::reverse_bits(std::uint32_t(sample / kReplicas));
       const std::uint64_t replica = sample % kReplicas;
-      key_ = mix64(seed ^ mix64(pixel * 0x9E3779B97F4A7C15ULL ^
-                                mix64((std::uint64_t(bounce) * kReplicas + replica) + 0x632BE59BD9B4E019ULL)));
+      key_ = mix64(mix64(seed ^ (pixel * 0x9E3779B97F4A7C15ULL)) ^
+                   ((std::uint64_t(bounce) * kReplicas + replica + 1) * 0x632BE59BD9B4E019ULL));
     }
   }
   float get(Dim d) const {
     if (kind_ == SamplerKind::kIndependent) return u_[d];
-    return sobol::bits_to_unit(sobol::point1(index_, seeds(d)));
+    // 1D slots: one coordinate of a 2D stream (the light pick and the lobe share one).
+    const sobol::StreamSeeds st = seeds(stream(d));
+    const std::uint32_t j = sobol::shuffle(rev_index_, st.shuffle);
+    return sobol::bits_to_unit(d == kDimLobe ? sobol::y_of(j, st.y) : sobol::x_of(j, st.x));
   }
   Vec2 get2(Dim d) const {
     if (kind_ == SamplerKind::kIndependent) return Vec2(u_[d], u_[d + 1]);
-    std::uint32_t x, y;
-    sobol::point2(index_, seeds(d), x, y);
-    return Vec2(sobol::bits_to_unit(x), sobol::bits_to_unit(y));
+    const sobol::StreamSeeds st = seeds(stream(d));
+    const std::uint32_t j = sobol::shuffle(rev_index_, st.shuffle);
+    return Vec2(sobol::bits_to_unit(sobol::x_of(j, st.x)), sobol::bits_to_unit(sobol::y_of(j, st.y)));
   }
 
  private:
-  sobol::StreamSeeds seeds(Dim d) const {
-    std::uint64_t h = mix64(key_ ^ (0xD1B54A32D192ED03ULL * (std::uint64_t(d) + 1)));
+  static int stream(Dim d) {
+    switch (d) {
+      case kDimFilmX: case kDimFilmY: return 0;
+      case kDimLightPick: case kDimLobe: return 1;
+      case kDimLightU: case kDimLightV: return 2;
+      case kDimBsdfU: case kDimBsdfV: return 3;
+      default: return 4;
+    }
+  }
+  sobol::StreamSeeds seeds(int stream) const {
+    std::uint64_t h = mix64(key_ ^ (0xD1B54A32D192ED03ULL * (std::uint64_t(stream) + 1)));
     std::uint64_t h2 = h * 0x9E3779B97F4A7C15ULL;
     return {std::uint32_t(h), std::uint32_t(h >> 32), std::uint32_t(h2 >> 32)};
   }
 
   SamplerKind kind_;
-  std::uint32_t index_ = 0;
+  std::uint32_t rev_index_ = 0;  // the bit-reversed point index, shared by every stream
   std::uint64_t key_ = 0;
   std::array<float, kDims> u_{};
 };

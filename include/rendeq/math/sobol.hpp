@@ -14,9 +14,8 @@
 namespace rendeq::sobol {
 
 inline std::uint32_t reverse_bits(std::uint32_t v) {
-  // Swap halves, bytes, nibbles, pairs, bits [Warren, "Hacker's Delight", 2nd ed., sec. 7-1].
-  v = (v << 16) | (v >> 16);
-  v = ((v & 0x00ff00ffu) << 8) | ((v >> 8) & 0x00ff00ffu);
+  // Swap bytes, nibbles, pairs, bits [Warren, "Hacker's Delight", 2nd ed., sec. 7-1].
+  v = __builtin_bswap32(v);
   v = ((v & 0x0f0f0f0fu) << 4) | ((v >> 4) & 0x0f0f0f0fu);
   v = ((v & 0x33333333u) << 2) | ((v >> 2) & 0x33333333u);
   v = ((v & 0x55555555u) << 1) | ((v >> 1) & 0x55555555u);
@@ -52,6 +51,34 @@ inline std::uint32_t sobol_dim1(std::uint32_t i) {
   return r;
 }
 
+// The same, bit-reversed (the domain the scramble works in), by tables of the XOR of the reversed
+// direction numbers for each byte of the index: four lookups instead of one step per index bit.
+struct Dim1Tables {
+  std::uint32_t t[4][256];
+};
+constexpr Dim1Tables make_dim1_tables() {
+  Dim1Tables tab{};
+  std::uint32_t v[32]{};
+  v[0] = 1u << 31;
+  for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+  for (int b = 0; b < 4; ++b)
+    for (std::uint32_t x = 0; x < 256; ++x) {
+      std::uint32_t r = 0;
+      for (int k = 0; k < 8; ++k)
+        if (x & (1u << k)) r ^= v[8 * b + k];
+      std::uint32_t rev = 0;  // reverse_bits, constexpr
+      for (int k = 0; k < 32; ++k)
+        if (r & (1u << k)) rev |= 1u << (31 - k);
+      tab.t[b][x] = rev;
+    }
+  return tab;
+}
+inline constexpr Dim1Tables kDim1Tables = make_dim1_tables();
+inline std::uint32_t sobol_dim1_reversed(std::uint32_t i) {
+  return kDim1Tables.t[0][i & 255u] ^ kDim1Tables.t[1][(i >> 8) & 255u] ^ kDim1Tables.t[2][(i >> 16) & 255u] ^
+         kDim1Tables.t[3][i >> 24];
+}
+
 // 32 bits to [0,1): the top 24 bits times 2^-24 [pbrt-v4, sec. B.2.2].
 inline float bits_to_unit(std::uint32_t bits) { return float(bits >> 8) * 0x1p-24f; }
 
@@ -60,15 +87,21 @@ struct StreamSeeds {
   std::uint32_t shuffle, x, y;
 };
 
+// The shuffled index of sample i of a stream, from rev_i = reverse_bits(i) (shared by every stream
+// of a bounce): the nested uniform scramble of i [Burley 2020, sec. 4].
+inline std::uint32_t shuffle(std::uint32_t rev_i, std::uint32_t seed) { return reverse_bits(lk_permute(rev_i, seed)); }
+// Coordinates of the j-th point, scrambled: owen_scramble(sobol_dim0(j)) = reverse(LK(j)), and
+// owen_scramble(sobol_dim1(j)) with the reversed dimension-1 value taken from the tables.
+inline std::uint32_t x_of(std::uint32_t j, std::uint32_t seed) { return reverse_bits(lk_permute(j, seed)); }
+inline std::uint32_t y_of(std::uint32_t j, std::uint32_t seed) {
+  return reverse_bits(lk_permute(sobol_dim1_reversed(j), seed));
+}
+
 // The i-th point of a shuffled, scrambled 2D (0,2)-sequence.
 inline void point2(std::uint32_t i, const StreamSeeds& s, std::uint32_t& x, std::uint32_t& y) {
-  std::uint32_t j = owen_scramble(i, s.shuffle);
-  x = owen_scramble(sobol_dim0(j), s.x);
-  y = owen_scramble(sobol_dim1(j), s.y);
-}
-// The i-th point of a shuffled, scrambled 1D (0,1)-sequence (van der Corput).
-inline std::uint32_t point1(std::uint32_t i, const StreamSeeds& s) {
-  return owen_scramble(sobol_dim0(owen_scramble(i, s.shuffle)), s.x);
+  std::uint32_t j = shuffle(reverse_bits(i), s.shuffle);
+  x = x_of(j, s.x);
+  y = y_of(j, s.y);
 }
 
 }  // namespace rendeq::sobol
