@@ -6,10 +6,12 @@
 namespace rendeq {
 
 namespace {
-// Solid-angle density from an area density: p_w = p_A d^2 / |cos theta_l| [Veach 1997, eq. 8.10].
+// Solid-angle density from an area density: p_w = p_A d^2 / |cos theta_l| [Veach 1997, eq. 8.10];
+// 0 where it overflows (edge-on, where the sampler returns no sample), as pbrt-v4's Triangle::PDF.
 float area_to_solid_angle(float pdf_area, float dist, float cos_l) {
   float c = std::fabs(cos_l);
-  return c > 0.f ? pdf_area * dist * dist / c : 0.f;
+  float p = c > 0.f ? pdf_area * dist * dist / c : 0.f;
+  return std::isfinite(p) ? p : 0.f;
 }
 
 // A one-sided planar light emits nothing towards a point behind or in its plane.
@@ -31,12 +33,17 @@ TriangleView view_triangle(const Light& l, const Vec3& p_ref) {
   return v;
 }
 
-// A quad light relative to p_ref, in the frame of its edges.
-spherical::Rectangle view_quad(const Light& l, const Vec3& p_ref) {
+// The solid angle of a quad light at p_ref: the rectangle with corner v0 and edges v1 - v0, v3 - v0.
+double quad_solid_angle(const Light& l, const Vec3& p_ref) {
+  DVec3 p0(l.p);
+  return spherical::rectangle_solid_angle(p0 - DVec3(p_ref), DVec3(l.p1) - p0, DVec3(l.p3) - p0);
+}
+// The quad light relative to p_ref in the frame of its edges, omega its solid angle there.
+spherical::Rectangle view_quad(const Light& l, const Vec3& p_ref, double omega) {
   DVec3 p0(l.p), e0 = DVec3(l.p1) - p0, e1 = DVec3(l.p3) - p0;
   double lx = glm::length(e0);
   DVec3 ex = e0 / lx, ez = glm::normalize(glm::cross(e0, e1)), ey = glm::cross(ez, ex);
-  return spherical::make_rectangle(p0 - DVec3(p_ref), ex, ey, ez, lx, glm::dot(e1, ey));
+  return spherical::make_rectangle(p0 - DVec3(p_ref), ex, ey, ez, lx, glm::dot(e1, ey), omega);
 }
 
 // Barycentrics (b1, b2) of the point where the ray p_ref + t w meets the triangle's plane, clamped
@@ -90,13 +97,14 @@ bool sample_triangle_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSampl
 
 bool sample_quad_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSample& ls) {
   if (!faces(l, p_ref)) return false;
-  spherical::Rectangle r = view_quad(l, p_ref);
-  double a = u.x, b = u.y, omega = 0.0;
-  if (spherical::use_solid_angle(r.area)) {
+  double a = u.x, b = u.y, omega = quad_solid_angle(l, p_ref);
+  if (spherical::use_solid_angle(omega)) {
+    spherical::Rectangle r = view_quad(l, p_ref, omega);
     spherical::DVec2 xy = spherical::sample_rectangle(r, u);
     a = std::clamp((xy.x - r.x0) / (r.x1 - r.x0), 0.0, 1.0);
     b = std::clamp((xy.y - r.y0) / (r.y1 - r.y0), 0.0, 1.0);
-    omega = r.area;
+  } else {
+    omega = 0.0;  // area sampling
   }
   // v0 + a e0 + b e1 on the mesh triangle that holds it, (v0,v1,v2) if a >= b, else (v0,v2,v3), so
   // that the point and its error box are those of a hit on the mesh.
@@ -212,7 +220,7 @@ float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float
 
 double light_solid_angle(const Light& l, const Vec3& p_ref) {
   if (l.type == Light::Type::kTriangle) return view_triangle(l, p_ref).omega;
-  if (l.type == Light::Type::kQuad) return view_quad(l, p_ref).area;
+  if (l.type == Light::Type::kQuad) return quad_solid_angle(l, p_ref);
   return 0.0;
 }
 

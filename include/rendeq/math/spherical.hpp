@@ -97,29 +97,36 @@ struct Rectangle {
   double b0 = 0, b1 = 0, k = 0, area = 0;
 };
 
+// Solid angle of the rectangle with corner a (relative to the viewpoint) and edges e0, e1, as its
+// triangles (a, a+e0, a+e0+e1) and (a, a+e0+e1, a+e1) [Van Oosterom & Strackee 1983], whose triple
+// products are both a.(e0 x e1): stable at any distance, where sum(gamma_i) - 2 pi cancels.
+inline double rectangle_solid_angle(const DVec3& a, const DVec3& e0, const DVec3& e1) {
+  double triple = triple_product(a, e0, e1);
+  DVec3 b = a + e0, c = b + e1, d = a + e1;
+  return triangle_solid_angle(a, b, c, triple) + triangle_solid_angle(a, c, d, triple);
+}
+
 // d: corner relative to the origin; ex, ey: unit edge directions (orthogonal); ez = ex x ey;
-// lx, ly: edge lengths.
+// lx, ly: edge lengths; area: its solid angle (rectangle_solid_angle, so that sampler and pdf agree).
 inline Rectangle make_rectangle(const DVec3& d, const DVec3& ex, const DVec3& ey, const DVec3& ez, double lx,
-                                double ly) {
+                                double ly, double area) {
   Rectangle r;
   r.x0 = glm::dot(d, ex), r.y0 = glm::dot(d, ey), r.z0 = -std::fabs(glm::dot(d, ez));
   r.x1 = r.x0 + lx, r.y1 = r.y0 + ly;
   double z0 = r.z0, z2 = z0 * z0;
   if (!(z0 < 0.0)) return r;  // in the plane: no solid angle
-  // The interior angles gamma_i between the planes through the origin and the edges; for the edge
-  // normals n_i in closed form [Urena et al. 2013], angle(-n0, n1) = atan2(|z0| |v10|, y0 x1) etc.
+  // The interior angles gamma_2, gamma_3 between the planes through the origin and the edges; with
+  // the edge normals n_i in closed form [Urena et al. 2013], angle(-n2, n3) = atan2(|z0| |v01|, x0 y1)
+  // and angle(-n3, n0) = atan2(|z0| |v00|, -x0 y0). The solid angle is sum(gamma_i) - 2 pi (Girard).
   auto len = [&](double x, double y) { return std::sqrt(x * x + y * y + z2); };
   double az = std::fabs(z0);
-  double g0 = std::atan2(az * len(r.x1, r.y0), r.y0 * r.x1);
-  double g1 = std::atan2(az * len(r.x1, r.y1), -r.x1 * r.y1);
   double g2 = std::atan2(az * len(r.x0, r.y1), r.x0 * r.y1);
   double g3 = std::atan2(az * len(r.x0, r.y0), -r.x0 * r.y0);
-  // n0.z and n2.z, and the solid angle S = sum gamma_i - 2 pi [Urena et al. 2013; Girard's theorem].
+  // n0.z and n2.z [Urena et al. 2013].
   r.b0 = -r.y0 / std::sqrt(r.y0 * r.y0 + z2);
   r.b1 = r.y1 / std::sqrt(r.y1 * r.y1 + z2);
   r.k = 2.0 * kPiD - g2 - g3;
-  double S = g0 + g1 - r.k;
-  r.area = std::isfinite(S) ? std::max(0.0, S) : 0.0;
+  r.area = area;
   return r;
 }
 
