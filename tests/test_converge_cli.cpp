@@ -83,7 +83,8 @@ TEST_CASE("converge --samplers compares both samplers, one series per (estimator
     CHECK_THAT(m, Catch::Contains(e));
 
   auto j = nlohmann::json::parse(slurp(d / "summary.json"));
-  CHECK(j["samplers"] == nlohmann::json({"independent", "sobol"}));
+  CHECK(j["study"]["samplers"] == nlohmann::json({"independent", "sobol"}));
+  CHECK(j["study"]["estimators"] == nlohmann::json({"nee", "mis"}));
   REQUIRE(j["series"].size() == 4);
   for (const char* name : {"mis/independent", "mis/sobol", "nee/independent", "nee/sobol"}) {
     INFO(name);

@@ -330,8 +330,8 @@ int run(const ConvergeArgs& a) {
   j["resolution"] = {scene->camera.width, scene->camera.height};
   j["reference"] = origin;
   j["reference_estimated_rel_rmse"] = ref_err;
-  j["estimators"] = names;
-  j["samplers"] = samplers;
+  j["study"] = {{"estimators", names}, {"samplers", samplers}, {"max_time", a.max_time}, {"max_spp", a.max_spp},
+                {"seed", a.seed}};
   j["series"] = nlohmann::json::object();
   for (std::size_t i = 0; i < sums.size(); ++i) {
     const EstimatorSummary& s = sums[i];
