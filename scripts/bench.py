@@ -27,9 +27,10 @@ sampling: for each scene (scenes/NAME.json, 256x256, 2 threads, estimator mis) a
   3. time to 2 % and 1 % relative RMSE: one render at each of 16, 32, ..., --max-spp samples (seeds
      8000000 + spp), the samplers interleaved; the (log time, log corrected relative RMSE) curve is
      interpolated linearly where it first crosses the target. If the sweep ends above the target the
-     table says "not reached" and gives in parentheses the time extrapolated from the least-squares slope
-     of the whole sweep ("~"). These are measured errors against the reference, not the renderer's own
-     estimate (--target-error).
+     table says "not reached" and gives in parentheses ("~") the time extrapolated along the sweep's
+     least-squares line of log error against log spp (its slope is in the table: -0.5 for plain Monte
+     Carlo, steeper where the QMC points help), times the sweep's median seconds per sample. These are
+     measured errors against the reference, not the renderer's own estimate (--target-error).
   The gain of sobol at equal error is (MSE_ind / MSE_sobol) * (t_ind / t_sobol) at --spp, and the same
   with relMSE (which weights dark pixels more).
   --budget (minutes, default 14, 0: none) caps the whole run: a sweep step (predicted as twice the
@@ -214,23 +215,37 @@ def measure(img, ref, noise, tmp):
     return math.sqrt(max(0.0, o["mse"] - mv)) / o["mean_ref"], max(0.0, o["relmse"] - mvrel)
 
 
+def fit_slope(curve):
+    """Least-squares (slope, intercept) of log error against log spp over a sweep [(spp, seconds, error)]."""
+    pts = [(math.log(n), math.log(e)) for n, _, e in curve if e > 0]
+    if len(pts) < 2:
+        return None
+    mx, my = statistics.fmean(p[0] for p in pts), statistics.fmean(p[1] for p in pts)
+    sxx = sum((x - mx) ** 2 for x, _ in pts)
+    if sxx == 0:
+        return None
+    slope = sum((x - mx) * (y - my) for x, y in pts) / sxx
+    return slope, my - slope * mx
+
+
 def crossing(curve, target):
-    """Time where the log-log curve [(seconds, error)] first falls to target: (seconds, how)."""
-    for i, (t, e) in enumerate(curve):
+    """Seconds at which a sweep [(spp, seconds, error)] first falls to target, and how: "" interpolated
+    on the (log seconds, log error) segment that crosses it, "<=" reached at the first point, "~" not
+    reached: extrapolated along the fitted error-against-spp line, times the sweep's median seconds per
+    sample (a fit against spp, not against time, so a change of the machine's load bends nothing), or
+    None when there is no falling fit."""
+    for i, (_, t, e) in enumerate(curve):
         if e <= target:
             if i == 0:
                 return t, "<="
-            (ta, ea), (tb, eb) = curve[i - 1], curve[i]
+            (_, ta, ea), (_, tb, eb) = curve[i - 1], curve[i]
             f = (math.log(target) - math.log(ea)) / (math.log(eb) - math.log(ea))
             return math.exp(math.log(ta) + f * (math.log(tb) - math.log(ta))), ""
-    pts = [(math.log(t), math.log(e)) for t, e in curve if t > 0 and e > 0]
-    if len(pts) >= 2:
-        mx, my = statistics.fmean(p[0] for p in pts), statistics.fmean(p[1] for p in pts)
-        sxx = sum((x - mx) ** 2 for x, _ in pts)
-        slope = sum((x - mx) * (y - my) for x, y in pts) / sxx if sxx > 0 else 0
-        if slope < 0:
-            return math.exp(mx + (math.log(target) - my) / slope), "~"
-    return None, "~"
+    fit = fit_slope(curve)
+    if fit is None or fit[0] >= 0:
+        return None, "~"
+    spp = math.exp((math.log(target) - fit[1]) / fit[0])
+    return spp * statistics.median(t / n for n, t, _ in curve), "~"
 
 
 def fmt_time(t, how):
@@ -286,7 +301,7 @@ def sampling(args):
                 order = samplers if k % 2 == 0 else samplers[::-1]
                 r = {s: one(s, spp, 8000000 + spp) for s in order}
                 for s in samplers:
-                    curve[s].append((r[s][0]["seconds"], r[s][1][0]))
+                    curve[s].append((spp, r[s][0]["seconds"], r[s][1][0]))
                     print(f"  {stem} {s:11s} {spp:5d} spp {r[s][0]['seconds']:8.3f} s  rel RMSE {r[s][1][0]:.4g}  "
                           f"relMSE {r[s][1][1]:.4g}", file=sys.stderr)
                 cost.append(r["independent"][0]["paths_per_second"] / r["sobol"][0]["paths_per_second"])
@@ -301,20 +316,23 @@ def sampling(args):
                 pps = statistics.median(st["paths_per_second"] for st, _ in fixed[s])
                 rms = math.sqrt(statistics.fmean(x * x for x in e))
                 summary[s] = (rms, statistics.fmean(q), t)
-                rows.append((stem, s, top, rms, min(e), max(e), statistics.fmean(q), min(q), max(q), t, pps,
-                             ratio if s == "sobol" else None, crossing(curve[s], 0.02), crossing(curve[s], 0.01),
-                             noise))
+                fit = fit_slope(curve[s])
+                rows.append((stem, s, top, None if fit is None else fit[0], rms, min(e), max(e), statistics.fmean(q),
+                             min(q), max(q), t, pps, ratio if s == "sobol" else None, crossing(curve[s], 0.02),
+                             crossing(curve[s], 0.01), noise))
             (ei, qi, ti), (es, qs, ts) = summary["independent"], summary["sobol"]
             gains.append((stem, (ei / es) ** 2, qi / qs, ti / ts, len(cost), noise))
-    corr = "reference noise subtracted" if all(r[13] for r in rows) else "raw: reference noise included"
+    corr = "reference noise subtracted" if all(r[-1] for r in rows) else "raw: reference noise included"
     print(f"\nSamplers at 256x256, 2 threads, estimator mis; {args.spp} spp x {args.seeds} seeds; time to a target "
           f"from one render per spp at 16, 32, ... ({corr}; binary {os.path.relpath(BIN, ROOT)})\n")
     print(f"| scene | sampler | rel. RMSE at {args.spp} spp (RMS) | min – max | relMSE (mean) | min – max | "
-          "time per run (median s) | paths/s | per-path cost sobol/independent | sweep | time to 2 % | time to 1 % |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for (stem, s, top, rms, emin, emax, q, qmin, qmax, t, pps, ratio, c2, c1, noise) in rows:
+          "time per run (median s) | paths/s | per-path cost sobol/independent | sweep | slope (log error / log spp) | "
+          "time to 2 % | time to 1 % |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for (stem, s, top, slope, rms, emin, emax, q, qmin, qmax, t, pps, ratio, c2, c1, noise) in rows:
         print(f"| {stem} | {s} | {rms:.4f} | {emin:.4f} – {emax:.4f} | {q:.4g} | {qmin:.4g} – {qmax:.4g} | {t:.3f} | "
-              f"{pps / 1e6:.2f} M | {'(baseline)' if ratio is None else f'{ratio:.3f}'} | 16–{top} spp | {fmt_time(*c2)} | {fmt_time(*c1)} |")
+              f"{pps / 1e6:.2f} M | {'(baseline)' if ratio is None else f'{ratio:.3f}'} | 16–{top} spp | "
+              f"{'-' if slope is None else f'{slope:.3f}'} | {fmt_time(*c2)} | {fmt_time(*c1)} |")
     print()
     for stem, mse, rel, tr, n, noise in gains:
         ref = f" The reference's own estimated relative RMSE: {noise[2]:.4f}." if noise else ""
