@@ -91,9 +91,9 @@ Sampler rectangle_height_linear(const Light& l) {
   return {[=](const Vec3& p, Vec2 u, LightSample& ls) {
             if (l.type != Light::Type::kQuad || !spherical_mode(l, p) || !facing(l, p)) return lib.sample(p, u, ls);
             DVec3 p0(l.p), e0 = DVec3(l.p1) - p0, e1 = DVec3(l.p3) - p0;
-            DVec3 ex = glm::normalize(e0), ez = glm::normalize(glm::cross(e0, e1)), ey = glm::cross(ez, ex);
-            spherical::Rectangle r = spherical::make_rectangle(p0 - DVec3(p), ex, ey, ez, glm::length(e0),
-                                                               glm::dot(e1, ey), light_solid_angle(l, p));
+            spherical::Rectangle r = spherical::rectangle_in_frame(p0 - DVec3(p), l.ex, l.ey,
+                                                                   glm::cross(l.ex, l.ey), l.lx, l.ly);
+            spherical::make_rectangle(r, light_solid_angle(l, p));
             spherical::DVec2 xy = spherical::sample_rectangle(r, u);
             double a = (xy.x - r.x0) / (r.x1 - r.x0), b = u.y;
             return sample_from_direction(l, p, glm::normalize(p0 + a * e0 + b * e1 - DVec3(p)), ls);

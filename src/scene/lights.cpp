@@ -33,17 +33,9 @@ TriangleView view_triangle(const Light& l, const Vec3& p_ref) {
   return v;
 }
 
-// The solid angle of a quad light at p_ref: the rectangle with corner v0 and edges v1 - v0, v3 - v0.
-double quad_solid_angle(const Light& l, const Vec3& p_ref) {
-  DVec3 p0(l.p);
-  return spherical::rectangle_solid_angle(p0 - DVec3(p_ref), DVec3(l.p1) - p0, DVec3(l.p3) - p0);
-}
-// The quad light relative to p_ref in the frame of its edges, omega its solid angle there.
-spherical::Rectangle view_quad(const Light& l, const Vec3& p_ref, double omega) {
-  DVec3 p0(l.p), e0 = DVec3(l.p1) - p0, e1 = DVec3(l.p3) - p0;
-  double lx = glm::length(e0);
-  DVec3 ex = e0 / lx, ez = glm::normalize(glm::cross(e0, e1)), ey = glm::cross(ez, ex);
-  return spherical::make_rectangle(p0 - DVec3(p_ref), ex, ey, ez, lx, glm::dot(e1, ey), omega);
+// The quad light seen from p_ref in the frame of its edges (ex, ey, n in double).
+spherical::Rectangle view_quad(const Light& l, const Vec3& p_ref) {
+  return spherical::rectangle_in_frame(DVec3(l.p) - DVec3(p_ref), l.ex, l.ey, glm::cross(l.ex, l.ey), l.lx, l.ly);
 }
 
 // Barycentrics (b1, b2) of the point where the ray p_ref + t w meets the triangle's plane, clamped
@@ -97,12 +89,14 @@ bool sample_triangle_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSampl
 
 bool sample_quad_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSample& ls) {
   if (!faces(l, p_ref)) return false;
-  double a = u.x, b = u.y, omega = quad_solid_angle(l, p_ref);
+  spherical::Rectangle r = view_quad(l, p_ref);
+  double a = u.x, b = u.y, omega = spherical::solid_angle(r);
   if (spherical::use_solid_angle(omega)) {
-    spherical::Rectangle r = view_quad(l, p_ref, omega);
+    spherical::make_rectangle(r, omega);
     spherical::DVec2 xy = spherical::sample_rectangle(r, u);
-    a = std::clamp((xy.x - r.x0) / (r.x1 - r.x0), 0.0, 1.0);
-    b = std::clamp((xy.y - r.y0) / (r.y1 - r.y0), 0.0, 1.0);
+    a = std::clamp((xy.x - r.x0) / l.lx, 0.0, 1.0);
+    b = std::clamp((xy.y - r.y0) / l.ly, 0.0, 1.0);
+    if (!(a == a && b == b)) return false;
   } else {
     omega = 0.0;  // area sampling
   }
@@ -220,7 +214,7 @@ float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float
 
 double light_solid_angle(const Light& l, const Vec3& p_ref) {
   if (l.type == Light::Type::kTriangle) return view_triangle(l, p_ref).omega;
-  if (l.type == Light::Type::kQuad) return quad_solid_angle(l, p_ref);
+  if (l.type == Light::Type::kQuad) return spherical::solid_angle(view_quad(l, p_ref));
   return 0.0;
 }
 
@@ -259,6 +253,9 @@ bool make_quad_light(const Vec3 (&v)[4], const Emission& em, Light& l) {
   l.p = v[0], l.p1 = v[1], l.p2 = v[2], l.p3 = v[3];
   l.n = Vec3(n / len);
   l.area = float(len);
+  l.ex = e0 / l0;
+  l.ey = glm::cross(n / len, l.ex);
+  l.lx = l0, l.ly = glm::dot(e1, l.ey);
   return true;
 }
 

@@ -51,6 +51,8 @@ struct Light {
   Vec3 p1{0.f}, p2{0.f};  // triangle, quad: v1, v2
   Vec3 p3{0.f};           // quad: v3; its edges are p1 - p and p3 - p (orthogonal), v2 = v1 + v3 - v0
   Vec3 n{0.f};            // triangle, quad: unit normal; directional: unit direction of travel
+  DVec3 ex{0.0}, ey{0.0};  // quad: orthonormal frame of its edges, ex along p1 - p, ey in the plane
+  double lx = 0.0, ly = 0.0;  // quad: the edge lengths along ex and ey (make_quad_light sets these)
   float area = 0.f;       // triangle/quad/sphere area
   float radius = 0.f;     // sphere radius
   bool two_sided = false;
