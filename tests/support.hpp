@@ -15,6 +15,44 @@ inline RenderResult render_json(const std::string& json, const RenderSettings& s
   return render(*scene, st);
 }
 
+// For block z-tests under QMC: R renders with independent seeds, spp/R samples each, so 2R
+// independent randomizations (each render's two replicas, math/rng.hpp); the image is their mean and
+// the variance of the mean the sample variance of the 2R replica means / 2R, with 2R - 1 degrees of
+// freedom per pixel instead of the single one of Film::replica_variance [Owen, "Monte Carlo theory,
+// methods and examples", ch. 17]. Independent samples render once, as render() does.
+inline RenderResult render_randomized(const Scene& scene, RenderSettings st, int R) {
+  if (st.sampler == SamplerKind::kIndependent) return render(scene, st);
+  const int spp = st.spp / R;
+  const std::uint64_t seed = st.seed;
+  std::vector<std::vector<DVec3>> reps;  // 2R replica means per pixel
+  RenderResult out;
+  for (int r = 0; r < R; ++r) {
+    st.spp = spp;
+    st.seed = seed + 0x9E3779B97F4A7C15ULL * std::uint64_t(r);
+    RenderResult one = render(scene, st);
+    std::vector<DVec3> a(one.film.size()), b(one.film.size());
+    for (std::size_t i = 0; i < one.film.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        const PixelSums& p = one.film.sums(i);
+        a[i][c] = from_fixed(p.s[c] - p.odd[c], Film::kValueBits) / double(spp - spp / 2);
+        b[i][c] = from_fixed(p.odd[c], Film::kValueBits) / double(spp / 2);
+      }
+    reps.push_back(std::move(a));
+    reps.push_back(std::move(b));
+    if (r == 0) out = std::move(one);
+  }
+  const double k = double(reps.size());
+  for (std::size_t i = 0; i < out.image.px.size(); ++i) {
+    DVec3 m(0.0), v(0.0);
+    for (const auto& rep : reps) m += rep[i];
+    m /= k;
+    for (const auto& rep : reps) v += (rep[i] - m) * (rep[i] - m);
+    out.image.px[i] = Color(m);
+    out.variance.px[i] = Color(v / (k - 1.0) / k);
+  }
+  return out;
+}
+
 // Mean and standard error of the mean of one channel over a pixel rectangle, from the
 // per-pixel variance of the mean (pixels are independent): se^2 = sum var_i / n^2.
 struct RegionStat {

@@ -31,18 +31,21 @@ std::pair<double, double> block_z(const RenderResult& a, const RenderResult& b, 
 TEST_CASE("MIS, NEE-only and BSDF-only estimators converge to the same image", "[estimators][render]") {
   auto scene = load_scene(source_path("scenes/cornell-box.json"), {std::make_pair(32, 32)});
   RenderSettings st;
-  st.sampler = GENERATE(SamplerKind::kSobol, SamplerKind::kIndependent);  // both samplers
+  // Both samplers; sobol as four independently seeded renders of 64 spp (7 degrees of freedom per
+  // pixel for the block standard errors; the two-replica variance alone has one, too few where
+  // BSDF-only sampling's rare light hits dominate a block).
+  st.sampler = GENERATE(SamplerKind::kSobol, SamplerKind::kIndependent);
   INFO("sampler " << sampler_name(st.sampler));
   st.spp = 256;
   st.seed = 1;
   st.estimator = Estimator::kMis;
-  RenderResult mis = render(*scene, st);
+  RenderResult mis = render_randomized(*scene, st, 4);
   st.seed = 2;
   st.estimator = Estimator::kNee;
-  RenderResult nee = render(*scene, st);
+  RenderResult nee = render_randomized(*scene, st, 4);
   st.seed = 3;
   st.estimator = Estimator::kBsdf;
-  RenderResult bsdf = render(*scene, st);
+  RenderResult bsdf = render_randomized(*scene, st, 4);
   auto [z1, t1] = block_z(mis, nee, 8);
   auto [z2, t2] = block_z(mis, bsdf, 8);
   INFO("max |z| MIS vs NEE " << z1 << ", MIS vs BSDF " << z2 << ", threshold " << t1);
@@ -54,7 +57,7 @@ TEST_CASE("MIS, NEE-only and BSDF-only estimators converge to the same image", "
   for (auto& l : bright->lights) l.value *= 1.05f;
   st.seed = 4;
   st.estimator = Estimator::kMis;
-  RenderResult wrong = render(*bright, st);
+  RenderResult wrong = render_randomized(*bright, st, 4);
   CHECK(block_z(wrong, nee, 8).first > t1);
 }
 
