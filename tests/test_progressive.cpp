@@ -55,11 +55,17 @@ TEST_CASE("a target error is reached: the error it promised, measured against a 
   RenderSettings ref_st;
   ref_st.spp = 16384;  // 16x the spp the target needs: its own noise is then small and subtracted
   ref_st.seed = 99;
+  ref_st.sampler = SamplerKind::kIndependent;  // its per-sample variance is subtracted below
   RenderResult ref = render(*scene, ref_st);
   RenderSettings st;
   st.spp = 0;
   st.target_error = 0.1;
   st.seed = 1;
+  // Independent samples: at 16x16 the light covers one or two pixels, which carry most of sobol's
+  // error, so its two-replica estimate has few effective degrees of freedom here (measured 0.034
+  // against 0.052 estimated at 512 spp in one run). Sobol's honesty is tested on the shipped scenes
+  // at 16, 64 and 256 spp (test_reference.cpp).
+  st.sampler = SamplerKind::kIndependent;
   RenderResult r = render(*scene, st);
   CHECK(r.stats.stop_reason == "target-error");
   CHECK(r.stats.estimated_rel_error <= 0.1);
