@@ -127,6 +127,39 @@ TEST_CASE("solid angles: closed forms, the far field, and the quad as two triang
     }
 }
 
+TEST_CASE("light samplers: the warps are continuous in u (stratified points stay stratified)", "[lights]") {
+  // The largest angle between the directions of neighbouring u on a grid of step h: a continuous
+  // warp's shrinks with h (at least as sqrt(h): Arvo's map is Hoelder-1/2 at vertex B, where the
+  // line u.y = 0 collapses), a jump (a piecewise map whose pieces do not meet) keeps its size.
+  for (const Case& c : statistical_cases(1.0)) {
+    // Area sampling 0.002 above the light: the direction turns by ~1 rad within a grid step there.
+    if (light_solid_angle(c.light, c.p_ref) > spherical::kMaxSolidAngle) continue;
+    Scene s;
+    s.lights.push_back(c.light);
+    int failed = 0;
+    auto max_step = [&](int n) {
+      double worst = 0;
+      std::vector<Vec3> prev(n + 1), cur(n + 1);
+      for (int j = 0; j <= n; ++j) {
+        for (int i = 0; i <= n; ++i) {
+          Vec2 u(std::min(float(i) / n, 0.99999994f), std::min(float(j) / n, 0.99999994f));
+          LightSample ls;
+          failed += !sample_light(s, 0, c.p_ref, u, ls);
+          if (i > 0) worst = std::max(worst, double(glm::length(ls.wi - cur[i - 1])));
+          if (j > 0) worst = std::max(worst, double(glm::length(ls.wi - prev[i])));
+          cur[i] = ls.wi;
+        }
+        std::swap(prev, cur);
+      }
+      return worst;
+    };
+    double coarse = max_step(64), fine = max_step(256);
+    INFO(c.name << ": largest step " << coarse << " at h = 1/64, " << fine << " at h = 1/256");
+    CHECK(failed == 0);
+    CHECK(fine < 0.6 * coarse);
+  }
+}
+
 TEST_CASE("light samplers never return NaN: degenerate, in-plane, on-vertex, tiny and far", "[lights]") {
   std::vector<Light> lights;
   for (double scale : {1e-4, 1.0, 1e5}) {

@@ -110,6 +110,7 @@ bool sample_quad_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSample& l
   Vec3 err = interpolation_error(glm::abs(w0 * l.p), glm::abs(w1 * *q1), glm::abs(w2 * *q2));
   return finish_planar(l, p_ref, p, err, omega, ls);
 }
+
 // 1 - cos(theta_max) of the cone a sphere subtends, stable for distant spheres: sin^2/(1+cos).
 float sphere_cone_one_minus_cos(double dist2, double r) {
   double sin2 = r * r / dist2;
