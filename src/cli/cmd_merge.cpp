@@ -17,8 +17,7 @@ struct MergeArgs {
 };
 
 int run(const MergeArgs& a) {
-  check_writable(a.out);
-  if (!a.png.empty()) check_writable(a.png);
+  check_outputs({a.out, a.png}, a.parts);
   PartialInfo info;
   Film film = merge_partials(a.parts, info);
   const SamplerKind sampler = info.sampler == "independent" ? SamplerKind::kIndependent : SamplerKind::kSobol;

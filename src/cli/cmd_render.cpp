@@ -57,9 +57,10 @@ int run(const RenderArgs& a) {
   if (lo.resolution && std::uint64_t(lo.resolution->first) * std::uint64_t(lo.resolution->second) > kMaxPixels)
     throw CLI::ValidationError("--resolution", a.resolution + " is more than the limit of 2^28 pixels");
   // Outputs are checked before the render starts, not after an hour.
-  for (const std::string* p : {&a.out, &a.png, &a.stats})
-    if (!p->empty()) check_writable(*p);
+  const std::vector<std::string> outputs{a.out, a.png, a.stats};
+  check_outputs(outputs, {a.scene});
   auto scene = load_scene(a.scene, lo);
+  check_outputs(outputs, scene->inputs);
   const Camera& cam = scene->camera;
   if (std::uint64_t(cam.width) * std::uint64_t(cam.height) > kMaxPixels)
     throw SceneError(a.scene + ": /camera/resolution: more than the limit of 2^28 pixels");

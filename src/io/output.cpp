@@ -35,6 +35,12 @@ void check_writable(const std::string& path) {
   std::remove(tmp.c_str());
 }
 
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+  (void)inputs;  // TODO(issue 12): compare resolved paths and inodes
+  for (const auto& o : outputs)
+    if (!o.empty()) check_writable(o);
+}
+
 void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
   std::string tmp = temp_name(path);
   try {

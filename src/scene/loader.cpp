@@ -682,7 +682,9 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
     obj_text = ss.str();
   }
   const ObjCheck checked = check_obj_text(p.string(), obj_text);
+  scene.inputs.push_back(p.string());
   for (const fs::path& mtl : checked.mtls) {
+    scene.inputs.push_back(mtl.string());
     std::ifstream in(mtl, std::ios::binary);
     if (!fs::is_regular_file(mtl) || !in) fail(p.string(), "mtllib", "material file '" + mtl.string() + "' does not exist");
     std::stringstream ss;
@@ -854,6 +856,7 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
 
   auto scene = std::make_unique<Scene>();
   scene->path = path;
+  scene->inputs.push_back(path);
   Loader ld{path, fs::path(path).parent_path(), *scene, {}, {}};
   Node r{root, "", path};
   if (!root.is_object()) r.error("a scene is a JSON object");

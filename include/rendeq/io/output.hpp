@@ -16,6 +16,9 @@ struct IoError : std::runtime_error {
 
 // Throws IoError if a file cannot be created at `path` (checked before a long render starts).
 void check_writable(const std::string& path);
+// Checks every non-empty output before a long run: refuses (IoError naming both) an output that names
+// an input or another output, or that exists and is not a regular file; then check_writable.
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
 // Runs write(tmp) on a temporary name beside `path`, then renames it to `path`; removes it on failure.
 void write_atomically(const std::string& path, const std::function<void(const std::string& tmp)>& write);
 

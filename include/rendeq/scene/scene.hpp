@@ -72,6 +72,7 @@ class Scene {
   Scene& operator=(const Scene&) = delete;
 
   std::string path;  // the scene file
+  std::vector<std::string> inputs;  // every file the scene was read from (scene, meshes, MTLs), as opened
   Camera camera;
   std::vector<Material> materials;
   std::vector<Mesh> meshes;
