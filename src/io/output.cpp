@@ -8,60 +8,21 @@
 #include <ImfStringAttribute.h>
 #include <png.h>
 #include <unistd.h>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <cstring>
+#include "exr_stream.hpp"
 #include "rendeq/io/output.hpp"
 
 namespace rendeq {
-
-namespace fs = std::filesystem;
-
-namespace {
-std::string temp_name(const std::string& path) {
-  fs::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp." + std::to_string(getpid()))).string();
-}
-}  // namespace
-
-void check_writable(const std::string& path) {
-  fs::path p(path);
-  if (p.filename().empty()) throw IoError(path + ": not a file name");
-  if (fs::is_directory(p)) throw IoError(path + ": is a directory");
-  std::string tmp = temp_name(path);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw IoError(path + ": cannot write here (" + std::strerror(errno) + ")");
-  std::fclose(f);
-  std::remove(tmp.c_str());
-}
-
-void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
-  (void)inputs;  // TODO(issue 12): compare resolved paths and inodes
-  for (const auto& o : outputs)
-    if (!o.empty()) check_writable(o);
-}
-
-void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-  std::string tmp = temp_name(path);
-  try {
-    write(tmp);
-  } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": " + e.what());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": cannot rename the finished file into place (" + ec.message() + ")");
-  }
-}
 
 void write_exr(const std::string& path, const std::vector<ExrLayer>& layers,
                const std::map<std::string, std::string>& attributes) {
   if (layers.empty()) throw IoError(path + ": nothing to write");
   const int w = layers[0].image->width, h = layers[0].image->height;
-  write_atomically(path, [&](const std::string& tmp) {
+  write_exr_stream(path, [&](Imf::OStream& os) {
     Imf::Header header(w, h);
     header.compression() = Imf::ZIP_COMPRESSION;
     Imf::addChromaticities(header, Imf::Chromaticities());  // Rec.709 primaries, D65 white (the default)
@@ -76,7 +37,7 @@ void write_exr(const std::string& path, const std::vector<ExrLayer>& layers,
         fb.insert(name, Imf::Slice(Imf::FLOAT, base, sizeof(Color), sizeof(Color) * std::size_t(w)));
       }
     }
-    Imf::OutputFile file(tmp.c_str(), header);
+    Imf::OutputFile file(os, header);
     file.setFrameBuffer(fb);
     file.writePixels(h);
   });
@@ -126,14 +87,27 @@ std::vector<unsigned char> to_srgb8(const Image& img, float exposure) {
 }
 
 void write_png_rgb8(const std::string& path, int w, int h, const std::vector<unsigned char>& rgb) {
-  write_atomically(path, [&](const std::string& tmp) {
+  write_atomically_fd(path, [&](int fd) {
+    // libpng writes to a stdio stream on a duplicate of the temporary file's descriptor.
+    const int dup_fd = ::dup(fd);
+    std::FILE* f = dup_fd >= 0 ? ::fdopen(dup_fd, "wb") : nullptr;
+    if (!f) {
+      const int e = errno;
+      if (dup_fd >= 0) ::close(dup_fd);
+      throw WriteError(std::strerror(e));
+    }
     png_image image{};
     image.version = PNG_IMAGE_VERSION;
     image.width = png_uint_32(w);
     image.height = png_uint_32(h);
     image.format = PNG_FORMAT_RGB;
-    if (!png_image_write_to_file(&image, tmp.c_str(), 0, rgb.data(), 0, nullptr))
-      throw IoError(std::string("libpng: ") + image.message);
+    errno = 0;
+    const bool ok = png_image_write_to_stdio(&image, f, 0, rgb.data(), 0, nullptr) && std::fflush(f) == 0 &&
+                    !std::ferror(f);
+    const int e = errno;
+    const bool closed = std::fclose(f) == 0;
+    if (!ok) throw WriteError(e ? std::strerror(e) : std::string("libpng: ") + image.message);
+    if (!closed) throw WriteError(std::strerror(errno));
   });
 }
 
@@ -142,12 +116,7 @@ void write_png(const std::string& path, const Image& img, float exposure) {
 }
 
 void write_text(const std::string& path, const std::string& text) {
-  write_atomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw IoError("write failed");
-  });
+  write_atomically_fd(path, [&](int fd) { write_all(fd, text.data(), text.size()); });
 }
 
 }  // namespace rendeq
