@@ -1,21 +1,25 @@
 // rendeq render: scene in, EXR (and optional PNG preview and stats JSON) out.
-#include <csignal>
+#include <unistd.h>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include "cli/commands.hpp"
+#include "cli/render_id.hpp"
+#include "cli/signals.hpp"
+#include "cli/values.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/partial.hpp"
-#include <fstream>
-#include <sstream>
 #include "rendeq/io/stats.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::cli {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 struct RenderArgs {
   std::string scene, out = "out.exr", png, stats;
@@ -30,6 +34,8 @@ struct RenderArgs {
   std::string samples;  // "A:B": a partial render of sample indices [A, B)
   std::string effects, kernel = "planned";
   bool explain = false, debug_nan = false;
+  std::string checkpoint, resume;  // README, "Checkpoints and resume"
+  double checkpoint_every = 300;
   // --integrator local (docs/local-models.md)
   std::string lighting = "material", shading = "phong", ambient = "scene";
   int tessellation = 0;
@@ -37,39 +43,32 @@ struct RenderArgs {
   std::vector<CLI::Option*> local_opts;
 };
 
-// FNV-1a, 64 bits [Fowler, Noll & Vo 1991; IETF draft-eastlake-fnv, sec. 2]: a stable hash of what
-// must match between the parts of a merge.
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
-  return h;
-}
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) { g_interrupted.store(true); }
-
 // Largest image rendeq allocates: 2^28 pixels (about 16k x 16k), refused before any allocation.
 constexpr std::uint64_t kMaxPixels = 1ull << 28;
 
-int run(const RenderArgs& a) {
-  LoadOptions lo;
-  if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
-  if (lo.resolution && std::uint64_t(lo.resolution->first) * std::uint64_t(lo.resolution->second) > kMaxPixels)
-    throw CLI::ValidationError("--resolution", a.resolution + " is more than the limit of 2^28 pixels");
-  // Outputs are checked before the render starts, not after an hour.
-  const std::vector<std::string> outputs{a.out, a.png, a.stats};
-  check_outputs(outputs, {a.scene});
-  auto scene = load_scene(a.scene, lo);
-  check_outputs(outputs, scene->inputs);
-  const Camera& cam = scene->camera;
-  if (std::uint64_t(cam.width) * std::uint64_t(cam.height) > kMaxPixels)
-    throw SceneError(a.scene + ": /camera/resolution: more than the limit of 2^28 pixels");
+// Refuses up front a render whose buffers would not fit in this machine's memory: the film's exact
+// sums (144 B per pixel, film.hpp), the mean and variance images, a copy for the error estimate or a
+// checkpoint, the resumed film, and the planes of a partial or checkpoint file.
+void check_memory(const Camera& cam, const RenderArgs& a, bool local) {
+  const double px = double(cam.width) * double(cam.height);
+  double per_px = 24;
+  if (!local) {
+    per_px += 144;
+    if (a.target_error > 0 || !a.checkpoint.empty()) per_px += 144;
+    if (!a.resume.empty()) per_px += 144;
+    if (!a.samples.empty() || !a.checkpoint.empty()) per_px += 144;
+  }
+  const double need = px * per_px;
+  const double have = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
+  if (have > 0 && need > have) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "%dx%d needs %.1f GiB for its film, more than this machine's %.1f GiB of memory",
+                  cam.width, cam.height, need / 1073741824.0, have / 1073741824.0);
+    throw CLI::ValidationError("--resolution", msg);
+  }
+}
 
-  const bool local = a.integrator == "local";
-  for (const CLI::Option* o : a.local_opts)
-    if (!local && o->count() > 0) throw CLI::ValidationError(o->get_name(), "only applies to --integrator local");
-  if (a.tessellation == 1)
-    throw CLI::ValidationError("--tessellation", "a sphere needs at least 2 latitude bands (0: the default)");
+RenderSettings make_settings(const RenderArgs& a, bool local) {
   RenderSettings st;
   st.integrator = local ? IntegratorKind::kLocal : a.integrator == "direct" ? IntegratorKind::kDirect : IntegratorKind::kPath;
   st.estimator = a.estimator == "nee" ? Estimator::kNee : a.estimator == "bsdf" ? Estimator::kBsdf : Estimator::kMis;
@@ -79,16 +78,6 @@ int run(const RenderArgs& a) {
   st.max_depth = a.max_depth;
   st.threads = a.threads;
   st.progress = !a.quiet;
-  LocalSettings ls;
-  if (local) {
-    ls.lighting = a.lighting == "phong" ? LocalLighting::kPhong
-                  : a.lighting == "blinn-phong" ? LocalLighting::kBlinnPhong : LocalLighting::kMaterial;
-    ls.shading = a.shading == "flat" ? LocalShading::kFlat
-                 : a.shading == "gouraud" ? LocalShading::kGouraud : LocalShading::kPhong;
-    ls.ambient = a.ambient == "environment" ? LocalAmbient::kEnvironment : LocalAmbient::kScene;
-    ls.tessellation = a.tessellation;
-    ls.normalized_specular = !a.classic_specular;
-  }
   st.time_budget = a.time;
   st.target_error = a.target_error;
   st.debug_nan = a.debug_nan;
@@ -101,53 +90,88 @@ int run(const RenderArgs& a) {
     }
   }
   if ((a.time > 0 || a.target_error > 0) && !a.spp_given) st.spp = 0;  // open-ended
-  std::uint64_t range_end = 0;
-  if (!a.samples.empty()) {
-    unsigned long long b = 0, e = 0;
-    char extra = 0;
-    if (std::sscanf(a.samples.c_str(), "%llu:%llu%c", &b, &e, &extra) != 2 || e <= b || e > (1ull << 24))
-      throw CLI::ValidationError("--samples", "expected A:B with 0 <= A < B <= 2^24, got '" + a.samples + "'");
-    if (a.time > 0 || a.target_error > 0 || local)
-      throw CLI::ValidationError("--samples", "a partial render takes a fixed sample range (no --time, --target-error, local)");
-    st.sample_begin = int(b);
-    st.spp = int(e - b);
-    range_end = e;
-  }
-  if (a.explain)
-    std::cerr << plan_effects(*scene, st.estimator, st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth,
-                              st.effects).explain();
-  SampleShare* share = mpi_share();
-  if (share && (local || range_end > 0))
-    throw CLI::ValidationError("mpirun", "MPI renders take the path/direct integrator over all samples (no --samples, no local)");
-  st.share = share;
-  const bool writer = !share || share->rank() == 0;
-  // Ctrl-C: finish the current pass (about half a second), write what there is, exit 130.
-  g_interrupted = false;
-  st.interrupt = &g_interrupted;
-  auto old = std::signal(SIGINT, on_sigint);
-  RenderResult res = local ? render_local(*scene, st, ls) : render(*scene, st);
-  std::signal(SIGINT, old);
+  return st;
+}
 
-  if (!writer) return 0;  // MPI: rank 0 writes
-  if (range_end > 0) {
-    // The key: the scene file's text and every setting that changes the image.
-    std::ifstream in(a.scene, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::ostringstream key;
-    key << std::hex
-        << fnv1a(text.str() + "|" + std::to_string(cam.width) + "x" + std::to_string(cam.height) + "|" + a.integrator +
-                 "|" + a.estimator + "|" + std::to_string(st.max_depth) + "|" + a.effects + "|" + a.kernel + "|" +
-                 a.sampler + "|" + RENDEQ_VERSION);
-    PartialInfo info{std::uint64_t(st.sample_begin), range_end, key.str(), st.seed, a.sampler, a.scene};
-    write_partial(a.out, res.film, info, {{"rendeq:command_line", command_line()}});
-    if (!a.stats.empty()) write_text(a.stats, stats_json(res.stats, st, *scene).dump(2) + "\n");
-    if (!a.quiet)
-      std::fprintf(stderr, "%s: partial render of samples [%d, %llu) in %.3f s\n", a.out.c_str(), st.sample_begin,
-                   (unsigned long long)range_end, res.stats.seconds);
-    return 0;
-  }
+LocalSettings make_local_settings(const RenderArgs& a) {
+  LocalSettings ls;
+  ls.lighting = a.lighting == "phong" ? LocalLighting::kPhong
+                : a.lighting == "blinn-phong" ? LocalLighting::kBlinnPhong : LocalLighting::kMaterial;
+  ls.shading = a.shading == "flat" ? LocalShading::kFlat
+               : a.shading == "gouraud" ? LocalShading::kGouraud : LocalShading::kPhong;
+  ls.ambient = a.ambient == "environment" ? LocalAmbient::kEnvironment : LocalAmbient::kScene;
+  ls.tessellation = a.tessellation;
+  ls.normalized_specular = !a.classic_specular;
+  return ls;
+}
 
+// --samples A:B: st.sample_begin and st.spp; returns B (0 without --samples).
+std::uint64_t parse_sample_range(const RenderArgs& a, bool local, RenderSettings& st) {
+  if (a.samples.empty()) return 0;
+  const auto colon = a.samples.find(':');
+  std::uint64_t b = 0, e = 0;
+  try {
+    if (colon == std::string::npos) throw CLI::ValidationError("--samples", "");
+    b = parse_u64("--samples", a.samples.substr(0, colon));
+    e = parse_u64("--samples", a.samples.substr(colon + 1));
+  } catch (const CLI::ValidationError&) {
+    e = 0;
+  }
+  if (e <= b || e > (1ull << 24))
+    throw CLI::ValidationError("--samples", "expected A:B with 0 <= A < B <= 2^24, got '" + a.samples + "'");
+  if (a.time > 0 || a.target_error > 0 || local)
+    throw CLI::ValidationError("--samples", "a partial render takes a fixed sample range (no --time, --target-error, local)");
+  st.sample_begin = int(b);
+  st.spp = int(e - b);
+  return e;
+}
+
+// The key of the samples (render_id.hpp): every input file and every setting that changes the image.
+std::string sample_key(const Scene& scene, const RenderArgs& a, const RenderSettings& st) {
+  return render_key(scene, std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height) + "|" +
+                               a.integrator + "|" + a.estimator + "|" + std::to_string(st.max_depth) + "|" +
+                               a.effects + "|" + a.kernel + "|" + a.sampler + "|" + RENDEQ_VERSION);
+}
+
+// --resume: reads the checkpoint and refuses one of another render; st.resume points into `film`.
+void load_resume(const RenderArgs& a, const PartialInfo& want, std::uint64_t range_end, RenderSettings& st,
+                 Film& film) {
+  PartialInfo ck;
+  film = read_partial(a.resume, ck);
+  const std::string& f = a.resume;
+  if (ck.seed != want.seed)
+    throw IoError(f + ": a checkpoint of seed " + std::to_string(ck.seed) + ", this render has seed " + std::to_string(want.seed));
+  if (ck.sampler != want.sampler)
+    throw IoError(f + ": a checkpoint of the " + ck.sampler + " sampler, this render uses " + want.sampler);
+  if (ck.key != want.key)
+    throw IoError(f + ": a checkpoint of another render (the scene's files or an option that changes the image differ)");
+  if (ck.build != want.build)
+    throw IoError(f + ": written by another build of rendeq (" + (ck.build.empty() ? "none recorded" : ck.build) +
+                  ", this one is " + want.build + "): its samples could differ");
+  if (ck.begin != want.begin)
+    throw IoError(f + ": holds samples from " + std::to_string(ck.begin) + ", this render starts at sample " +
+                  std::to_string(want.begin));
+  const std::uint64_t target = range_end > 0 ? range_end : std::uint64_t(st.spp);
+  if (st.spp > 0 && ck.end > target)
+    throw IoError(f + ": holds " + std::to_string(ck.end - ck.begin) + " samples per pixel, more than the " +
+                  std::to_string(target - want.begin) + " asked for");
+  st.resume = &film;
+  st.resume_spp = int(ck.end - ck.begin);
+}
+
+void report(const RenderArgs& a, const RenderResult& res, const nlohmann::json& js) {
+  if (!a.quiet)
+    std::fprintf(stderr, "%s: %d spp in %.3f s, %.3g paths/s, %.3g rays/s, %llu NaN samples\n", a.out.c_str(),
+                 res.stats.spp, res.stats.seconds, js["paths_per_second"].get<double>(),
+                 js["rays_per_second"].get<double>(), (unsigned long long)res.stats.nan_samples);
+  if (res.stats.first_nan.found)
+    std::fprintf(stderr, "first NaN/Inf sample: pixel (%d, %d), sample %llu, path vertex %d\n", res.stats.first_nan.x,
+                 res.stats.first_nan.y, (unsigned long long)res.stats.first_nan.sample, res.stats.first_nan.vertex);
+}
+
+// The EXR, PNG and stats of a whole (not partial) render.
+void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& scene, const RenderResult& res,
+                 bool local, SampleShare* share) {
   std::map<std::string, std::string> attrs{
       {"rendeq:spp", std::to_string(res.stats.spp)},
       {"rendeq:stop_reason", res.stats.stop_reason},
@@ -160,6 +184,7 @@ int run(const RenderArgs& a) {
       {"rendeq:max_depth", std::to_string(st.max_depth)},
       {"rendeq:version", RENDEQ_VERSION},
       {"rendeq:command_line", command_line()}};
+  if (res.stats.resumed_spp > 0) attrs["rendeq:resumed_spp"] = std::to_string(res.stats.resumed_spp);
   if (local) {
     attrs["rendeq:local"] = "lighting=" + a.lighting + " shading=" + a.shading + " tessellation=" +
                             std::to_string(a.tessellation) + " ambient=" + a.ambient +
@@ -169,7 +194,8 @@ int run(const RenderArgs& a) {
   if (a.variance) layers.push_back({"variance.", &res.variance});
   write_exr(a.out, layers, attrs);
   if (!a.png.empty()) write_png(a.png, res.image, a.exposure);
-  auto js = stats_json(res.stats, st, *scene);
+  auto js = stats_json(res.stats, st, scene);
+  js["resumed_spp"] = res.stats.resumed_spp;
   if (share) {
     double mx = 0, mean = 0;
     for (double t : res.stats.rank_seconds) mx = std::max(mx, t), mean += t;
@@ -182,16 +208,104 @@ int run(const RenderArgs& a) {
     js["local"] = {{"lighting", a.lighting}, {"shading", a.shading}, {"tessellation", a.tessellation},
                    {"ambient", a.ambient}, {"specular", a.classic_specular ? "classic" : "normalized"}};
   if (!a.stats.empty()) write_text(a.stats, js.dump(2) + "\n");
-  if (!a.quiet)
-    std::fprintf(stderr, "%s: %d spp in %.3f s, %.3g paths/s, %.3g rays/s, %llu NaN samples\n", a.out.c_str(),
-                 res.stats.spp, res.stats.seconds, js["paths_per_second"].get<double>(),
-                 js["rays_per_second"].get<double>(), (unsigned long long)res.stats.nan_samples);
-  if (res.stats.first_nan.found)
-    std::fprintf(stderr, "first NaN/Inf sample: pixel (%d, %d), sample %llu, path vertex %d\n", res.stats.first_nan.x,
-                 res.stats.first_nan.y, (unsigned long long)res.stats.first_nan.sample, res.stats.first_nan.vertex);
-  if (res.stats.stop_reason == "interrupted") {
-    std::fprintf(stderr, "interrupted: wrote %s at %d spp\n", a.out.c_str(), res.stats.spp);
-    return 130;
+  report(a, res, js);
+}
+
+// Checks what can be checked before the render: options, outputs against inputs, the scene.
+std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
+  LoadOptions lo;
+  if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
+  if (lo.resolution && std::uint64_t(lo.resolution->first) * std::uint64_t(lo.resolution->second) > kMaxPixels)
+    throw CLI::ValidationError("--resolution", a.resolution + " is more than the limit of 2^28 pixels");
+  for (const CLI::Option* o : a.local_opts)
+    if (!local && o->count() > 0) throw CLI::ValidationError(o->get_name(), "only applies to --integrator local");
+  if (a.tessellation == 1)
+    throw CLI::ValidationError("--tessellation", "a sphere needs at least 2 latitude bands (0: the default)");
+  if (local && (!a.checkpoint.empty() || !a.resume.empty()))
+    throw CLI::ValidationError("--checkpoint", "checkpoints and resume are for the path and direct integrators");
+  if (mpi_share() && (!a.checkpoint.empty() || !a.resume.empty()))
+    throw CLI::ValidationError("mpirun", "checkpoints and resume are not supported under MPI yet");
+  // The checkpoint may be the file resumed from (it is then replaced atomically by a longer one).
+  std::error_code ec;
+  const bool same_ck = !a.resume.empty() && !a.checkpoint.empty() && fs::equivalent(a.resume, a.checkpoint, ec);
+  if (!a.checkpoint.empty() && !same_ck && fs::exists(a.checkpoint))
+    throw IoError(a.checkpoint + ": a checkpoint exists; continue it with --resume " + a.checkpoint +
+                  ", or remove it to start again");
+  if (!a.resume.empty() && !fs::exists(a.resume)) throw IoError(a.resume + ": no such checkpoint to resume");
+  // Outputs are checked before the render starts, not after an hour.
+  const std::vector<std::string> outputs{a.out, a.png, a.stats, same_ck ? std::string() : a.checkpoint};
+  std::vector<std::string> inputs{a.scene};
+  if (!a.resume.empty()) inputs.push_back(a.resume);
+  check_outputs(outputs, inputs);
+  if (same_ck) check_outputs({a.out, a.png, a.stats}, {a.checkpoint});
+  auto scene = load_scene(a.scene, lo);
+  inputs.insert(inputs.end(), scene->inputs.begin(), scene->inputs.end());
+  check_outputs(outputs, inputs);
+  const Camera& cam = scene->camera;
+  if (std::uint64_t(cam.width) * std::uint64_t(cam.height) > kMaxPixels)
+    throw SceneError(a.scene + ": /camera/resolution: more than the limit of 2^28 pixels");
+  check_memory(cam, a, local);
+  return scene;
+}
+
+int run(const RenderArgs& a) {
+  const bool local = a.integrator == "local";
+  auto scene = prepare(a, local);
+  RenderSettings st = make_settings(a, local);
+  const std::uint64_t range_end = parse_sample_range(a, local, st);
+  if (a.explain)
+    std::cerr << plan_effects(*scene, st.estimator, st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth,
+                              st.effects).explain();
+  SampleShare* share = mpi_share();
+  if (share && (local || range_end > 0))
+    throw CLI::ValidationError("mpirun", "MPI renders take the path/direct integrator over all samples (no --samples, no local)");
+  st.share = share;
+  const bool writer = !share || share->rank() == 0;
+
+  // What identifies these samples, for partials and checkpoints.
+  PartialInfo info;
+  if (!local) info = {std::uint64_t(st.sample_begin), 0, sample_key(*scene, a, st), st.seed, a.sampler, a.scene, build_id()};
+  Film resumed;
+  if (!a.resume.empty()) load_resume(a, info, range_end, st, resumed);
+  auto write_checkpoint = [&](const Film& film, int spp) {
+    PartialInfo ck = info;
+    ck.end = ck.begin + std::uint64_t(spp);
+    write_partial(a.checkpoint, film, ck, {{"rendeq:checkpoint", "1"}, {"rendeq:command_line", command_line()}});
+  };
+  if (!a.checkpoint.empty()) {
+    st.checkpoint = write_checkpoint;
+    st.checkpoint_every = a.checkpoint_every;
+  }
+
+  // SIGINT/SIGTERM: finish the current pass (about half a second), write what there is (signals.hpp).
+  StopSignals signals;
+  st.interrupt = &signals.flag();
+  RenderResult res = local ? render_local(*scene, st, make_local_settings(a)) : render(*scene, st);
+
+  if (!writer) return 0;  // MPI: rank 0 writes
+  if (res.stats.spp == 0) {
+    std::fprintf(stderr, "rendeq: interrupted before the first pass finished: nothing written\n");
+    return signals.exit_code() ? signals.exit_code() : 1;
+  }
+  const bool interrupted = res.stats.stop_reason == "interrupted";
+  if (!a.checkpoint.empty() && res.stats.spp > res.stats.resumed_spp) write_checkpoint(res.film, res.stats.spp);
+  if (range_end > 0) {
+    // The range really rendered: [A, A + spp), which is less than asked if interrupted.
+    info.end = info.begin + std::uint64_t(res.stats.spp);
+    info.build.clear();
+    write_partial(a.out, res.film, info, {{"rendeq:command_line", command_line()}});
+    auto js = stats_json(res.stats, st, *scene);
+    if (!a.stats.empty()) write_text(a.stats, js.dump(2) + "\n");
+    if (!a.quiet || interrupted)
+      std::fprintf(stderr, "%s: partial render of samples [%d, %llu) in %.3f s\n", a.out.c_str(), st.sample_begin,
+                   (unsigned long long)info.end, res.stats.seconds);
+  } else {
+    write_image(a, st, *scene, res, local, share);
+  }
+  if (interrupted || signals.signal()) {
+    std::fprintf(stderr, "interrupted: wrote %s at %d spp%s%s\n", a.out.c_str(), res.stats.spp,
+                 a.checkpoint.empty() ? "" : "; continue with --resume ", a.checkpoint.c_str());
+    return signals.exit_code() ? signals.exit_code() : 130;
   }
   return 0;
 }
@@ -207,10 +321,19 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(1, 1 << 24))
       ->each([a](const std::string&) { a->spp_given = true; });
   c->add_option("--time", a->time, "progressive: stop after the pass that reaches this many seconds")
+      ->check(finite_number())
       ->check(CLI::PositiveNumber);
   c->add_option("--target-error", a->target_error, "progressive: stop when the estimated relative RMSE is below E")
+      ->check(finite_number())
       ->check(CLI::Range(1e-9, 10.0));
-  c->add_option("--seed", a->seed, "random seed");
+  c->add_option_function<std::string>(
+      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1");
+  c->add_option("--checkpoint", a->checkpoint,
+                "write the exact sums so far to FILE (a partial render) between passes and when stopped");
+  c->add_option("--checkpoint-every", a->checkpoint_every, "seconds between checkpoints (default 300; 0: every pass)")
+      ->check(finite_number())
+      ->check(CLI::Range(0.0, 1e9));
+  c->add_option("--resume", a->resume, "continue the render saved in a checkpoint (same scene, settings, seed, build)");
   c->add_option("--sampler", a->sampler, "sobol (default: Owen-scrambled Sobol points) or independent (PCG32)")
       ->check(CLI::IsMember({"sobol", "independent"}));
   c->add_option("--samples", a->samples, "partial render of sample indices A:B of every pixel, for rendeq merge");
@@ -234,7 +357,7 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--max-depth", a->max_depth, "maximum path depth (-1 unlimited, 0 emission, 1 direct)")
       ->check(CLI::Range(-1, 1 << 20));
   c->add_option("--png", a->png, "also write a tonemapped sRGB PNG preview");
-  c->add_option("--exposure", a->exposure, "PNG exposure in stops");
+  c->add_option("--exposure", a->exposure, "PNG exposure in stops")->check(finite_number());
   c->add_option("--stats", a->stats, "write render statistics as JSON");
   c->add_option("--effects", a->effects,
                  "restrict the effect plan: no-shadows, no-diffuse-chains, no-glossy-chains, no-specular-chains, max-depth=D");

@@ -48,14 +48,20 @@ struct Totals {
   NanReport first_nan;
 };
 
-// Renders samples [s0, s1) of every pixel into the film.
-void render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, bool debug_nan, Film& film,
-                 int s0, int s1, Totals& totals) {
+// Renders samples [s0, s1) of every pixel into the film. If `cut` is set while it runs, the tiles
+// not yet started are skipped and it returns false (the film then holds an incomplete pass).
+bool render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, bool debug_nan, Film& film,
+                 int s0, int s1, Totals& totals, const std::atomic<bool>* cut) {
   const Camera& cam = scene.camera;
   const int W = cam.width, H = cam.height;
   const int tx = (W + kTile - 1) / kTile, ty = (H + kTile - 1) / kTile;
+  std::atomic<bool> skipped{false};
   tbb::parallel_for(tbb::blocked_range<int>(0, tx * ty, 1), [&](const tbb::blocked_range<int>& r) {
     for (int tile = r.begin(); tile != r.end(); ++tile) {
+      if (cut && cut->load(std::memory_order_relaxed)) {
+        skipped = true;
+        return;
+      }
       PathCounters counters;
       std::uint64_t nans = 0, clamped = 0;
       const int x0 = (tile % tx) * kTile, y0 = (tile / tx) * kTile;
@@ -91,6 +97,7 @@ void render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, 
       totals.clamped += clamped;
     }
   });
+  return !skipped.load();
 }
 
 // One process rendering everything.
@@ -111,57 +118,62 @@ Image error_variance(const Film& film, std::uint64_t n, SamplerKind sampler) {
   return sampler == SamplerKind::kSobol ? film.replica_variance(n) : film.variance(n);
 }
 
-RenderResult render(const Scene& scene, const RenderSettings& st) {
-  if (st.integrator == IntegratorKind::kLocal) throw std::invalid_argument("render(): the local models render with render_local()");
-  const Camera& cam = scene.camera;
-  const int W = cam.width, H = cam.height;
-  RenderResult res;
+namespace {
 
-  std::unique_ptr<tbb::global_control> limit;
-  if (st.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(st.threads));
+struct Setup {
+  EffectPlan plan;
+  PathKernel kernel;
+  KernelParams kp;
+};
 
+// The plan and the kernel it selects, decided once per render.
+Setup make_setup(const Scene& scene, const RenderSettings& st) {
   const int max_depth = st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth;
   EffectLimits limits = st.effects;
   limits.shadows = limits.shadows && st.shadows;
-  EffectPlan plan = plan_effects(scene, st.estimator, max_depth, limits);
-  KernelParams kp;
-  kp.seed = st.seed;
-  kp.sampler = st.sampler;
-  kp.continue_lobes = plan.continue_lobes;
-  kp.debug_nan = st.debug_nan;
-  PathKernel kernel;
+  Setup su{plan_effects(scene, st.estimator, max_depth, limits), nullptr, {}};
+  su.kp.seed = st.seed;
+  su.kp.sampler = st.sampler;
+  su.kp.continue_lobes = su.plan.continue_lobes;
+  su.kp.debug_nan = st.debug_nan;
   if (st.general_kernel) {
     // Everything on that the estimator defines; only the user's restrictions apply.
     const bool nee = st.estimator != Estimator::kBsdf;
-    kernel = select_path_kernel(nee, st.estimator == Estimator::kMis, limits.shadows);
-    kp.max_depth = min_depth(max_depth, limits.max_depth);
+    su.kernel = select_path_kernel(nee, st.estimator == Estimator::kMis, limits.shadows);
+    su.kp.max_depth = min_depth(max_depth, limits.max_depth);
   } else {
-    kernel = select_path_kernel(plan.nee, plan.mis, plan.shadows);
-    kp.max_depth = plan.max_depth;
+    su.kernel = select_path_kernel(su.plan.nee, su.plan.mis, su.plan.shadows);
+    su.kp.max_depth = su.plan.max_depth;
   }
+  return su;
+}
 
-  Film film(W, H);
-  Totals totals;
-  SoloShare solo;
-  SampleShare& share = st.share ? *st.share : solo;
+// The progressive pass loop. `film` and `done` hold the resumed state on entry and the result on exit.
+struct LoopResult {
+  int passes = 0;
+  double busy = 0;  // this process's time in render_pass
+  std::string reason = "spp";
+};
+// `base`: the film this process started from (the resumed one, or nullptr: empty).
+LoopResult run_passes(const Scene& scene, const RenderSettings& st, const Setup& su, SampleShare& share,
+                      const Film* base, Film& film, int& done, Totals& totals) {
   const int rank = share.rank(), ranks = share.size();
   ProgressBar bar(st.progress && rank == 0);
   const bool open_ended = st.time_budget > 0 || st.target_error > 0;
   const int max_spp = st.spp > 0 ? st.spp : (open_ended ? (1 << 24) : 16);
-  auto t0 = Clock::now();
-  double busy = 0;  // this process's time in render_pass
-  int done = 0, passes = 0;
-  std::string reason = "spp";
+  const int done0 = done;
+  const auto t0 = Clock::now();
+  double last_checkpoint = 0;
+  LoopResult lr;
   enum Stop { kGo = 0, kTime, kError, kInterrupt };
   while (done < max_spp) {
     double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    double per_spp = done > 0 ? elapsed / done : 0.0;
+    double per_spp = done > done0 ? elapsed / (done - done0) : 0.0;
     // Pass size: one sample first (to time it), then about kPassSeconds worth, never past the
     // budget, and at most doubling the samples so far (so the error is checked often enough).
     // Rank 0 decides for everyone.
     int n = 1;
-    if (done > 0) {
+    if (done > done0) {
       double want = kPassSeconds;
       if (st.time_budget > 0) want = std::min(want, st.time_budget - elapsed);
       n = int(std::clamp(want / std::max(per_spp, 1e-9), 1.0, double(std::max(1, done))));
@@ -170,17 +182,24 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
     // Every rank gets at least one sample of a pass when there are enough left.
     n = share.broadcast(std::min(std::max(n, ranks), max_spp - done));
     if (n == 0) {
-      reason = "time";
+      lr.reason = "time";
       break;
     }
     // This process's share of the pass: a contiguous part of its sample indices.
     const int b = st.sample_begin + done;
     const int lo = b + int(std::int64_t(n) * rank / ranks), hi = b + int(std::int64_t(n) * (rank + 1) / ranks);
     auto p0 = Clock::now();
-    if (hi > lo) render_pass(scene, kernel, kp, st.debug_nan, film, lo, hi, totals);
-    busy += std::chrono::duration<double>(Clock::now() - p0).count();
+    // The first pass may be long (one sample of a big image): an interrupt cuts it, and it is undone.
+    const std::atomic<bool>* cut = done == done0 ? st.interrupt : nullptr;
+    bool complete = hi <= lo || render_pass(scene, su.kernel, su.kp, st.debug_nan, film, lo, hi, totals, cut);
+    lr.busy += std::chrono::duration<double>(Clock::now() - p0).count();
+    if (share.any(!complete)) {
+      film = base ? *base : Film(film.width(), film.height());
+      lr.reason = "interrupted";
+      break;
+    }
     done += n;
-    ++passes;
+    ++lr.passes;
     elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     int stop = kGo;
     if (st.target_error > 0 && done >= 2) {
@@ -195,27 +214,63 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
     if (stop == kGo && st.time_budget > 0 && elapsed >= st.time_budget) stop = kTime;
     stop = share.broadcast(stop);
     if (share.any(st.interrupt && st.interrupt->load()) && stop == kGo) stop = kInterrupt;
+    // A checkpoint between passes (not after the last: the caller has the final film).
+    if (st.checkpoint && stop == kGo && done < max_spp &&
+        share.broadcast(elapsed - last_checkpoint >= st.checkpoint_every ? 1 : 0)) {
+      Film total = film;
+      share.reduce_film(total);
+      if (rank == 0) st.checkpoint(total, done);
+      last_checkpoint = elapsed;
+    }
     if (stop != kGo) {
-      reason = stop == kTime ? "time" : stop == kError ? "target-error" : "interrupted";
+      lr.reason = stop == kTime ? "time" : stop == kError ? "target-error" : "interrupted";
       break;
     }
   }
   bar.done();
+  return lr;
+}
+
+}  // namespace
+
+RenderResult render(const Scene& scene, const RenderSettings& st) {
+  if (st.integrator == IntegratorKind::kLocal) throw std::invalid_argument("render(): the local models render with render_local()");
+  const Camera& cam = scene.camera;
+  const int W = cam.width, H = cam.height;
+  if (st.resume && (st.resume->width() != W || st.resume->height() != H || st.resume_spp < 0))
+    throw std::invalid_argument("render(): the resumed film differs in size from the camera");
+  RenderResult res;
+
+  std::unique_ptr<tbb::global_control> limit;
+  if (st.threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(st.threads));
+
+  Setup su = make_setup(scene, st);
+  Totals totals;
+  SoloShare solo;
+  SampleShare& share = st.share ? *st.share : solo;
+  // The resumed sums are rank 0's (the final reduction adds every rank's film once).
+  const Film* base = st.resume && share.rank() == 0 ? st.resume : nullptr;
+  Film film = base ? *base : Film(W, H);
+  int done = st.resume ? st.resume_spp : 0;
+  auto t0 = Clock::now();
+  LoopResult lr = run_passes(scene, st, su, share, base, film, done, totals);
 
   auto r0 = Clock::now();
   share.reduce_film(film);
   res.stats.reduce_seconds = std::chrono::duration<double>(Clock::now() - r0).count();
   std::uint64_t counts[4] = {totals.ext, totals.shadow, totals.nans, totals.clamped};
   share.reduce_sum(counts, 4);
-  res.stats.rank_seconds = share.gather(busy);
+  res.stats.rank_seconds = share.gather(lr.busy);
   res.image = film.mean(std::uint64_t(done));
   res.variance = error_variance(film, std::uint64_t(done), st.sampler);
   RenderStats& s = res.stats;
   s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   s.spp = done;
-  s.passes = passes;
-  s.stop_reason = reason;
-  s.paths = std::uint64_t(W) * H * std::uint64_t(done);
+  s.resumed_spp = st.resume ? st.resume_spp : 0;
+  s.passes = lr.passes;
+  s.stop_reason = lr.reason;
+  s.paths = std::uint64_t(W) * H * std::uint64_t(done - s.resumed_spp);
   s.primary_rays = s.paths;
   s.extension_rays = counts[0];
   s.shadow_rays = counts[1];
@@ -223,7 +278,7 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
   s.clamped_samples = counts[3];
   s.first_nan = totals.first_nan;
   s.estimated_rel_error = estimated_relative_rmse(res.image, res.variance);
-  s.plan = std::move(plan);
+  s.plan = std::move(su.plan);
   res.film = std::move(film);
   return res;
 }

@@ -6,6 +6,7 @@
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
 #include <algorithm>
+#include <charconv>
 #include <map>
 #include "rendeq/io/output.hpp"
 
@@ -20,6 +21,14 @@ std::string limb_name(int moment, int c, int limb) {
   static const char* m[kMoments] = {"sum.", "sum2.", "sum_odd."};
   static const char* ch[3] = {"R", "G", "B"};
   return std::string(m[moment]) + ch[c] + "." + std::to_string(limb);
+}
+// A header number: decimal digits only, no sign or overflow.
+std::uint64_t header_u64(const std::string& path, const char* key, const std::string& v) {
+  std::uint64_t x = 0;
+  auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (v.empty() || ec != std::errc() || end != v.data() + v.size())
+    throw IoError(path + ": header attribute '" + key + "' is not a non-negative integer ('" + v + "')");
+  return x;
 }
 }  // namespace
 
@@ -47,6 +56,7 @@ void write_partial(const std::string& path, const Film& film, const PartialInfo&
     header.insert("rendeq:seed", Imf::StringAttribute(std::to_string(info.seed)));
     header.insert("rendeq:sampler", Imf::StringAttribute(info.sampler));
     header.insert("rendeq:scene", Imf::StringAttribute(info.scene));
+    if (!info.build.empty()) header.insert("rendeq:build", Imf::StringAttribute(info.build));
     for (auto& [k, v] : extra) header.insert(k, Imf::StringAttribute(v));
     Imf::FrameBuffer fb;
     for (int m = 0; m < kMoments; ++m)
@@ -73,12 +83,17 @@ Film read_partial(const std::string& path, PartialInfo& info) {
       return a->value();
     };
     if (attr("rendeq:partial") != "1") throw IoError(path + ": not a rendeq partial render");
-    info.begin = std::stoull(attr("rendeq:samples_begin"));
-    info.end = std::stoull(attr("rendeq:samples_end"));
+    info.begin = header_u64(path, "rendeq:samples_begin", attr("rendeq:samples_begin"));
+    info.end = header_u64(path, "rendeq:samples_end", attr("rendeq:samples_end"));
     info.key = attr("rendeq:key");
-    info.seed = std::stoull(attr("rendeq:seed"));
+    info.seed = header_u64(path, "rendeq:seed", attr("rendeq:seed"));
     info.scene = attr("rendeq:scene");
     info.sampler = attr("rendeq:sampler");
+    auto* build = hd.findTypedAttribute<Imf::StringAttribute>("rendeq:build");
+    info.build = build ? build->value() : "";
+    if (info.end <= info.begin || info.end > (1ull << 24))
+      throw IoError(path + ": its sample range [" + std::to_string(info.begin) + ", " + std::to_string(info.end) +
+                    ") is empty or beyond 2^24");
     const Imath::Box2i dw = hd.dataWindow();
     const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
     Film film(w, h);

@@ -2,6 +2,7 @@
 // Rendering a scene: the integrators and the parallel, deterministic, progressive render loop.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 #include "rendeq/film/film.hpp"
@@ -48,6 +49,15 @@ struct RenderSettings {
   double time_budget = 0;     // seconds; > 0: stop after the pass that reaches it (at least one pass)
   double target_error = 0;    // > 0: stop when the estimated relative RMSE falls below it
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT): stop after the current pass
+                                                 // (the first pass is cut at once: nothing rendered)
+  // Resume: the sums of samples [sample_begin, sample_begin + resume_spp) rendered before (a
+  // checkpoint); the render continues from there and its film is bit-identical to one run.
+  const Film* resume = nullptr;
+  int resume_spp = 0;
+  // Called on the first process after a pass, at most every checkpoint_every seconds (0: every
+  // pass), with the film so far and its sample count (e.g. to write a checkpoint).
+  std::function<void(const Film&, int spp)> checkpoint;
+  double checkpoint_every = 0;
   SampleShare* share = nullptr;  // several processes render disjoint parts of every pass (MPI)
   bool debug_nan = false;     // record where the first NaN/Inf sample arose
   int threads = 0;            // 0: all cores
@@ -63,7 +73,8 @@ struct NanReport {
 
 struct RenderStats {
   double seconds = 0.0;
-  int spp = 0;      // samples per pixel actually reached
+  int spp = 0;      // samples per pixel actually reached (with resume: including the resumed ones)
+  int resumed_spp = 0;  // of which this many came from the resumed film
   int passes = 0;
   std::string stop_reason;  // "spp", "time", "target-error", "interrupted"
   std::uint64_t paths = 0;

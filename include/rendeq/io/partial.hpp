@@ -16,6 +16,7 @@ struct PartialInfo {
   std::uint64_t seed = 0;
   std::string sampler;               // "sobol" or "independent" (math/rng.hpp)
   std::string scene;
+  std::string build;                 // checkpoints: the executable's hash (cli/render_id.hpp); "" if absent
 };
 
 void write_partial(const std::string& path, const Film& film, const PartialInfo& info,

@@ -1,0 +1,56 @@
+#include "cli/signals.hpp"
+#include <signal.h>
+#include <unistd.h>
+#include "rendeq/io/output.hpp"
+
+namespace rendeq::cli {
+
+namespace {
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+struct sigaction g_old_int, g_old_term;
+bool g_int_installed = false, g_term_installed = false;
+
+// Only async-signal-safe calls here [POSIX.1-2017, sec. 2.4.3]: atomics, write, unlink, _exit.
+extern "C" void on_stop_signal(int sig) {
+  int expected = 0;
+  if (g_signal.compare_exchange_strong(expected, sig)) {
+    g_stop.store(true);
+    return;
+  }
+  static const char msg[] = "\nrendeq: second signal: stopping now (nothing more is written)\n";
+  ssize_t ignored = write(2, msg, sizeof msg - 1);
+  (void)ignored;
+  remove_pending_temporaries();
+  _exit(128 + sig);
+}
+
+bool install(int sig, struct sigaction& old) {
+  struct sigaction now{};
+  sigaction(sig, nullptr, &old);
+  if (old.sa_handler == SIG_IGN) return false;  // inherited as ignored: stays ignored
+  now.sa_handler = on_stop_signal;
+  sigemptyset(&now.sa_mask);
+  now.sa_flags = SA_RESTART;
+  sigaction(sig, &now, nullptr);
+  return true;
+}
+}  // namespace
+
+StopSignals::StopSignals() {
+  g_stop = false;
+  g_signal = 0;
+  g_int_installed = install(SIGINT, g_old_int);
+  g_term_installed = install(SIGTERM, g_old_term);
+}
+
+StopSignals::~StopSignals() {
+  if (g_int_installed) sigaction(SIGINT, &g_old_int, nullptr);
+  if (g_term_installed) sigaction(SIGTERM, &g_old_term, nullptr);
+}
+
+const std::atomic<bool>& StopSignals::flag() const { return g_stop; }
+int StopSignals::signal() const { return g_signal.load(); }
+int StopSignals::exit_code() const { return g_signal.load() ? 128 + g_signal.load() : 0; }
+
+}  // namespace rendeq::cli

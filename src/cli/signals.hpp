@@ -1,0 +1,24 @@
+#pragma once
+// SIGINT and SIGTERM during a command (README, "Stopping a render"). The first one sets the stop
+// flag: the render stops after the current pass (the first pass is cut and undone) and the command
+// writes what it has with its true sample count, then exits with 128 + the signal's number. A second
+// one exits at once with that code, removing any temporary file being written (outputs are replaced
+// atomically, so the previous ones stay intact). A signal ignored when rendeq started (SIGINT of a
+// background job) stays ignored.
+#include <atomic>
+
+namespace rendeq::cli {
+
+class StopSignals {
+ public:
+  StopSignals();   // installs the handlers
+  ~StopSignals();  // restores the previous ones
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+  const std::atomic<bool>& flag() const;
+  int signal() const;      // the first signal received, or 0
+  int exit_code() const;   // 128 + signal(), or 0
+};
+
+}  // namespace rendeq::cli

@@ -1,0 +1,308 @@
+// Stopping and resuming (issue 12, README "Stopping a render", "Checkpoints and resume"): SIGINT and
+// SIGTERM write what is done with its true sample count; a partial records the range it really holds;
+// a checkpoint resumed after kill -9 gives the image of one uninterrupted run, bit for bit; a
+// checkpoint of another render is refused. Every process runs in a temporary directory.
+#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <thread>
+#include "rendeq/io/output.hpp"
+#include "rendeq/io/partial.hpp"
+
+namespace rendeq::testing {
+int run_command(const std::string& cmd, std::string* output);
+std::string read_text(const std::string& path);
+}  // namespace rendeq::testing
+
+using namespace rendeq;
+using namespace rendeq::testing;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const std::string kBin = RENDEQ_BINARY;
+const std::string kBox = std::string(RENDEQ_SOURCE_DIR) + "/scenes/cornell-box.json";
+
+struct Dir {
+  fs::path dir;
+  explicit Dir(const std::string& tag) {
+    dir = fs::temp_directory_path() / ("rendeq-stop-" + tag + "-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Dir() { fs::remove_all(dir); }
+  std::string operator/(const std::string& n) const { return (dir / n).string(); }
+  std::vector<std::string> files() const {
+    std::vector<std::string> out;
+    for (auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+// A rendeq process with stderr in a file; SIGINT ignored if asked (as for a background job).
+struct Proc {
+  pid_t pid = -1;
+  std::string err_file;
+  Proc(const std::vector<std::string>& args, const std::string& err, bool ignore_int = false) : err_file(err) {
+    std::vector<std::string> all{kBin};
+    all.insert(all.end(), args.begin(), args.end());
+    pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      if (ignore_int) signal(SIGINT, SIG_IGN);
+      int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 2);
+      dup2(fd, 1);
+      std::vector<char*> argv;
+      for (auto& s : all) argv.push_back(const_cast<char*>(s.c_str()));
+      argv.push_back(nullptr);
+      execv(kBin.c_str(), argv.data());
+      _exit(127);
+    }
+  }
+  // Exit code (128 + signal if killed by one); -1 if it was still running after `timeout` s (then killed).
+  int wait(double timeout) {
+    auto t0 = Clock::now();
+    int status = 0;
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::duration<double>(Clock::now() - t0).count() > timeout) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        return -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  std::string err() const { return read_text(err_file); }
+};
+
+void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+std::map<std::string, std::string> exr_attrs(const std::string& path, Image* img = nullptr) {
+  std::map<std::string, std::string> attrs;
+  Image i = read_exr(path, "", &attrs);
+  if (img) *img = i;
+  return attrs;
+}
+
+bool same_pixels(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height) return false;
+  return std::memcmp(a.px.data(), b.px.data(), a.px.size() * sizeof(a.px[0])) == 0;
+}
+
+int rendeq_cmd(const std::string& args, std::string* err = nullptr) {
+  std::string out;
+  int rc = run_command(kBin + " " + args, &out);
+  if (err) *err = out;
+  return rc;
+}
+
+// A render of the Cornell box that takes seconds: 64x64 and many samples.
+std::vector<std::string> long_render(const std::string& out, int spp = 100000) {
+  return {"render", kBox, "--resolution", "64x64", "--spp", std::to_string(spp), "--threads", "2", "-q", "-o", out};
+}
+
+}  // namespace
+
+TEST_CASE("SIGTERM and SIGINT write the render done so far with its true spp, exit 128 + signal", "[stop][cli]") {
+  for (int sig : {SIGTERM, SIGINT}) {
+    Dir d("sig" + std::to_string(sig));
+    Proc p(long_render(d / "out.exr"), d / "err.txt");
+    sleep_s(1.5);
+    kill(p.pid, sig);
+    const int rc = p.wait(20);
+    INFO("signal " << sig << ", stderr: " << p.err());
+    CHECK(rc == 128 + sig);
+    REQUIRE(fs::exists(d / "out.exr"));
+    auto attrs = exr_attrs(d / "out.exr");
+    const int spp = std::stoi(attrs["rendeq:spp"]);
+    CHECK(spp > 0);
+    CHECK(spp < 100000);
+    CHECK(attrs["rendeq:stop_reason"] == "interrupted");
+    CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr"});  // no temporary left behind
+  }
+}
+
+TEST_CASE("an interrupted partial render records the range it holds; merge refuses the gap", "[stop][cli][merge]") {
+  Dir d("partial");
+  auto args = long_render(d / "a.exr");
+  args.insert(args.end(), {"--samples", "0:100000"});
+  args.erase(std::find(args.begin(), args.end(), "--spp"), std::find(args.begin(), args.end(), "--spp") + 2);
+  Proc p(args, d / "err.txt");
+  sleep_s(1.5);
+  kill(p.pid, SIGINT);
+  const int rc = p.wait(20);
+  INFO("stderr: " << p.err());
+  CHECK(rc == 130);
+  PartialInfo info;
+  Film f = read_partial(d / "a.exr", info);
+  CHECK(info.begin == 0);
+  CHECK(info.end > 0);
+  CHECK(info.end < 100000);
+  // The rest of the range [100000, 100001) would leave a gap: refused, naming the missing samples.
+  std::string err;
+  REQUIRE(rendeq_cmd("render " + kBox + " --resolution 64x64 --threads 2 -q --samples 100000:100001 -o " + (d / "b.exr")) == 0);
+  CHECK(rendeq_cmd("merge " + (d / "a.exr") + " " + (d / "b.exr") + " -o " + (d / "m.exr") + " 2>&1", &err) == 2);
+  CHECK(err.find("are missing") != std::string::npos);
+  CHECK(!fs::exists(d / "m.exr"));
+  // On its own it merges into an image of exactly the samples it holds.
+  REQUIRE(rendeq_cmd("merge " + (d / "a.exr") + " -o " + (d / "m.exr") + " 2>&1", &err) == 0);
+  CHECK(exr_attrs(d / "m.exr")["rendeq:spp"] == std::to_string(info.end));
+}
+
+TEST_CASE("a SIGINT inherited as ignored stays ignored", "[stop][cli]") {
+  Dir d("ignored");
+  Proc p(long_render(d / "out.exr", 600), d / "err.txt", /*ignore_int=*/true);
+  sleep_s(0.5);
+  kill(p.pid, SIGINT);
+  const int rc = p.wait(120);
+  INFO("stderr: " << p.err());
+  CHECK(rc == 0);
+  CHECK(exr_attrs(d / "out.exr")["rendeq:spp"] == "600");
+}
+
+TEST_CASE("the first pass of a big image is cut promptly; nothing is written, the old output stays", "[stop][cli]") {
+  Dir d("firstpass");
+  {
+    std::ofstream(d / "out.exr") << "previous output";
+  }
+  // One sample of 2048x2048 takes seconds; the pass is cut at the next tile.
+  Proc p({"render", kBox, "--resolution", "2048x2048", "--spp", "4", "--threads", "2", "-q", "-o", d / "out.exr"},
+         d / "err.txt");
+  sleep_s(1.0);
+  kill(p.pid, SIGINT);
+  auto t0 = Clock::now();
+  const int rc = p.wait(30);
+  const double after = std::chrono::duration<double>(Clock::now() - t0).count();
+  INFO("stderr: " << p.err());
+  CHECK(rc == 130);
+  CHECK(after < 3.0);  // the pass itself takes several seconds on 2 cores
+  CHECK(read_text(d / "out.exr") == "previous output");
+  CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr"});
+}
+
+TEST_CASE("two signals stop at once: the old output stays, no temporary is left", "[stop][cli]") {
+  Dir d("twice");
+  {
+    std::ofstream(d / "out.exr") << "previous output";
+  }
+  Proc p({"render", kBox, "--resolution", "2048x2048", "--spp", "4", "--threads", "2", "-q", "-o", d / "out.exr"},
+         d / "err.txt");
+  sleep_s(1.0);
+  kill(p.pid, SIGINT);
+  kill(p.pid, SIGINT);
+  const int rc = p.wait(30);
+  INFO("stderr: " << p.err());
+  CHECK(rc == 130);
+  CHECK(read_text(d / "out.exr") == "previous output");
+  CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr"});
+}
+
+TEST_CASE("kill -9 at a random time, resume: bit-identical to one uninterrupted render", "[stop][cli][checkpoint]") {
+  Dir d("resume");
+  const std::string common = "render " + kBox + " --resolution 64x64 --spp 1500 --seed 11 --threads 2 -q --variance";
+  REQUIRE(rendeq_cmd(common + " -o " + (d / "one.exr")) == 0);
+  std::mt19937 rng(20261216);  // fixed seed: the kill times are reproducible
+  for (int trial = 0; trial < 2; ++trial) {
+    fs::remove(d / "ck.exr");
+    const double when = std::uniform_real_distribution<double>(0.4, 1.6)(rng);
+    Proc p({"render", kBox, "--resolution", "64x64", "--spp", "1500", "--seed", "11", "--threads", "2", "-q",
+            "--checkpoint", d / "ck.exr", "--checkpoint-every", "0", "-o", d / "two.exr"},
+           d / "err.txt");
+    sleep_s(when);
+    kill(p.pid, SIGKILL);
+    p.wait(10);
+    if (!fs::exists(d / "ck.exr")) {
+      WARN("killed at " << when << " s before the first checkpoint; trial skipped");
+      continue;
+    }
+    PartialInfo ck;
+    read_partial(d / "ck.exr", ck);
+    INFO("killed at " << when << " s, checkpoint holds " << ck.end << " spp");
+    if (ck.end >= 1500) WARN("the render finished before the kill");
+    std::string err;
+    REQUIRE(rendeq_cmd(common + " --resume " + (d / "ck.exr") + " --checkpoint " + (d / "ck.exr") + " -o " +
+                           (d / "two.exr") + " 2>&1",
+                       &err) == 0);
+    Image a, b;
+    exr_attrs(d / "one.exr", &a);
+    auto attrs = exr_attrs(d / "two.exr", &b);
+    CHECK(attrs["rendeq:spp"] == "1500");
+    CHECK(same_pixels(a, b));
+    CHECK(same_pixels(read_exr(d / "one.exr", "variance."), read_exr(d / "two.exr", "variance.")));
+    PartialInfo after;
+    read_partial(d / "ck.exr", after);
+    CHECK(after.end == 1500);  // the final checkpoint holds the whole render
+  }
+}
+
+TEST_CASE("a checkpoint of another render is refused", "[stop][cli][checkpoint]") {
+  Dir d("refuse");
+  fs::copy_file(kBox, d / "box.json");
+  const std::string base = "render " + (d / "box.json") + " --resolution 16x16 --threads 1 -q -o " + (d / "o.exr");
+  REQUIRE(rendeq_cmd(base + " --spp 8 --seed 3 --checkpoint " + (d / "ck.exr")) == 0);
+  auto refused = [&](const std::string& args, const std::string& part) {
+    std::string err;
+    const int rc = rendeq_cmd(base + " " + args + " 2>&1", &err);
+    INFO(args << " -> " << err);
+    CHECK(rc == 2);
+    CHECK(err.find(part) != std::string::npos);
+  };
+  refused("--spp 16 --seed 4 --resume " + (d / "ck.exr"), "seed");
+  refused("--spp 16 --seed 3 --sampler independent --resume " + (d / "ck.exr"), "sampler");
+  refused("--spp 16 --seed 3 --max-depth 2 --resume " + (d / "ck.exr"), "another render");
+  refused("--spp 4 --seed 3 --resume " + (d / "ck.exr"), "more than");
+  refused("--spp 16 --seed 3 --resume " + (d / "nothing.exr"), "no such checkpoint");
+  refused("--spp 16 --seed 3 --checkpoint " + (d / "ck.exr"), "--resume");  // would replace it
+  // Another build: the same sums, another executable's hash.
+  PartialInfo info;
+  Film film = read_partial(d / "ck.exr", info);
+  info.build = "0123456789abcdef";
+  write_partial(d / "other.exr", film, info);
+  refused("--spp 16 --seed 3 --resume " + (d / "other.exr"), "another build");
+  // A changed scene file (one byte) is another render.
+  { std::ofstream(d / "box.json", std::ios::app) << " "; }
+  refused("--spp 16 --seed 3 --resume " + (d / "ck.exr"), "another render");
+}
+
+TEST_CASE("option values are parsed strictly: no wrap, no saturation, no NaN", "[stop][cli]") {
+  Dir d("values");
+  const std::string base = "render " + kBox + " --resolution 8x8 --spp 1 -q -o " + (d / "o.exr");
+  for (const std::string& bad : {"--seed -1", "--seed 18446744073709551616", "--seed 1.5", "--time nan",
+                                 "--target-error nan", "--exposure nan", "--time inf", "--samples 0:99999999999999999999",
+                                 "--samples -1:4", "--checkpoint-every nan"}) {
+    std::string err;
+    const int rc = rendeq_cmd(base + " " + bad + " 2>&1", &err);
+    INFO(bad << " -> " << err);
+    CHECK(rc == 2);
+    CHECK(!fs::exists(d / "o.exr"));
+  }
+  REQUIRE(rendeq_cmd(base + " --seed 18446744073709551615") == 0);
+  CHECK(exr_attrs(d / "o.exr")["rendeq:seed"] == "18446744073709551615");
+}
+
+TEST_CASE("a film that does not fit in memory is refused up front, with the size it needs", "[stop][cli]") {
+  const double have = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
+  if (have > 40e9) {
+    WARN("this machine has " << have / 1e9 << " GB: a 2^28-pixel film fits; not tested here");
+    return;
+  }
+  Dir d("memory");
+  std::string err;
+  auto t0 = Clock::now();
+  const int rc = rendeq_cmd("render " + kBox + " --resolution 16384x16384 --spp 1 -q -o " + (d / "o.exr") + " 2>&1", &err);
+  INFO(err);
+  CHECK(rc == 2);
+  CHECK(err.find("GiB") != std::string::npos);
+  CHECK(std::chrono::duration<double>(Clock::now() - t0).count() < 10);
+}
