@@ -21,7 +21,8 @@ const std::string& command_line();
 // This process's share of an MPI run with more than one rank, or nullptr.
 SampleShare* mpi_share();
 
-// "WxH" for --resolution; throws CLI::ValidationError naming the option and the value.
+// "WxH" for --resolution, each side a whole number in [1, 65536] written in decimal digits only (no
+// sign or spaces; overflow detected); throws CLI::ValidationError naming the option and the value.
 std::pair<int, int> parse_resolution(const std::string& s);
 // Runs scripts/NAME (python3-matplotlib) from the source tree with the arguments; false on failure.
 bool run_plot_script(const std::string& name, const std::vector<std::string>& args);

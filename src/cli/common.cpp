@@ -1,19 +1,35 @@
 // Helpers shared by the subcommands.
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include "cli/commands.hpp"
+#include "rendeq/scene/input.hpp"
 
 namespace rendeq::cli {
 
 std::pair<int, int> parse_resolution(const std::string& s) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    throw CLI::ValidationError("--resolution", "expected WxH, e.g. 256x256, got '" + s + "'");
-  if (w < 1 || h < 1 || w > 65536 || h > 65536)
-    throw CLI::ValidationError("--resolution", "each side must lie in [1, 65536], got '" + s + "'");
+  // Two runs of decimal digits around one 'x' or 'X', nothing else (no sign, no spaces); from_chars
+  // reports overflow, where sscanf's %d wrapped 4294967297 to 1.
+  const std::string shown = rendeq::printable(s);
+  auto side = [&](const char*& p, const char* end) {
+    long long v = 0;
+    if (p == end || *p < '0' || *p > '9')
+      throw CLI::ValidationError("--resolution", "expected WxH, e.g. 256x256, got '" + shown + "'");
+    auto r = std::from_chars(p, end, v);
+    if (r.ec == std::errc::result_out_of_range || v > 65536 || v < 1)
+      throw CLI::ValidationError("--resolution", "each side must lie in [1, 65536], got '" + shown + "'");
+    p = r.ptr;
+    return int(v);
+  };
+  const char *p = s.data(), *end = s.data() + s.size();
+  const int w = side(p, end);
+  if (p == end || (*p != 'x' && *p != 'X'))
+    throw CLI::ValidationError("--resolution", "expected WxH, e.g. 256x256, got '" + shown + "'");
+  ++p;
+  const int h = side(p, end);
+  if (p != end) throw CLI::ValidationError("--resolution", "expected WxH, e.g. 256x256, got '" + shown + "'");
   return {w, h};
 }
 
