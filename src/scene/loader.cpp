@@ -1,17 +1,17 @@
 // JSON scene loader. Every error names the file, the place (JSON pointer or line:column) and the
 // problem; unknown keys get the closest valid one; duplicate keys and non-finite numbers are refused.
 #define TINYOBJLOADER_USE_MAPBOX_EARCUT_DISABLED
-#include <tiny_obj_loader.h>
-#include <cctype>
-#include <cerrno>
-#include <cstdlib>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include "fail.hpp"
+#include "obj_text.hpp"
+#include "rendeq/scene/input.hpp"
 #include "rendeq/scene/lights.hpp"
 #include "rendeq/scene/loader.hpp"
 
@@ -22,13 +22,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& file, const std::string& where, const std::string& what) {
-  throw SceneError(file + ": " + (where.empty() ? "/" : where) + ": " + what);
+using detail::fail;
+using detail::fail_plain;
+
+// "unknown KIND 'NAME'" with the closest of `names` (README, "Errors and exit codes").
+// `context` follows the name ("unknown key 'x' for a lambert material").
+std::string unknown(const std::string& kind, const std::string& name, const std::vector<std::string>& names,
+                    const std::string& context = "") {
+  std::string hint = suggest_name(name, names);
+  return "unknown " + kind + " '" + shown(name) + "'" + context + (hint.empty() ? "" : " (did you mean '" + hint + "'?)");
 }
 
-// For places that are not JSON pointers: "FILE:LINE: problem" or "FILE: problem".
-[[noreturn]] void fail_plain(const std::string& file_and_line, const std::string& what) {
-  throw SceneError(file_and_line + ": " + what);
+// A double as the shortest text that reads back as the same value (1.5, 3e+38).
+std::string number_text(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 std::pair<int, int> line_col(const std::string& text, std::size_t byte) {
@@ -54,11 +63,8 @@ struct Node {
   void expect_object(const std::vector<std::string>& allowed) const {
     if (!j.is_object()) error("expected an object, found " + std::string(j.type_name()));
     for (auto it = j.begin(); it != j.end(); ++it) {
-      if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end()) {
-        std::string hint = closest_name(it.key(), allowed);
-        fail(file, ptr + "/" + it.key(),
-             "unknown key '" + it.key() + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-      }
+      if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end())
+        fail(file, ptr + "/" + it.key(), unknown("key", it.key(), allowed));
     }
   }
   Node require(const std::string& key) const {
@@ -79,6 +85,14 @@ struct Node {
       os << what << " must lie in [" << lo << ", " << hi << "], got " << v;
       error(os.str());
     }
+    return v;
+  }
+  // A whole number in [lo, hi]: 1.5 is "WHAT must be an integer, got 1.5" (`what` may say more,
+  // e.g. "resolution must be a whole number of pixels (an integer)"); the range is checked after.
+  double integer(const std::string& what) const {
+    double v = number();
+    if (v != std::floor(v)) error(what + (what.find("integer") == std::string::npos ? " must be an integer" : "") +
+                                  ", got " + number_text(v));
     return v;
   }
   std::string string() const {
@@ -102,6 +116,17 @@ struct Node {
   Color color() const {
     Color c = j.is_number() ? Color(float(number())) : vec3();
     if (c.x < 0.f || c.y < 0.f || c.z < 0.f) error("colour components must be non-negative");
+    return c;
+  }
+  // An emitted radiance, intensity or irradiance: a colour of at most kMaxEmission per component
+  // (loader.hpp: above it, radiance x throughput / pdf overflows single precision).
+  Color emitted(const char* what) const {
+    Color c = color();
+    double m = 0.0;  // the largest component as written (the float may round above 1e30)
+    for (double v : numbers()) m = std::max(m, v);
+    if (m > kMaxEmission)
+      error(std::string(what) + " " + number_text(m) + " is above the limit of 1e30 (radiance x throughput / pdf "
+            "must stay finite in single precision; every sample would be NaN or infinite)");
     return c;
   }
   std::vector<double> numbers() const {
@@ -181,166 +206,6 @@ Transform parse_transform(const Node& t) {
   return tr;
 }
 
-// What tinyobjloader lets through is checked on the text first: it reads "nan" (and any other
-// non-number) as 0, skips faces with out-of-range indices with only a warning, and warns about a
-// missing MTL file. Errors read "FILE:LINE: problem".
-std::vector<std::string> split_ws(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream is(line);
-  for (std::string t; is >> t;) out.push_back(t);
-  return out;
-}
-
-// A finite number that fits single precision, the whole token consumed (strtod would take "1x").
-bool parse_real(const std::string& tok, double& v) {
-  if (tok.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  v = std::strtod(tok.c_str(), &end);
-  return end == tok.c_str() + tok.size() && errno != ERANGE && std::isfinite(v) && std::fabs(v) <= 3.0e38;
-}
-
-bool parse_int(const std::string& tok, long& v) {
-  if (tok.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  v = std::strtol(tok.c_str(), &end, 10);
-  return end == tok.c_str() + tok.size() && errno != ERANGE && v > -(1L << 30) && v < (1L << 30);
-}
-
-// Logical lines (a trailing backslash continues a line, as tinyobjloader reads them) with their
-// 1-based number.
-template <class F> void for_each_line(const std::string& text, F&& f) {
-  std::istringstream in(text);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    int first = n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    while (!line.empty() && line.back() == '\\') {
-      line.pop_back();
-      std::string more;
-      if (!std::getline(in, more)) break;
-      ++n;
-      if (!more.empty() && more.back() == '\r') more.pop_back();
-      line += more;
-    }
-    auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    f(first, split_ws(line));
-  }
-}
-
-struct ObjCheck {
-  std::vector<fs::path> mtls;       // the MTL files the OBJ names (mtllib), resolved against its directory
-  std::set<long> nan_normals;       // 0-based indices of normals with a "nan" component
-};
-
-// Positions and texture coordinates must be finite numbers. A normal may have a "nan" component: it
-// is treated like a zero normal (the face normal is used), the rule for degenerate normals.
-ObjCheck check_obj_text(const std::string& file, const std::string& text) {
-  ObjCheck out;
-  long nv = 0, nvt = 0, nvn = 0;
-  struct Ref {
-    int line;
-    long index;
-    char kind;
-  };
-  std::vector<Ref> forward;  // positive indices, checked against the final counts
-  std::vector<fs::path>& mtls = out.mtls;
-  auto err = [&](int line, const std::string& what) { fail_plain(file + ":" + std::to_string(line), what); };
-  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
-    if (t.empty()) return;
-    const std::string& k = t[0];
-    auto numbers = [&](std::size_t lo, std::size_t hi, const char* what, bool allow_nan = false) {
-      if (t.size() - 1 < lo || t.size() - 1 > hi)
-        err(ln, std::string(what) + " takes " + std::to_string(lo) + (lo == hi ? "" : " to " + std::to_string(hi)) +
-                    " numbers, found " + std::to_string(t.size() - 1));
-      for (std::size_t i = 1; i < t.size(); ++i) {
-        double v;
-        if (parse_real(t[i], v)) continue;
-        std::string low = t[i];
-        for (char& c : low) c = char(std::tolower((unsigned char)c));
-        if (allow_nan && (low == "nan" || low == "-nan" || low == "+nan")) {
-          out.nan_normals.insert(nvn);
-          continue;
-        }
-        err(ln, std::string(what) + " component '" + t[i] + "' is not a finite number");
-      }
-    };
-    if (k == "v") numbers(3, 7, "vertex"), ++nv;  // x y z [w] or x y z r g b
-    else if (k == "vn") numbers(3, 3, "normal", true), ++nvn;
-    else if (k == "vt") numbers(1, 3, "texture coordinate"), ++nvt;
-    else if (k == "f" || k == "l" || k == "p") {
-      std::size_t need = k == "f" ? 3 : k == "l" ? 2 : 1;
-      if (t.size() - 1 < need)
-        err(ln, "'" + k + "' needs at least " + std::to_string(need) + " vertices, found " + std::to_string(t.size() - 1));
-      for (std::size_t i = 1; i < t.size(); ++i) {
-        // v, v/vt, v//vn or v/vt/vn
-        std::string parts[3];
-        int np = 0;
-        std::size_t start = 0;
-        const std::string& tok = t[i];
-        for (std::size_t c = 0; c <= tok.size() && np < 4; ++c) {
-          if (c == tok.size() || tok[c] == '/') {
-            if (np < 3) parts[np] = tok.substr(start, c - start);
-            ++np;
-            start = c + 1;
-          }
-        }
-        if (np > 3) err(ln, "face vertex '" + tok + "' has more than three indices");
-        const char kinds[3] = {'v', 't', 'n'};
-        const long counts[3] = {nv, nvt, nvn};
-        const char* names[3] = {"vertex", "texture coordinate", "normal"};
-        for (int q = 0; q < np; ++q) {
-          if (parts[q].empty()) {
-            if (q == 0 || (q == 1 && np == 2)) err(ln, "face vertex '" + tok + "' has an empty index");
-            continue;
-          }
-          long v;
-          if (!parse_int(parts[q], v)) err(ln, std::string(names[q]) + " index '" + parts[q] + "' is not an integer");
-          if (v == 0) err(ln, std::string(names[q]) + " index 0 (OBJ indices start at 1)");
-          if (v < 0 && -v > counts[q])
-            err(ln, std::string(names[q]) + " index " + std::to_string(v) + " out of range (only " +
-                        std::to_string(counts[q]) + " defined so far)");
-          if (v > 0) forward.push_back({ln, v, kinds[q]});
-        }
-      }
-    } else if (k == "mtllib") {
-      for (std::size_t i = 1; i < t.size(); ++i) mtls.push_back(fs::path(file).parent_path() / t[i]);
-    }
-  });
-  for (const Ref& r : forward) {
-    long n = r.kind == 'v' ? nv : r.kind == 't' ? nvt : nvn;
-    const char* name = r.kind == 'v' ? "vertex" : r.kind == 't' ? "texture coordinate" : "normal";
-    if (r.index > n)
-      err(r.line, std::string(name) + " index " + std::to_string(r.index) + " out of range (the file has " +
-                      std::to_string(n) + ")");
-  }
-  return out;
-}
-
-void check_mtl_text(const std::string& file, const std::string& text) {
-  auto err = [&](int line, const std::string& what) { fail_plain(file + ":" + std::to_string(line), what); };
-  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
-    if (t.empty()) return;
-    const std::string& k = t[0];
-    static const std::set<std::string> colours{"Ka", "Kd", "Ks", "Ke", "Kt", "Tf"};
-    static const std::set<std::string> scalars{"Ns", "Ni", "d", "Tr", "illum"};
-    if (k == "newmtl" && t.size() < 2) err(ln, "newmtl without a name");
-    bool col = colours.count(k) != 0, sca = scalars.count(k) != 0;
-    if (!col && !sca) return;
-    if (t.size() != 2 && !(col && t.size() == 4))
-      err(ln, "'" + k + "' takes " + (col ? "one or three numbers" : "one number"));
-    for (std::size_t i = 1; i < t.size(); ++i) {
-      double v;
-      if (!parse_real(t[i], v)) err(ln, "'" + k + "' value '" + t[i] + "' is not a finite number");
-      if (v < 0.0) err(ln, "'" + k + "' value " + t[i] + " is negative");
-    }
-  });
-}
-
 struct Loader {
   std::string file;
   fs::path base;
@@ -388,10 +253,7 @@ struct Loader {
         for (const auto& ps : T::kParams) names.emplace_back(ps.name);
       }
     });
-    if (!specs) {
-      std::string hint = closest_name(type, bsdf_names());
-      m["type"].error("unknown material type '" + type + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-    }
+    if (!specs) m["type"].error(unknown("material type", type, bsdf_names()));
     const bool has_kd_ks = std::find(names.begin(), names.end(), "ks") != names.end();
     bool renormalize = false;
     Params p;
@@ -405,9 +267,7 @@ struct Loader {
         auto all = names;
         all.push_back("type");
         if (has_kd_ks) all.push_back("renormalize");
-        std::string hint = closest_name(it.key(), all);
-        m[it.key()].error("unknown key '" + it.key() + "' for a " + type + " material" +
-                          (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+        m[it.key()].error(unknown("key", it.key(), all, " for a " + type + " material"));
       }
       Node v = m[it.key()];
       std::vector<double> x = v.numbers();
@@ -440,8 +300,7 @@ struct Loader {
       if (it == material_ids.end()) {
         std::vector<std::string> names;
         for (auto& [k, v] : material_ids) names.push_back(k);
-        std::string hint = closest_name(name, names);
-        m.error("unknown material '" + name + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+        m.error(unknown("material", name, names));
       }
       return it->second;
     }
@@ -453,7 +312,7 @@ struct Loader {
     Node e = shape["emission"];
     e.expect_object({"radiance", "two_sided"});
     Emission em;
-    em.radiance = e.require("radiance").color();
+    em.radiance = e.require("radiance").emitted("radiance");
     if (e.has("two_sided")) em.two_sided = e["two_sided"].boolean();
     if (is_black(em.radiance)) return std::nullopt;
     return em;
@@ -515,8 +374,8 @@ struct Loader {
     for (std::size_t i = 0; i < v.array().size(); ++i) m.p.push_back(tr.point(v.at(i).vec3()));
     if (ix.array().size() % 3 != 0) ix.error("indices must come in threes");
     for (std::size_t i = 0; i < ix.j.size(); ++i) {
-      double k = ix.at(i).number();
-      if (k < 0 || k >= double(m.p.size()) || k != std::floor(k))
+      double k = ix.at(i).integer("index");
+      if (k < 0 || k >= double(m.p.size()))
         ix.at(i).error("index out of range [0, " + std::to_string(m.p.size()) + ")");
       m.idx.push_back(std::uint32_t(k));
     }
@@ -584,7 +443,7 @@ struct Loader {
     std::string type = c.has("type") ? c["type"].string() : "pinhole";
     if (type == "pinhole") cam.type = Camera::Type::kPinhole;
     else if (type == "orthographic") cam.type = Camera::Type::kOrthographic;
-    else c["type"].error("camera type must be 'pinhole' or 'orthographic', found '" + type + "'");
+    else c["type"].error("camera type must be 'pinhole' or 'orthographic', found '" + shown(type) + "'");
     cam.position = c.require("position").vec3();
     cam.look_at = c.require("look_at").vec3();
     cam.up = c.has("up") ? c["up"].vec3() : Vec3(0, 1, 0);
@@ -594,9 +453,8 @@ struct Loader {
       Node r = c["resolution"];
       r.array(2);
       for (std::size_t i = 0; i < 2; ++i) {
-        double v = r.at(i).number_in(1, 65536, i ? "height" : "width");
-        if (v != std::floor(v)) r.at(i).error("resolution must be a whole number of pixels");
-        (i ? cam.height : cam.width) = int(v);
+        r.at(i).integer("resolution must be a whole number of pixels (an integer)");
+        (i ? cam.height : cam.width) = int(r.at(i).number_in(1, 65536, i ? "height" : "width"));
       }
     }
     Vec3 f = cam.look_at - cam.position;
@@ -617,8 +475,7 @@ struct Loader {
     if (k == keys.end()) {
       std::vector<std::string> names;
       for (auto& [n, v] : keys) names.push_back(n);
-      std::string hint = closest_name(type, names);
-      s["type"].error("unknown shape type '" + type + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+      s["type"].error(unknown("shape type", type, names));
     }
     s.expect_object(k->second);
     Transform tr = s.has("transform") ? parse_transform(s["transform"]) : Transform{};
@@ -644,23 +501,22 @@ struct Loader {
       l.expect_object({"type", "position", "intensity"});
       light.type = Light::Type::kPoint;
       light.p = l.require("position").vec3();
-      light.value = l.require("intensity").color();
+      light.value = l.require("intensity").emitted("intensity");
     } else if (type == "directional") {
       l.expect_object({"type", "direction", "irradiance"});
       light.type = Light::Type::kDirectional;
       Vec3 d = l.require("direction").vec3();
       if (!(glm::length(d) > 0.f)) l["direction"].error("direction must be non-zero");
       light.n = glm::normalize(d);
-      light.value = l.require("irradiance").color();
+      light.value = l.require("irradiance").emitted("irradiance");
     } else if (type == "environment") {
       l.expect_object({"type", "radiance"});
       light.type = Light::Type::kEnvironment;
-      light.value = l.require("radiance").color();
+      light.value = l.require("radiance").emitted("radiance");
       if (scene.environment >= 0) l.error("only one environment light is allowed");
       scene.environment = int(scene.lights.size());
     } else {
-      std::string hint = closest_name(type, {"point", "directional", "environment"});
-      l["type"].error("unknown light type '" + type + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+      l["type"].error(unknown("light type", type, {"point", "directional", "environment"}) +
                       "; area lights are shapes with an 'emission'");
     }
     scene.lights.push_back(light);
@@ -671,48 +527,19 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
                         const std::optional<Emission>& em) {
   std::string rel = s.require("file").string();
   fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
-  if (!fs::exists(p)) s["file"].error("mesh file '" + p.string() + "' does not exist");
-  if (!fs::is_regular_file(p)) s["file"].error("mesh file '" + p.string() + "' is not a regular file");
   std::string obj_text;
-  {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) s["file"].error("cannot open mesh file '" + p.string() + "'");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    obj_text = ss.str();
+  try {
+    obj_text = read_input_file(p.string(), kMaxObjBytes, "an OBJ file");
+  } catch (const InputFileError& e) {
+    s["file"].error("mesh file '" + p.string() + "' " + e.what());
   }
-  const ObjCheck checked = check_obj_text(p.string(), obj_text);
-  scene.inputs.push_back(p.string());
-  for (const fs::path& mtl : checked.mtls) {
-    scene.inputs.push_back(mtl.string());
-    std::ifstream in(mtl, std::ios::binary);
-    if (!fs::is_regular_file(mtl) || !in) fail(p.string(), "mtllib", "material file '" + mtl.string() + "' does not exist");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    check_mtl_text(mtl.string(), ss.str());
-  }
+  const detail::ObjData data = detail::parse_obj(p, obj_text, scene.inputs);
+  obj_text = std::string();  // the text is parsed: free it before the mesh is built
   const bool renormalize = s.has("renormalize") && s["renormalize"].boolean();
-  tinyobj::ObjReaderConfig cfg;
-  cfg.triangulate = true;
-  cfg.mtl_search_path = p.parent_path().string();
-  tinyobj::ObjReader reader;
   const std::string obj = p.string();
-  if (!reader.ParseFromFile(obj, cfg)) fail_plain(obj, "cannot read OBJ: " + reader.Error());
-  {
-    // tinyobjloader's warnings about materials mean lost input: refuse them.
-    std::string w = reader.Warning();
-    auto at = w.find("not found");
-    if (at != std::string::npos) {
-      std::string line = w.substr(w.rfind('\n', at) == std::string::npos ? 0 : w.rfind('\n', at) + 1);
-      line = line.substr(0, line.find('\n'));
-      fail_plain(obj, line);
-    }
-  }
-  const auto& attrib = reader.GetAttrib();
-  const auto& shapes = reader.GetShapes();
-  const auto& mtls = reader.GetMaterials();
-  for (float v : attrib.vertices)
-    if (!std::isfinite(v)) fail_plain(obj, "non-finite vertex coordinate");
+  const auto& attrib = data.attrib;
+  const auto& shapes = data.shapes;
+  const auto& mtls = data.materials;
 
   // MTL mapping (README, "OBJ and MTL"): Kd->kd, Ks->ks, Ns->shininess, Ke->emission, illum 3/5/7 -> mirror.
   std::vector<std::uint32_t> mtl_ids;
@@ -741,7 +568,7 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
       std::string what = e.what();
       if (what.find("kd + ks > 1") != std::string::npos)
         what += "; add \"renormalize\": true to the mesh shape to scale both down";
-      fail(obj, "material '" + m.name + "'", what);
+      fail(obj, "material '" + shown(m.name) + "'", what);
     }
     mtl_em.push_back(is_black(ke) ? std::nullopt : std::optional<Emission>(Emission{ke, false}));
   }
@@ -759,10 +586,10 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
       for (int k = 0; k < 3; ++k) {
         const auto& id = sh.mesh.indices[3 * f + k];
         if (id.vertex_index < 0 || std::size_t(id.vertex_index) >= nv)
-          fail(obj, "shape '" + sh.name + "' face " + std::to_string(f + 1),
+          fail(obj, "shape '" + shown(sh.name) + "' face " + std::to_string(f + 1),
                "vertex index out of range (the file has " + std::to_string(nv) + " vertices)");
         if (id.normal_index >= 0 && std::size_t(id.normal_index) >= nn)
-          fail(obj, "shape '" + sh.name + "' face " + std::to_string(f + 1), "normal index out of range");
+          fail(obj, "shape '" + shown(sh.name) + "' face " + std::to_string(f + 1), "normal index out of range");
         if (id.normal_index < 0) all_normals = false;
         auto key = std::make_pair(id.vertex_index, id.normal_index);
         auto it = remap.find(key);
@@ -772,7 +599,7 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
           mesh.p.push_back(tr.point(Vec3(v[0], v[1], v[2])));
           if (id.normal_index >= 0) {
             const float* n = &attrib.normals[3 * std::size_t(id.normal_index)];
-            Vec3 nw = checked.nan_normals.count(id.normal_index) ? Vec3(0.f) : tr.normal(Vec3(n[0], n[1], n[2]));
+            Vec3 nw = data.nan_normals.count(id.normal_index) ? Vec3(0.f) : tr.normal(Vec3(n[0], n[1], n[2]));
             float len = glm::length(nw);
             normals.push_back(len > 0.f && std::isfinite(len) ? nw / len : Vec3(0.f));  // zero/NaN: face normal
           } else {
@@ -832,8 +659,8 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
     auto [line, col] = line_col(text, e.byte > 0 ? e.byte - 1 : 0);
     std::string msg = e.what();
     auto pos = msg.find("syntax error");
-    throw SceneError(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " +
-                     (pos != std::string::npos ? msg.substr(pos) : msg));
+    fail_plain(path + ":" + std::to_string(line) + ":" + std::to_string(col),
+               pos != std::string::npos ? msg.substr(pos) : msg);
   } catch (const json::exception& e) {
     // Number overflow (e.g. 1e999) is an out_of_range error without a position; the message quotes
     // the literal, whose first occurrence gives line and column.
@@ -848,11 +675,10 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
       }
     }
     auto pos = msg.find("] ");
-    throw SceneError(where + ": " + (pos != std::string::npos ? msg.substr(pos + 2) : msg) +
-                     " (not representable as a finite number)");
+    fail_plain(where, (pos != std::string::npos ? msg.substr(pos + 2) : msg) + " (not representable as a finite number)");
   }
   if (!dup.empty())
-    throw SceneError(path + ": " + dup_ptr + ": duplicate key '" + dup + "' (each key may appear once per object)");
+    fail(path, dup_ptr, "duplicate key '" + shown(dup) + "' (each key may appear once per object)");
 
   auto scene = std::make_unique<Scene>();
   scene->path = path;
@@ -888,11 +714,13 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
 }
 
 std::unique_ptr<Scene> load_scene(const std::string& path, const LoadOptions& opt) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path + ": cannot open the scene file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_scene_from_string(ss.str(), path, opt);
+  std::string text;
+  try {
+    text = read_input_file(path, kMaxSceneBytes, "a scene file");
+  } catch (const InputFileError& e) {
+    detail::fail_plain(path, std::string("cannot open the scene file: it ") + e.what());
+  }
+  return load_scene_from_string(text, path, opt);
 }
 
 }  // namespace rendeq

@@ -14,6 +14,12 @@ struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The largest emitted radiance (emission, MTL Ke, environment), point-light intensity and
+// directional irradiance accepted. A sample is radiance x throughput / pdf in single precision
+// (max 3.4e38); 1e30 leaves eight orders of magnitude for throughput / pdf, where 3e38 made every
+// sample non-finite. Samples above 2^35 are clamped by the film anyway (README, "Determinism").
+inline constexpr double kMaxEmission = 1e30;
+
 struct LoadOptions {
   std::optional<std::pair<int, int>> resolution;  // overrides the camera's
   bool commit = true;                             // build the Embree scene

@@ -1,0 +1,46 @@
+#pragma once
+// Input safety for the scene loader (README, "Errors and exit codes"): reading an input file without
+// hanging on a FIFO or reading a device forever, echoing input text in messages without control
+// bytes, and a bounded "did you mean" suggester.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rendeq {
+
+// Why an input file could not be read; what() is the predicate of "FILE ...", e.g. "does not exist",
+// "is a directory", "is not a regular file (a FIFO)", "is 70000000 bytes, more than the limit of
+// 64 MiB for a scene file".
+struct InputFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Size limits. A scene file holds at most inline geometry; an OBJ may hold tens of millions of
+// triangles (155 MB files exist), so its limit only guards against reading without end.
+inline constexpr std::uint64_t kMaxSceneBytes = 64ull << 20;  // 64 MiB
+inline constexpr std::uint64_t kMaxMtlBytes = 256ull << 20;   // 256 MiB
+inline constexpr std::uint64_t kMaxObjBytes = 8ull << 30;     // 8 GiB
+
+// The whole content of the regular file `path`. The type is checked with stat() before the file is
+// opened (a FIFO, device, socket or directory is refused, never opened, so nothing blocks), the file
+// is opened with O_NONBLOCK and checked again with fstat() (it may have been replaced in between),
+// and at most `max_bytes` are read. `kind` names the file in the size message ("scene file").
+// Throws InputFileError.
+std::string read_input_file(const std::string& path, std::uint64_t max_bytes, const char* kind);
+
+// `s` with every control byte (< 0x20, 0x7f) and every byte that is not part of valid UTF-8 written
+// as \xNN, so that a message stays one line and sends nothing to the terminal.
+std::string printable(std::string_view s);
+// printable(s), cut after `max` bytes (at a character boundary) with "... (N bytes)" appended.
+std::string shown(std::string_view s, std::size_t max = 64);
+
+// The candidate closest to `name` in Levenshtein distance, if within max(3, |name|/2); "" if none.
+// Bounded: names or candidates longer than kMaxSuggestLength get no suggestion, at most
+// kMaxSuggestCandidates candidates are compared, and a comparison stops once its distance exceeds
+// the best so far. Cost at most kMaxSuggestCandidates * 64^2 steps.
+inline constexpr std::size_t kMaxSuggestLength = 64, kMaxSuggestCandidates = 10000;
+std::string suggest_name(std::string_view name, const std::vector<std::string>& candidates);
+
+}  // namespace rendeq

@@ -1,0 +1,245 @@
+// OBJ and MTL text checks, then tinyobjloader on the text already read (src/scene/obj_text.hpp).
+#define TINYOBJLOADER_USE_MAPBOX_EARCUT_DISABLED
+#include "obj_text.hpp"
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include "fail.hpp"
+#include "rendeq/scene/input.hpp"
+#include "rendeq/scene/loader.hpp"
+
+namespace rendeq::detail {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// What tinyobjloader lets through is checked on the text first: it reads "nan" (and any other
+// non-number) as 0, skips faces with out-of-range indices with only a warning, and warns about a
+// missing MTL file. Errors read "FILE:LINE: problem".
+std::vector<std::string> split_ws(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream is(line);
+  for (std::string t; is >> t;) out.push_back(t);
+  return out;
+}
+
+// A finite number that fits single precision, the whole token consumed (strtod would take "1x").
+bool parse_real(const std::string& tok, double& v) {
+  if (tok.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtod(tok.c_str(), &end);
+  return end == tok.c_str() + tok.size() && errno != ERANGE && std::isfinite(v) && std::fabs(v) <= 3.0e38;
+}
+
+bool parse_int(const std::string& tok, long& v) {
+  if (tok.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtol(tok.c_str(), &end, 10);
+  return end == tok.c_str() + tok.size() && errno != ERANGE && v > -(1L << 30) && v < (1L << 30);
+}
+
+// Logical lines (a trailing backslash continues a line, as tinyobjloader reads them) with their
+// 1-based number.
+template <class F> void for_each_line(const std::string& text, F&& f) {
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    int first = n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    while (!line.empty() && line.back() == '\\') {
+      line.pop_back();
+      std::string more;
+      if (!std::getline(in, more)) break;
+      ++n;
+      if (!more.empty() && more.back() == '\r') more.pop_back();
+      line += more;
+    }
+    auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    f(first, split_ws(line));
+  }
+}
+
+struct ObjCheck {
+  std::vector<fs::path> mtls;  // the MTL files the OBJ names (mtllib), resolved against its directory
+  std::set<long> nan_normals;  // 0-based indices of normals with a "nan" component
+};
+
+// Positions and texture coordinates must be finite numbers. A normal may have a "nan" component: it
+// is treated like a zero normal (the face normal is used), the rule for degenerate normals.
+ObjCheck check_obj_text(const std::string& file, const std::string& text) {
+  ObjCheck out;
+  long nv = 0, nvt = 0, nvn = 0;
+  struct Ref {
+    int line;
+    long index;
+    char kind;
+  };
+  std::vector<Ref> forward;  // positive indices, checked against the final counts
+  std::vector<fs::path>& mtls = out.mtls;
+  auto err = [&](int line, const std::string& what) { fail_plain(file + ":" + std::to_string(line), what); };
+  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
+    if (t.empty()) return;
+    const std::string& k = t[0];
+    auto numbers = [&](std::size_t lo, std::size_t hi, const char* what, bool allow_nan = false) {
+      if (t.size() - 1 < lo || t.size() - 1 > hi)
+        err(ln, std::string(what) + " takes " + std::to_string(lo) + (lo == hi ? "" : " to " + std::to_string(hi)) +
+                    " numbers, found " + std::to_string(t.size() - 1));
+      for (std::size_t i = 1; i < t.size(); ++i) {
+        double v;
+        if (parse_real(t[i], v)) continue;
+        std::string low = t[i];
+        for (char& c : low) c = char(std::tolower((unsigned char)c));
+        if (allow_nan && (low == "nan" || low == "-nan" || low == "+nan")) {
+          out.nan_normals.insert(nvn);
+          continue;
+        }
+        err(ln, std::string(what) + " component '" + shown(t[i]) + "' is not a finite number");
+      }
+    };
+    if (k == "v") numbers(3, 7, "vertex"), ++nv;  // x y z [w] or x y z r g b
+    else if (k == "vn") numbers(3, 3, "normal", true), ++nvn;
+    else if (k == "vt") numbers(1, 3, "texture coordinate"), ++nvt;
+    else if (k == "f" || k == "l" || k == "p") {
+      std::size_t need = k == "f" ? 3 : k == "l" ? 2 : 1;
+      if (t.size() - 1 < need)
+        err(ln, "'" + k + "' needs at least " + std::to_string(need) + " vertices, found " + std::to_string(t.size() - 1));
+      for (std::size_t i = 1; i < t.size(); ++i) {
+        // v, v/vt, v//vn or v/vt/vn
+        std::string parts[3];
+        int np = 0;
+        std::size_t start = 0;
+        const std::string& tok = t[i];
+        for (std::size_t c = 0; c <= tok.size() && np < 4; ++c) {
+          if (c == tok.size() || tok[c] == '/') {
+            if (np < 3) parts[np] = tok.substr(start, c - start);
+            ++np;
+            start = c + 1;
+          }
+        }
+        if (np > 3) err(ln, "face vertex '" + shown(tok) + "' has more than three indices");
+        const char kinds[3] = {'v', 't', 'n'};
+        const long counts[3] = {nv, nvt, nvn};
+        const char* names[3] = {"vertex", "texture coordinate", "normal"};
+        for (int q = 0; q < np; ++q) {
+          if (parts[q].empty()) {
+            if (q == 0 || (q == 1 && np == 2)) err(ln, "face vertex '" + shown(tok) + "' has an empty index");
+            continue;
+          }
+          long v;
+          if (!parse_int(parts[q], v)) err(ln, std::string(names[q]) + " index '" + shown(parts[q]) + "' is not an integer");
+          if (v == 0) err(ln, std::string(names[q]) + " index 0 (OBJ indices start at 1)");
+          if (v < 0 && -v > counts[q])
+            err(ln, std::string(names[q]) + " index " + std::to_string(v) + " out of range (only " +
+                        std::to_string(counts[q]) + " defined so far)");
+          if (v > 0) forward.push_back({ln, v, kinds[q]});
+        }
+      }
+    } else if (k == "mtllib") {
+      for (std::size_t i = 1; i < t.size(); ++i) mtls.push_back(fs::path(file).parent_path() / t[i]);
+    }
+  });
+  for (const Ref& r : forward) {
+    long n = r.kind == 'v' ? nv : r.kind == 't' ? nvt : nvn;
+    const char* name = r.kind == 'v' ? "vertex" : r.kind == 't' ? "texture coordinate" : "normal";
+    if (r.index > n)
+      err(r.line, std::string(name) + " index " + std::to_string(r.index) + " out of range (the file has " +
+                      std::to_string(n) + ")");
+  }
+  return out;
+}
+
+void check_mtl_text(const std::string& file, const std::string& text) {
+  auto err = [&](int line, const std::string& what) { fail_plain(file + ":" + std::to_string(line), what); };
+  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
+    if (t.empty()) return;
+    const std::string& k = t[0];
+    static const std::set<std::string> colours{"Ka", "Kd", "Ks", "Ke", "Kt", "Tf"};
+    static const std::set<std::string> scalars{"Ns", "Ni", "d", "Tr", "illum"};
+    if (k == "newmtl" && t.size() < 2) err(ln, "newmtl without a name");
+    bool col = colours.count(k) != 0, sca = scalars.count(k) != 0;
+    if (!col && !sca) return;
+    if (t.size() != 2 && !(col && t.size() == 4))
+      err(ln, "'" + k + "' takes " + (col ? "one or three numbers" : "one number"));
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      double v;
+      if (!parse_real(t[i], v)) err(ln, "'" + k + "' value '" + shown(t[i]) + "' is not a finite number");
+      if (v < 0.0) err(ln, "'" + k + "' value " + t[i] + " is negative");
+      if (k == "illum" && v != std::floor(v)) err(ln, "'illum' must be an integer, got " + t[i]);
+      if (k == "Ke" && v > kMaxEmission)
+        err(ln, "'Ke' value " + t[i] + " is above the limit of 1e30 for emitted radiance (every sample would overflow)");
+    }
+  });
+}
+
+
+// tinyobjloader asks for each `mtllib` name; it gets the text read (and checked) before, or, for a
+// name the check did not see (tinyobjloader splits `mtllib` differently), the file read and checked
+// now. tinyobjloader never opens a file itself.
+class MtlTexts : public tinyobj::MaterialReader {
+ public:
+  MtlTexts(const fs::path& obj, std::vector<std::string>& inputs) : obj_(obj), inputs_(inputs) {}
+  // Reads, checks and keeps the MTL at `p` (once).
+  const std::string& add(const fs::path& p) {
+    auto it = texts_.find(p.string());
+    if (it != texts_.end()) return it->second;
+    inputs_.push_back(p.string());
+    std::string text;
+    try {
+      text = read_input_file(p.string(), kMaxMtlBytes, "an MTL file");
+    } catch (const InputFileError& e) {
+      fail(obj_.string(), "mtllib", "material file '" + p.string() + "' " + e.what());
+    }
+    check_mtl_text(p.string(), text);
+    return texts_.emplace(p.string(), std::move(text)).first->second;
+  }
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* map, std::string* warn, std::string* err) override {
+    std::istringstream in(add(obj_.parent_path() / name));
+    tinyobj::LoadMtl(map, materials, &in, warn, err);
+    return true;
+  }
+
+ private:
+  fs::path obj_;
+  std::vector<std::string>& inputs_;
+  std::map<std::string, std::string> texts_;
+};
+
+}  // namespace
+
+ObjData parse_obj(const fs::path& p, const std::string& text, std::vector<std::string>& inputs) {
+  const std::string obj = p.string();
+  ObjCheck checked = check_obj_text(obj, text);
+  inputs.push_back(obj);
+  MtlTexts mtls(p, inputs);
+  for (const fs::path& mtl : checked.mtls) mtls.add(mtl);
+  ObjData d;
+  d.nan_normals = std::move(checked.nan_normals);
+  // As tinyobj::ObjReader::ParseFromFile with its default config (triangulate, vertex colours), but
+  // from the text and the MTL texts already read.
+  std::istringstream in(text);
+  std::string warn, err;
+  if (!tinyobj::LoadObj(&d.attrib, &d.shapes, &d.materials, &warn, &err, &in, &mtls, /*triangulate=*/true,
+                        /*default_vcols_fallback=*/true))
+    fail_plain(obj, "cannot read OBJ: " + err);
+  // tinyobjloader's warnings about materials mean lost input: refuse them.
+  auto at = warn.find("not found");
+  if (at != std::string::npos) {
+    std::string line = warn.substr(warn.rfind('\n', at) == std::string::npos ? 0 : warn.rfind('\n', at) + 1);
+    fail_plain(obj, line.substr(0, line.find('\n')));
+  }
+  for (float v : d.attrib.vertices)
+    if (!std::isfinite(v)) fail_plain(obj, "non-finite vertex coordinate");
+  return d;
+}
+
+}  // namespace rendeq::detail

@@ -1,0 +1,24 @@
+#pragma once
+// Reading an OBJ mesh and its MTL files for the scene loader (internal to src/scene/). What
+// tinyobjloader lets through is checked on the text first (README, "Errors and exit codes"); every
+// file is read once, by read_input_file, and tinyobjloader parses the text already read.
+#include <tiny_obj_loader.h>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace rendeq::detail {
+
+struct ObjData {
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::set<long> nan_normals;  // 0-based indices of normals with a "nan" component
+};
+
+// Checks and parses the OBJ text read from `obj` and the MTL files it names (read here, resolved
+// against its directory), appending `obj` and every MTL to `inputs`. Throws SceneError.
+ObjData parse_obj(const std::filesystem::path& obj, const std::string& text, std::vector<std::string>& inputs);
+
+}  // namespace rendeq::detail
