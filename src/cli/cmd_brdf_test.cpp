@@ -55,7 +55,12 @@ int run(const BrdfTestArgs& a) {
   opt.family_size = suite_test_count(opt.thetas_deg);
   if (!a.thetas.empty()) opt.thetas_deg = a.thetas;
   opt.png_dir = a.png_dir;
-  if (!a.json.empty()) check_writable(a.json);
+  if (!a.json.empty()) {
+    check_outputs({a.json}, {});
+    // The histograms' paths go into the JSON, which is UTF-8 (README, "Outputs are never lost").
+    if (utf8_or_escaped(a.png_dir) != a.png_dir)
+      throw CLI::ValidationError("--png-dir", utf8_or_escaped(a.png_dir) + " is not valid UTF-8 (its files are named in the --json output)");
+  }
 
   Params custom;
   bool have_custom = !a.params.empty();

@@ -5,6 +5,7 @@
 #include "cli/commands.hpp"
 #include "rendeq/film/metrics.hpp"
 #include "rendeq/io/output.hpp"
+#include "rendeq/io/stats.hpp"
 
 namespace rendeq::cli {
 
@@ -24,8 +25,7 @@ std::string fmt(double v) {
 }
 
 int run(const CompareArgs& a) {
-  for (const std::string* p : {&a.heatmap, &a.json})
-    if (!p->empty()) check_writable(*p);
+  check_outputs({a.heatmap, a.json}, {a.a, a.ref});
   Image img = read_exr(a.a), ref = read_exr(a.ref);
   if (img.width != ref.width || img.height != ref.height)
     throw CLI::ValidationError("compare", a.a + " is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
@@ -39,6 +39,7 @@ int run(const CompareArgs& a) {
     double vmax = write_error_heatmap(a.heatmap, img, ref, a.heatmap_max);
     js["heatmap"] = {{"file", a.heatmap}, {"error", "mean over channels of |a-b|"}, {"max", vmax}};
   }
+  make_utf8(js);  // the image paths are bytes
   if (!a.json.empty()) write_text(a.json, js.dump(2) + "\n");
   if (!a.quiet) {
     std::printf("%s vs reference %s (%dx%d)\n", a.a.c_str(), a.ref.c_str(), m.width, m.height);

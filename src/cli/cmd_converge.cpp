@@ -12,6 +12,7 @@
 #include "rendeq/analysis/convergence.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/output.hpp"
+#include "rendeq/io/stats.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::cli {
@@ -134,6 +135,7 @@ void find_reference(const ConvergeArgs& a, const Scene& scene, Image& ref, Image
                        {"sampler", sampler_name(st.sampler)},
                        {"version", RENDEQ_VERSION},
                        {"command", command}};
+      make_utf8(j);  // the scene path is bytes
       write_text((cache / (name.str() + ".json")).string(), j.dump(2) + "\n");
     }
     load(exr.string());
@@ -162,8 +164,14 @@ int run(const ConvergeArgs& a) {
   const std::vector<std::string> names = parse_list(a.estimators, "--estimators", parse_estimator);
   const std::vector<std::string> samplers = parse_list(a.samplers, "--samplers", parse_sampler);
   fs::create_directories(a.out_dir);
-  check_writable((fs::path(a.out_dir) / "convergence.csv").string());
+  const fs::path dir(a.out_dir);
+  const std::vector<std::string> outputs{(dir / "convergence.csv").string(), (dir / "convergence.md").string(),
+                                         (dir / "summary.json").string(), (dir / "convergence.png").string()};
+  check_outputs(outputs, {a.scene, a.ref});
   auto scene = load_scene(a.scene, lo);
+  std::vector<std::string> inputs = scene->inputs;
+  inputs.push_back(a.ref);
+  check_outputs(outputs, inputs);
   Image ref, ref_var;
   std::string origin;
   find_reference(a, *scene, ref, ref_var, origin);
@@ -357,6 +365,7 @@ int run(const ConvergeArgs& a) {
   for (const auto& p : local_pts)
     j["local"][p.estimator] = {{"spp", p.spp}, {"seconds", p.seconds}, {"rmse", p.rmse}, {"relmse", p.relmse},
                                {"rel_rmse", p.rel_rmse}};
+  make_utf8(j);  // paths are bytes
   write_text((fs::path(a.out_dir) / "summary.json").string(), j.dump(2) + "\n");
 
   run_plot_script("plot_convergence.py", {(fs::path(a.out_dir) / "convergence.csv").string(),

@@ -47,13 +47,29 @@ const std::vector<Rung>& rungs() {
   return r;
 }
 
+// Every file the ladder writes into dir (checked against the inputs before the renders).
+std::vector<std::string> ladder_outputs(const fs::path& dir, bool have_ref) {
+  std::vector<std::string> out{(dir / "ladder.md").string(), (dir / "ladder.csv").string(),
+                               (dir / "ladder-strip.png").string()};
+  if (!have_ref) out.push_back((dir / "reference.exr").string()), out.push_back((dir / "reference.png").string());
+  for (std::size_t i = 0; i < rungs().size(); ++i) {
+    const std::string stem = std::to_string(i + 1) + "-" + rungs()[i].id;
+    for (const char* ext : {".exr", ".png", "-error.png"}) out.push_back((dir / (stem + ext)).string());
+  }
+  return out;
+}
+
 int run(const LadderArgs& a) {
   LoadOptions lo;
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
   fs::create_directories(a.out_dir);
   const fs::path dir(a.out_dir);
-  check_writable((dir / "ladder.md").string());
+  const std::vector<std::string> outputs = ladder_outputs(dir, !a.ref.empty());
+  check_outputs(outputs, {a.scene, a.ref});
   auto scene = load_scene(a.scene, lo);
+  std::vector<std::string> inputs = scene->inputs;
+  inputs.push_back(a.ref);
+  check_outputs(outputs, inputs);
 
   Image ref;
   std::string origin;

@@ -1,4 +1,5 @@
 #include "rendeq/io/stats.hpp"
+#include "rendeq/io/output.hpp"
 
 namespace rendeq {
 
@@ -9,6 +10,21 @@ std::string integrator_name(IntegratorKind k) {
     case IntegratorKind::kLocal: return "local";
   }
   return "?";
+}
+
+void make_utf8(nlohmann::json& j) {
+  if (j.is_string()) {
+    j = utf8_or_escaped(j.get_ref<const std::string&>());
+  } else if (j.is_array()) {
+    for (auto& e : j) make_utf8(e);
+  } else if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto& [k, v] : j.items()) {
+      make_utf8(v);
+      out[utf8_or_escaped(k)] = std::move(v);
+    }
+    j = std::move(out);
+  }
 }
 
 nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const Scene& scene) {
@@ -40,6 +56,7 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   j["resolution"] = {scene.camera.width, scene.camera.height};
   j["scene"] = scene.path;
   j["version"] = RENDEQ_VERSION;
+  make_utf8(j);  // the scene path and names from OBJ/MTL files are bytes
   return j;
 }
 
