@@ -1,0 +1,107 @@
+// A mesh shape: an OBJ file with its MTL materials (README, "OBJ and MTL").
+#include <map>
+#include "obj_text.hpp"
+#include "scene_builder.hpp"
+
+namespace rendeq::detail {
+
+namespace fs = std::filesystem;
+
+void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<std::uint32_t>& override_mat,
+                        const std::optional<Emission>& em) {
+  std::string rel = s.require("file").string();
+  fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+  std::string obj_text;
+  try {
+    obj_text = read_input_file(p.string(), kMaxObjBytes, "an OBJ file");
+  } catch (const InputFileError& e) {
+    s["file"].error("mesh file '" + p.string() + "' " + e.what());
+  }
+  const detail::ObjData data = detail::parse_obj(p, obj_text, scene.inputs);
+  obj_text = std::string();  // the text is parsed: free it before the mesh is built
+  const bool renormalize = s.has("renormalize") && s["renormalize"].boolean();
+  const std::string obj = p.string();
+  const auto& attrib = data.attrib;
+  const auto& shapes = data.shapes;
+  const auto& mtls = data.materials;
+
+  // MTL mapping (README, "OBJ and MTL"): Kd->kd, Ks->ks, Ns->shininess, Ke->emission, illum 3/5/7 -> mirror.
+  std::vector<std::uint32_t> mtl_ids;
+  std::vector<std::optional<Emission>> mtl_em;
+  for (const auto& m : mtls) {
+    Color kd(m.diffuse[0], m.diffuse[1], m.diffuse[2]), ks(m.specular[0], m.specular[1], m.specular[2]);
+    Color ke(m.emission[0], m.emission[1], m.emission[2]);
+    Params prm;
+    std::string type;
+    if (m.illum == 3 || m.illum == 5 || m.illum == 7) {
+      type = "mirror";
+      prm.set("reflectance", {ks.x, ks.y, ks.z});
+    } else if (is_black(ks)) {
+      type = "lambert";
+      prm.set("albedo", {kd.x, kd.y, kd.z});
+    } else {
+      type = "phong";
+      prm.set("kd", {kd.x, kd.y, kd.z});
+      prm.set("ks", {ks.x, ks.y, ks.z});
+      prm.set("shininess", {m.shininess});
+      if (renormalize) renormalize_kd_ks(prm, Phong::kParams.data(), Phong::kParams.size());
+    }
+    try {
+      mtl_ids.push_back(add_material(m.name, make_bsdf(type, prm)));
+    } catch (const ParamError& e) {
+      std::string what = e.what();
+      if (what.find("kd + ks > 1") != std::string::npos)
+        what += "; add \"renormalize\": true to the mesh shape to scale both down";
+      fail(obj, "material '" + shown(m.name) + "'", what);
+    }
+    mtl_em.push_back(is_black(ke) ? std::nullopt : std::optional<Emission>(Emission{ke, false}));
+  }
+  std::uint32_t fallback = override_mat ? *override_mat : default_material();
+
+  Mesh mesh;
+  mesh.name = rel;
+  std::vector<std::optional<Emission>> tri_em;
+  const std::size_t nv = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3;
+  bool all_normals = true;
+  std::map<std::pair<int, int>, std::uint32_t> remap;
+  std::vector<Vec3> normals;
+  for (const auto& sh : shapes) {
+    for (std::size_t f = 0; f < sh.mesh.num_face_vertices.size(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const auto& id = sh.mesh.indices[3 * f + k];
+        if (id.vertex_index < 0 || std::size_t(id.vertex_index) >= nv)
+          fail(obj, "shape '" + shown(sh.name) + "' face " + std::to_string(f + 1),
+               "vertex index out of range (the file has " + std::to_string(nv) + " vertices)");
+        if (id.normal_index >= 0 && std::size_t(id.normal_index) >= nn)
+          fail(obj, "shape '" + shown(sh.name) + "' face " + std::to_string(f + 1), "normal index out of range");
+        if (id.normal_index < 0) all_normals = false;
+        auto key = std::make_pair(id.vertex_index, id.normal_index);
+        auto it = remap.find(key);
+        if (it == remap.end()) {
+          it = remap.emplace(key, std::uint32_t(mesh.p.size())).first;
+          const float* v = &attrib.vertices[3 * std::size_t(id.vertex_index)];
+          mesh.p.push_back(tr.point(Vec3(v[0], v[1], v[2])));
+          if (id.normal_index >= 0) {
+            const float* n = &attrib.normals[3 * std::size_t(id.normal_index)];
+            Vec3 nw = data.nan_normals.count(id.normal_index) ? Vec3(0.f) : tr.normal(Vec3(n[0], n[1], n[2]));
+            float len = glm::length(nw);
+            normals.push_back(len > 0.f && std::isfinite(len) ? nw / len : Vec3(0.f));  // zero/NaN: face normal
+          } else {
+            normals.push_back(Vec3(0.f));
+          }
+        }
+        mesh.idx.push_back(it->second);
+      }
+      int mid = sh.mesh.material_ids.empty() ? -1 : sh.mesh.material_ids[f];
+      bool from_mtl = !override_mat && mid >= 0 && std::size_t(mid) < mtl_ids.size();
+      mesh.material.push_back(from_mtl ? mtl_ids[std::size_t(mid)] : fallback);
+      tri_em.push_back(em ? em : (mid >= 0 && std::size_t(mid) < mtl_em.size() ? mtl_em[std::size_t(mid)] : std::nullopt));
+    }
+  }
+  if (mesh.idx.empty()) s["file"].error("mesh file '" + obj + "' has no faces");
+  if (all_normals) mesh.n = std::move(normals);
+  if (tri_em.empty()) tri_em.push_back(std::nullopt);
+  add_mesh(std::move(mesh), tri_em, s);
+}
+
+}  // namespace rendeq::detail

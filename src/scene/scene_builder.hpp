@@ -1,0 +1,334 @@
+#pragma once
+// The scene under construction from its JSON (internal to src/scene/): materials, shapes, lights
+// and camera. Every error names the file, the JSON pointer and the problem.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include "json_node.hpp"
+#include "rendeq/scene/lights.hpp"
+#include "rendeq/scene/scene.hpp"
+
+namespace rendeq::detail {
+
+namespace fs = std::filesystem;
+
+struct Loader {
+  std::string file;
+  fs::path base;
+  Scene& scene;
+  std::map<std::string, std::uint32_t> material_ids;
+
+  std::uint32_t add_material(const std::string& name, Bsdf b) {
+    scene.materials.push_back({name, std::move(b)});
+    return std::uint32_t(scene.materials.size() - 1);
+  }
+
+  // kd + ks > 1 creates energy and is refused (the BRDFs throw ParamError) unless the material asks
+  // for "renormalize": true, which scales kd and ks by 1/max_channel(kd + ks) (README, "Materials").
+  static void renormalize_kd_ks(Params& p, const ParamSpec* specs, std::size_t n) {
+    auto def = [&](const char* key) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::string_view(specs[i].name) == key) return specs[i].default_value;
+      return 0.f;
+    };
+    // Malformed values (not one number or an RGB triple) are left for make_bsdf to report.
+    for (const char* key : {"kd", "ks"})
+      if (p.has(key) && p.values().at(key).size() != 1 && p.values().at(key).size() != 3) return;
+    Color kd = p.color("kd", def("kd")), ks = p.color("ks", def("ks"));
+    double m = max_component(kd + ks);
+    if (!(m > 1.0)) return;
+    Color k = Color(float(1.0 / m));
+    kd *= k, ks *= k;
+    // Rounding may leave the sum a hair above 1; pull ks down to the last ulp (sum <= 1 exactly).
+    for (int c = 0; c < 3; ++c)
+      while (kd[c] + ks[c] > 1.f) ks[c] = std::nextafter(ks[c], 0.f);
+    p.set("kd", {kd.x, kd.y, kd.z});
+    p.set("ks", {ks.x, ks.y, ks.z});
+  }
+
+  Bsdf parse_bsdf(const Node& m) {
+    if (!m.j.is_object()) m.error("a material is an object with a 'type'");
+    std::string type = m.require("type").string();
+    // The parameter names of this type, to name the offending key (with a did-you-mean).
+    std::vector<std::string> names;
+    const ParamSpec* specs = nullptr;
+    std::size_t nspecs = 0;
+    for_each_bsdf_type([&]<class T>() {
+      if (type == T::kName) {
+        specs = T::kParams.data(), nspecs = T::kParams.size();
+        for (const auto& ps : T::kParams) names.emplace_back(ps.name);
+      }
+    });
+    if (!specs) m["type"].error(unknown("material type", type, bsdf_names()));
+    const bool has_kd_ks = std::find(names.begin(), names.end(), "ks") != names.end();
+    bool renormalize = false;
+    Params p;
+    for (auto it = m.j.begin(); it != m.j.end(); ++it) {
+      if (it.key() == "type") continue;
+      if (it.key() == "renormalize" && has_kd_ks) {
+        renormalize = m["renormalize"].boolean();
+        continue;
+      }
+      if (std::find(names.begin(), names.end(), it.key()) == names.end()) {
+        auto all = names;
+        all.push_back("type");
+        if (has_kd_ks) all.push_back("renormalize");
+        m[it.key()].error(unknown("key", it.key(), all, " for a " + type + " material"));
+      }
+      Node v = m[it.key()];
+      std::vector<double> x = v.numbers();
+      for (double d : x)
+        if (d < 0.0) v.error("'" + it.key() + "' must be non-negative");
+      p.set(it.key(), std::move(x));
+    }
+    if (renormalize) renormalize_kd_ks(p, specs, nspecs);
+    try {
+      return make_bsdf(type, p);
+    } catch (const ParamError& e) {
+      std::string what = e.what();
+      if (what.find("kd + ks > 1") != std::string::npos) what += "; add \"renormalize\": true to scale both down";
+      m.error(what);
+    }
+  }
+
+  std::optional<std::uint32_t> default_id;
+  std::uint32_t default_material() {
+    if (!default_id) default_id = add_material("default", Lambert{Color(0.5f)});
+    return *default_id;
+  }
+
+  std::uint32_t material_ref(const Node& shape) {
+    if (!shape.has("material")) return default_material();
+    Node m = shape["material"];
+    if (m.j.is_string()) {
+      std::string name = m.string();
+      auto it = material_ids.find(name);
+      if (it == material_ids.end()) {
+        std::vector<std::string> names;
+        for (auto& [k, v] : material_ids) names.push_back(k);
+        m.error(unknown("material", name, names));
+      }
+      return it->second;
+    }
+    return add_material("inline" + m.ptr, parse_bsdf(m));
+  }
+
+  std::optional<Emission> parse_emission(const Node& shape) {
+    if (!shape.has("emission")) return std::nullopt;
+    Node e = shape["emission"];
+    e.expect_object({"radiance", "two_sided"});
+    Emission em;
+    em.radiance = e.require("radiance").emitted("radiance");
+    if (e.has("two_sided")) em.two_sided = e["two_sided"].boolean();
+    if (is_black(em.radiance)) return std::nullopt;
+    return em;
+  }
+
+  // Adds a triangle mesh; emission (if any) turns every non-degenerate triangle into a light. With
+  // `quads`, triangles 2k and 2k+1 are the quad (v0,v1,v2), (v0,v2,v3) and become one kQuad light
+  // when the quad is a rectangle (make_quad_light).
+  void add_mesh(Mesh mesh, const std::vector<std::optional<Emission>>& tri_emission, const Node& where,
+                bool quads = false) {
+    std::size_t nt = mesh.idx.size() / 3;
+    mesh.ng.resize(nt);
+    mesh.light.assign(nt, -1);
+    for (std::size_t t = 0; t < nt; ++t) {
+      const Vec3 &a = mesh.p[mesh.idx[3 * t]], &b = mesh.p[mesh.idx[3 * t + 1]], &c = mesh.p[mesh.idx[3 * t + 2]];
+      DVec3 n = glm::cross(DVec3(b) - DVec3(a), DVec3(c) - DVec3(a));
+      double len = glm::length(n);
+      mesh.ng[t] = len > 0.0 && std::isfinite(len) ? Vec3(n / len) : Vec3(0.f);
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
+      const auto& em = tri_emission[tri_emission.size() == 1 ? 0 : t];
+      if (!em) continue;
+      const std::uint32_t* ix = &mesh.idx[3 * t];
+      Light l;
+      if (quads && t % 2 == 0 && t + 1 < nt && tri_emission.size() == 1 && ix[3] == ix[0] && ix[4] == ix[2]) {
+        const Vec3 v[4] = {mesh.p[ix[0]], mesh.p[ix[1]], mesh.p[ix[2]], mesh.p[ix[5]]};
+        if (make_quad_light(v, *em, l)) {
+          mesh.light[t] = mesh.light[t + 1] = std::int32_t(scene.lights.size());
+          scene.lights.push_back(l);
+          ++t;
+          continue;
+        }
+      }
+      if (make_triangle_light(mesh.p[ix[0]], mesh.p[ix[1]], mesh.p[ix[2]], *em, l)) {
+        mesh.light[t] = std::int32_t(scene.lights.size());
+        scene.lights.push_back(l);
+      }
+    }
+    for (const Vec3& v : mesh.p)
+      if (!is_finite(v)) where.error("mesh has a non-finite vertex position");
+    scene.meshes.push_back(std::move(mesh));
+  }
+
+  void shape_quad(const Node& s, const Transform& tr, std::uint32_t mat, const std::optional<Emission>& em) {
+    Node v = s.require("vertices");
+    v.array(4);
+    Mesh m;
+    for (std::size_t i = 0; i < 4; ++i) m.p.push_back(tr.point(v.at(i).vec3()));
+    // Split along the v0-v2 diagonal: (v0,v1,v2) and (v0,v2,v3) (README, "Conventions").
+    m.idx = {0, 1, 2, 0, 2, 3};
+    m.material.assign(2, mat);
+    add_mesh(std::move(m), {em}, s, true);
+  }
+
+  void shape_triangles(const Node& s, const Transform& tr, std::uint32_t mat, const std::optional<Emission>& em) {
+    Node v = s.require("vertices");
+    Node ix = s.require("indices");
+    Mesh m;
+    for (std::size_t i = 0; i < v.array().size(); ++i) m.p.push_back(tr.point(v.at(i).vec3()));
+    if (ix.array().size() % 3 != 0) ix.error("indices must come in threes");
+    for (std::size_t i = 0; i < ix.j.size(); ++i) {
+      double k = ix.at(i).integer("index");
+      if (k < 0 || k >= double(m.p.size()))
+        ix.at(i).error("index out of range [0, " + std::to_string(m.p.size()) + ")");
+      m.idx.push_back(std::uint32_t(k));
+    }
+    m.material.assign(m.idx.size() / 3, mat);
+    add_mesh(std::move(m), {em}, s);
+  }
+
+  void shape_box(const Node& s, const Transform& tr, std::uint32_t mat, const std::optional<Emission>& em) {
+    // Unit cube [-0.5, 0.5]^3 (before the transform), faces outward and counter-clockwise.
+    Mesh m;
+    for (int a = 0; a < 3; ++a)
+      for (float sign : {1.f, -1.f}) {
+        Vec3 n(0.f), u(0.f), v(0.f);
+        n[a] = sign;
+        u[(a + 1) % 3] = 1.f;
+        v[(a + 2) % 3] = 1.f;
+        if (sign < 0.f) std::swap(u, v);
+        Vec3 c = 0.5f * n;
+        std::uint32_t b = std::uint32_t(m.p.size());
+        for (Vec2 k : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)})
+          m.p.push_back(tr.point(c + 0.5f * k.x * u + 0.5f * k.y * v));
+        for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.idx.push_back(b + i);
+      }
+    m.material.assign(12, mat);
+    m.convex = true;  // affine maps keep the cube convex
+    add_mesh(std::move(m), {em}, s, true);
+  }
+
+  void shape_sphere(const Node& s, const Transform& tr, std::uint32_t mat, const std::optional<Emission>& em) {
+    if (!tr.uniform_scale) s["transform"].error("a sphere takes only a uniform scale, rotations and a translation");
+    Sphere sp;
+    sp.center = DVec3(tr.point(s.has("center") ? s["center"].vec3() : Vec3(0.f)));
+    double r = s.has("radius") ? s["radius"].number() : 1.0;
+    if (!(r > 0.0)) s["radius"].error("radius must be positive");
+    sp.radius = r * tr.scale;
+    sp.material = mat;
+    if (em) {
+      Light l;
+      l.type = Light::Type::kSphere;
+      l.value = em->radiance;
+      l.two_sided = em->two_sided;
+      l.p = Vec3(sp.center);
+      l.radius = float(sp.radius);
+      l.area = float(4.0 * M_PI * sp.radius * sp.radius);
+      sp.light = std::int32_t(scene.lights.size());
+      scene.lights.push_back(l);
+    }
+    scene.spheres.push_back(sp);
+  }
+
+  void shape_mesh(const Node& s, const Transform& tr, const std::optional<std::uint32_t>& override_mat,
+                  const std::optional<Emission>& em);
+
+  void parse_materials(const Node& ms) {
+    if (!ms.j.is_object()) ms.error("'materials' is an object of named materials");
+    for (auto it = ms.j.begin(); it != ms.j.end(); ++it) {
+      Node m = ms[it.key()];
+      material_ids[it.key()] = add_material(it.key(), parse_bsdf(m));
+    }
+  }
+
+  void parse_camera(const Node& c) {
+    c.expect_object({"type", "position", "look_at", "up", "fov", "height", "resolution"});
+    Camera& cam = scene.camera;
+    std::string type = c.has("type") ? c["type"].string() : "pinhole";
+    if (type == "pinhole") cam.type = Camera::Type::kPinhole;
+    else if (type == "orthographic") cam.type = Camera::Type::kOrthographic;
+    else c["type"].error("camera type must be 'pinhole' or 'orthographic', found '" + shown(type) + "'");
+    cam.position = c.require("position").vec3();
+    cam.look_at = c.require("look_at").vec3();
+    cam.up = c.has("up") ? c["up"].vec3() : Vec3(0, 1, 0);
+    if (c.has("fov")) cam.fov_deg = float(c["fov"].number_in(1e-3, 179.0, "fov (degrees)"));
+    if (c.has("height")) cam.ortho_height = float(c["height"].number_in(1e-30, 3e38, "height"));
+    if (c.has("resolution")) {
+      Node r = c["resolution"];
+      r.array(2);
+      for (std::size_t i = 0; i < 2; ++i) {
+        r.at(i).integer("resolution must be a whole number of pixels (an integer)");
+        (i ? cam.height : cam.width) = int(r.at(i).number_in(1, 65536, i ? "height" : "width"));
+      }
+    }
+    Vec3 f = cam.look_at - cam.position;
+    if (!(glm::length(f) > 0.f)) c.error("look_at must differ from position");
+    if (!(glm::length(glm::cross(glm::normalize(f), cam.up)) > 1e-6f)) c.error("up must not be parallel to the view direction");
+  }
+
+  void parse_shape(const Node& s) {
+    if (!s.j.is_object()) s.error("a shape is an object with a 'type'");
+    std::string type = s.require("type").string();
+    static const std::map<std::string, std::vector<std::string>> keys = {
+        {"quad", {"type", "name", "vertices", "material", "emission", "transform"}},
+        {"triangles", {"type", "name", "vertices", "indices", "material", "emission", "transform"}},
+        {"box", {"type", "name", "material", "emission", "transform"}},
+        {"sphere", {"type", "name", "center", "radius", "material", "emission", "transform"}},
+        {"mesh", {"type", "name", "file", "material", "emission", "transform", "renormalize"}}};
+    auto k = keys.find(type);
+    if (k == keys.end()) {
+      std::vector<std::string> names;
+      for (auto& [n, v] : keys) names.push_back(n);
+      s["type"].error(unknown("shape type", type, names));
+    }
+    s.expect_object(k->second);
+    Transform tr = s.has("transform") ? parse_transform(s["transform"]) : Transform{};
+    auto em = parse_emission(s);
+    if (type == "mesh") {
+      std::optional<std::uint32_t> mat;
+      if (s.has("material")) mat = material_ref(s);
+      shape_mesh(s, tr, mat, em);
+      return;
+    }
+    std::uint32_t mat = material_ref(s);
+    if (type == "quad") shape_quad(s, tr, mat, em);
+    else if (type == "triangles") shape_triangles(s, tr, mat, em);
+    else if (type == "box") shape_box(s, tr, mat, em);
+    else shape_sphere(s, tr, mat, em);
+  }
+
+  void parse_light(const Node& l) {
+    if (!l.j.is_object()) l.error("a light is an object with a 'type'");
+    std::string type = l.require("type").string();
+    Light light;
+    if (type == "point") {
+      l.expect_object({"type", "position", "intensity"});
+      light.type = Light::Type::kPoint;
+      light.p = l.require("position").vec3();
+      light.value = l.require("intensity").emitted("intensity");
+    } else if (type == "directional") {
+      l.expect_object({"type", "direction", "irradiance"});
+      light.type = Light::Type::kDirectional;
+      Vec3 d = l.require("direction").vec3();
+      if (!(glm::length(d) > 0.f)) l["direction"].error("direction must be non-zero");
+      light.n = glm::normalize(d);
+      light.value = l.require("irradiance").emitted("irradiance");
+    } else if (type == "environment") {
+      l.expect_object({"type", "radiance"});
+      light.type = Light::Type::kEnvironment;
+      light.value = l.require("radiance").emitted("radiance");
+      if (scene.environment >= 0) l.error("only one environment light is allowed");
+      scene.environment = int(scene.lights.size());
+    } else {
+      l["type"].error(unknown("light type", type, {"point", "directional", "environment"}) +
+                      "; area lights are shapes with an 'emission'");
+    }
+    scene.lights.push_back(light);
+  }
+};
+
+}  // namespace rendeq::detail
