@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <map>
 #include <sstream>
+#include <streambuf>
 #include "fail.hpp"
 #include "rendeq/scene/input.hpp"
 #include "rendeq/scene/loader.hpp"
@@ -16,6 +17,14 @@ namespace rendeq::detail {
 namespace fs = std::filesystem;
 
 namespace {
+
+// An istream over a string without copying it (an OBJ may be hundreds of MB).
+struct TextBuf : std::streambuf {
+  explicit TextBuf(const std::string& s) {
+    char* p = const_cast<char*>(s.data());  // read only: the get area is never written
+    setg(p, p, p + s.size());
+  }
+};
 
 // What tinyobjloader lets through is checked on the text first: it reads "nan" (and any other
 // non-number) as 0, skips faces with out-of-range indices with only a warning, and warns about a
@@ -47,7 +56,8 @@ bool parse_int(const std::string& tok, long& v) {
 // Logical lines (a trailing backslash continues a line, as tinyobjloader reads them) with their
 // 1-based number.
 template <class F> void for_each_line(const std::string& text, F&& f) {
-  std::istringstream in(text);
+  TextBuf buf(text);
+  std::istream in(&buf);
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
@@ -203,7 +213,8 @@ class MtlTexts : public tinyobj::MaterialReader {
   }
   bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                   std::map<std::string, int>* map, std::string* warn, std::string* err) override {
-    std::istringstream in(add(obj_.parent_path() / name));
+    TextBuf buf(add(obj_.parent_path() / name));
+    std::istream in(&buf);
     tinyobj::LoadMtl(map, materials, &in, warn, err);
     return true;
   }
@@ -226,7 +237,8 @@ ObjData parse_obj(const fs::path& p, const std::string& text, std::vector<std::s
   d.nan_normals = std::move(checked.nan_normals);
   // As tinyobj::ObjReader::ParseFromFile with its default config (triangulate, vertex colours), but
   // from the text and the MTL texts already read.
-  std::istringstream in(text);
+  TextBuf buf(text);
+  std::istream in(&buf);
   std::string warn, err;
   if (!tinyobj::LoadObj(&d.attrib, &d.shapes, &d.materials, &warn, &err, &in, &mtls, /*triangulate=*/true,
                         /*default_vcols_fallback=*/true))
