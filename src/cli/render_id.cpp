@@ -1,5 +1,8 @@
 #include "cli/render_id.hpp"
-#include <fstream>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cerrno>
 #include <sstream>
 #include "rendeq/io/output.hpp"
 
@@ -16,13 +19,25 @@ std::string hex(std::uint64_t v) {
   o << std::hex << v;
   return o.str();
 }
-// Hashes a file's bytes into h; false if it cannot be read.
+// Hashes a regular file's bytes into h, streaming; false if it cannot be read or is not a regular
+// file (opened without blocking, checked with fstat: a name replaced by a FIFO does not hang).
 bool hash_file(const std::string& path, std::uint64_t& h) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) h = fnv1a(buf, std::size_t(in.gcount()), h);
-  return in.eof();
+  const int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return false;
+  struct stat st{};
+  bool ok = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  static thread_local char buf[1 << 16];
+  while (ok) {
+    const ssize_t n = read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ok = n == 0;
+      break;
+    }
+    h = fnv1a(buf, std::size_t(n), h);
+  }
+  close(fd);
+  return ok;
 }
 }  // namespace
 
