@@ -104,11 +104,18 @@ int make_temp(const std::string& target, TempFile& out) {
 // The body of both write_atomically forms: `body` writes the temporary file, then it is fsync'ed,
 // closed and renamed onto the resolved target.
 void run_atomically(const std::string& path, const std::function<void(const TempFile&)>& body) {
-  const std::string target = resolve_output(path);
+  // The outputs were checked before the work (check_outputs); what changed since is a failure of the
+  // work (WriteError, exit code 1), not of the input.
+  std::string target;
+  try {
+    target = resolve_output(path);
+  } catch (const IoError& e) {
+    throw WriteError(e.what());
+  }
   struct stat st;
   const bool existed = ::lstat(target.c_str(), &st) == 0;
   if (existed && !S_ISREG(st.st_mode))
-    throw IoError(path + ": is not a regular file (rendeq writes regular files only)");
+    throw WriteError(path + ": is not a regular file (rendeq writes regular files only)");
   TempFile t;
   if (const int e = make_temp(target, t))
     throw WriteError(path + ": cannot create a temporary file beside it (" + errno_text(e) + ")");

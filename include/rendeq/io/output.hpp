@@ -42,7 +42,8 @@ std::string resolve_output(const std::string& path);
 // onto that path and fsyncs the directory (best effort). The temporary file is ".NAME.<random>.tmp",
 // created with O_CREAT|O_EXCL|O_NOFOLLOW, mode that of the existing target (else 0666 & ~umask),
 // written only through fd (never reopened by name) and removed on every error path. Errors of the
-// write (write() failing, an exception from `write`) throw WriteError naming the path.
+// write (write() failing, an exception from `write`, a target that is no longer a regular file) throw
+// WriteError naming the path.
 void write_atomically_fd(const std::string& path, const std::function<void(int fd)>& write);
 // The same for writers that need a file name (e.g. Imf::OutputFile(tmp.c_str(), ...)): `tmp` is the
 // exclusive temporary file, already created (empty) with the mode above, and the writer reopens it by
