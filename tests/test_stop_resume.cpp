@@ -287,6 +287,20 @@ TEST_CASE("option values are parsed strictly: no wrap, no saturation, no NaN", "
     CHECK(rc == 2);
     CHECK(!fs::exists(d / "o.exr"));
   }
+  // The other commands take the same strict values.
+  const std::string furnace = std::string(RENDEQ_SOURCE_DIR) + "/scenes/furnace.json";
+  for (const std::string& bad : {"converge " + furnace + " --seed -1 -o " + (d / "c"),
+                                 "converge " + furnace + " --max-time nan -o " + (d / "c"),
+                                 "ladder " + furnace + " --seed 18446744073709551616 -o " + (d / "l"),
+                                 "ladder " + furnace + " --exposure inf -o " + (d / "l"),
+                                 "merge " + (d / "p.exr") + " -o " + (d / "m.exr") + " --exposure nan",
+                                 std::string("brdf-test --seed -3"), std::string("brdf-test --theta nan")}) {
+    std::string err;
+    const int rc = rendeq_cmd(bad + " 2>&1", &err);
+    INFO(bad << " -> " << err);
+    CHECK(rc == 2);
+    CHECK((err.find("must be") != std::string::npos || err.find("not a number") != std::string::npos));
+  }
   REQUIRE(rendeq_cmd(base + " --seed 18446744073709551615") == 0);
   CHECK(exr_attrs(d / "o.exr")["rendeq:seed"] == "18446744073709551615");
 }

@@ -31,6 +31,8 @@ std::string Params::to_string() const {
 }
 
 std::string closest_name(std::string_view name, const std::vector<std::string>& candidates) {
+  // Bounded (issue 12): the candidates are BSDF and parameter names; a long name gets no suggestion.
+  if (name.size() > 64) return "";
   auto lev = [](std::string_view a, std::string_view b) {
     std::vector<std::size_t> d(b.size() + 1);
     for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 #include "cli/commands.hpp"
+#include "cli/values.hpp"
 #include "rendeq/bsdf/testing.hpp"
 #include "rendeq/io/output.hpp"
 
@@ -136,10 +137,12 @@ Command add_brdf_test_command(CLI::App& app) {
       ->take_all();
   c->add_option("--samples", a->samples, "chi-square samples per case (albedo: as many, x4 at grazing)")
       ->check(CLI::Range(std::uint64_t(1000), std::uint64_t(1) << 32));
-  c->add_option("--seed", a->seed, "random seed");
+  c->add_option_function<std::string>(
+      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1");
   c->add_option("--json", a->json, "write every result as JSON");
   c->add_option("--png-dir", a->png_dir, "directory for the histograms of failed chi-square tests");
   c->add_option("--theta", a->thetas, "outgoing polar angles in degrees (default: the grid's)")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 89.99));
   c->add_flag("--sweep", a->sweep, "the larger sweep: 15 angles from 0 to 89.9 degrees");
   c->add_flag("-q,--quiet", a->quiet, "print only failed cases and the summary");

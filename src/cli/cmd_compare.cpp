@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 #include "cli/commands.hpp"
+#include "cli/values.hpp"
 #include "rendeq/film/metrics.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/stats.hpp"
@@ -64,6 +65,7 @@ Command add_compare_command(CLI::App& app) {
   c->add_option("B", a->ref, "reference image (EXR)")->required()->check(CLI::ExistingFile);
   c->add_option("--heatmap", a->heatmap, "write a false-colour map of |A-B| with a colour bar (PNG)");
   c->add_option("--heatmap-max", a->heatmap_max, "error at the top of the colour bar (default: 99th percentile)")
+      ->check(finite_number())
       ->check(CLI::PositiveNumber);
   c->add_option("--json", a->json, "write the metrics as JSON");
   c->add_flag("-q,--quiet", a->quiet, "no table on stdout");

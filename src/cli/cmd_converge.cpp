@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include "cli/commands.hpp"
+#include "cli/values.hpp"
 #include "rendeq/analysis/convergence.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/output.hpp"
@@ -384,14 +385,18 @@ Command add_converge_command(CLI::App& app) {
   c->add_option("--estimators", a->estimators, "comma-separated: bsdf, nee, mis");
   c->add_option("--samplers", a->samplers,
                 "comma-separated: sobol (default), independent; each (estimator, sampler) pair is one series");
-  c->add_option("--max-time", a->max_time, "seconds per series (its doubling stops once exceeded)")->check(CLI::PositiveNumber);
+  c->add_option("--max-time", a->max_time, "seconds per series (its doubling stops once exceeded)")
+      ->check(finite_number())
+      ->check(CLI::PositiveNumber);
   c->add_option("--max-spp", a->max_spp, "largest spp")->check(CLI::Range(1, 1 << 20));
   c->add_option("--ref-spp", a->ref_spp, "most spp of a reference rendered for the study")->check(CLI::Range(1, 1 << 24));
   c->add_option("--ref-error", a->ref_error,
                 "estimated relative RMSE at which a reference rendered for the study stops (0: always --ref-spp)")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1.0));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
-  c->add_option("--seed", a->seed, "random seed");
+  c->add_option_function<std::string>(
+      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1");
   c->add_option("--threads", a->threads, "worker threads (0: all cores)");
   c->add_flag("!--no-local", a->local, "leave out the local models' points");
   c->add_option("--local-spp", a->local_spp, "spp of the local models' points")->check(CLI::Range(1, 1 << 16));

@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 #include "cli/commands.hpp"
+#include "cli/values.hpp"
 #include "rendeq/film/metrics.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/output.hpp"
@@ -170,9 +171,10 @@ Command add_ladder_command(CLI::App& app) {
   c->add_option("--spp", a->spp, "samples per pixel of every rung")->check(CLI::Range(1, 1 << 20));
   c->add_option("--ref-spp", a->ref_spp, "spp of the reference when it is rendered")->check(CLI::Range(1, 1 << 24));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
-  c->add_option("--seed", a->seed, "random seed");
+  c->add_option_function<std::string>(
+      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1");
   c->add_option("--threads", a->threads, "worker threads (0: all cores)");
-  c->add_option("--exposure", a->exposure, "PNG exposure in stops");
+  c->add_option("--exposure", a->exposure, "PNG exposure in stops")->check(finite_number());
   return {c, [a] { return run(*a); }};
 }
 

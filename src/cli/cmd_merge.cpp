@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <memory>
 #include "cli/commands.hpp"
+#include "cli/values.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/io/partial.hpp"
@@ -43,7 +44,7 @@ Command add_merge_command(CLI::App& app) {
   c->add_option("-o,--output", a->out, "output EXR")->required();
   c->add_flag("--variance", a->variance, "add variance-of-the-mean channels");
   c->add_option("--png", a->png, "also write a PNG preview");
-  c->add_option("--exposure", a->exposure, "PNG exposure in stops");
+  c->add_option("--exposure", a->exposure, "PNG exposure in stops")->check(finite_number());
   return {c, [a] { return run(*a); }};
 }
 

@@ -4,6 +4,7 @@
 #include "cli/commands.hpp"
 #include "rendeq/dist/mpi.hpp"
 #include "rendeq/io/output.hpp"
+#include "rendeq/scene/input.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::cli {
@@ -65,16 +66,17 @@ int run_cli(int argc, char** argv) {
     for (auto& c : commands)
       if (*c.app) return c.run();
   } catch (const CLI::Error& e) {
-    std::cerr << "rendeq: " << e.what() << "\n";
+    // Messages echo file names and values: control bytes and invalid UTF-8 are escaped (input.hpp).
+    std::cerr << "rendeq: " << printable(e.what()) << "\n";
     return 2;
   } catch (const SceneError& e) {
-    std::cerr << "rendeq: " << e.what() << "\n";
+    std::cerr << "rendeq: " << printable(e.what()) << "\n";
     return 2;
   } catch (const IoError& e) {
-    std::cerr << "rendeq: " << e.what() << "\n";
+    std::cerr << "rendeq: " << printable(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "rendeq: error: " << e.what() << "\n";
+    std::cerr << "rendeq: error: " << printable(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -9,6 +9,7 @@
 #include <charconv>
 #include <map>
 #include "rendeq/io/output.hpp"
+#include "exr_stream.hpp"
 
 namespace rendeq {
 
@@ -46,7 +47,7 @@ void write_partial(const std::string& path, const Film& film, const PartialInfo&
         planes[(2 * 3 + c) * 4 + l][i] = std::uint32_t(p.odd[c] >> (32 * l));
       }
   }
-  write_atomically(path, [&](const std::string& tmp) {
+  write_exr_stream(path, [&](Imf::OStream& os) {
     Imf::Header header(w, h);
     header.compression() = Imf::ZIP_COMPRESSION;
     header.insert("rendeq:partial", Imf::StringAttribute("1"));
@@ -67,7 +68,7 @@ void write_partial(const std::string& path, const Film& film, const PartialInfo&
           auto* base = reinterpret_cast<char*>(planes[(m * 3 + c) * 4 + l].data());
           fb.insert(name, Imf::Slice(Imf::UINT, base, sizeof(std::uint32_t), sizeof(std::uint32_t) * std::size_t(w)));
         }
-    Imf::OutputFile file(tmp.c_str(), header);
+    Imf::OutputFile file(os, header);
     file.setFrameBuffer(fb);
     file.writePixels(h);
   });
