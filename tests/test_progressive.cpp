@@ -85,22 +85,4 @@ TEST_CASE("a target error is reached: the error it promised, measured against a 
   CHECK(measured >= r.stats.estimated_rel_error / 1.5);
 }
 
-TEST_CASE("Ctrl-C writes the image so far with its true spp and exits with 130", "[progressive][cli]") {
-  namespace fs = std::filesystem;
-  fs::path d = fs::temp_directory_path() / "rendeq-test-sigint";
-  fs::remove_all(d);
-  fs::create_directories(d);
-  const std::string out = (d / "int.exr").string();
-  // SIGINT after 1.5 s of a 60 s budget; --preserve-status returns rendeq's own exit code.
-  std::string cmd = "timeout --preserve-status -s INT 1.5 " + std::string(RENDEQ_BINARY) + " render " +
-                    source_path("scenes/cornell-box.json") + " -q --resolution 64x64 --time 60 -o " + out +
-                    " > /dev/null 2>&1";
-  int rc = std::system(cmd.c_str());
-  REQUIRE(WIFEXITED(rc));
-  CHECK(WEXITSTATUS(rc) == 130);
-  REQUIRE(fs::exists(out));
-  std::map<std::string, std::string> attrs;
-  Image img = read_exr(out, "", &attrs);
-  CHECK(std::stoi(attrs["rendeq:spp"]) >= 1);
-  CHECK(attrs["rendeq:stop_reason"] == "interrupted");
-}
+// Ctrl-C and SIGTERM during a render: tests/test_stop_resume.cpp.

@@ -88,6 +88,13 @@ struct Proc {
 
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
+// Waits (at most 60 s) until `path` exists: a checkpoint written after the first pass, so that a
+// signal sent then does not fall into the first pass (which it would cut, writing nothing).
+void wait_for(const std::string& path) {
+  auto t0 = Clock::now();
+  while (!fs::exists(path) && std::chrono::duration<double>(Clock::now() - t0).count() < 60) sleep_s(0.02);
+}
+
 std::map<std::string, std::string> exr_attrs(const std::string& path, Image* img = nullptr) {
   std::map<std::string, std::string> attrs;
   Image i = read_exr(path, "", &attrs);
@@ -108,8 +115,10 @@ int rendeq_cmd(const std::string& args, std::string* err = nullptr) {
 }
 
 // A render of the Cornell box that takes seconds: 64x64 and many samples.
+// With a checkpoint after every pass beside `out` (NAME.ck), to know when the first pass is done.
 std::vector<std::string> long_render(const std::string& out, int spp = 100000) {
-  return {"render", kBox, "--resolution", "64x64", "--spp", std::to_string(spp), "--threads", "2", "-q", "-o", out};
+  return {"render", kBox, "--resolution", "64x64", "--spp", std::to_string(spp), "--threads", "2", "-q",
+          "--checkpoint", out + ".ck", "--checkpoint-every", "0", "-o", out};
 }
 
 }  // namespace
@@ -117,8 +126,11 @@ std::vector<std::string> long_render(const std::string& out, int spp = 100000) {
 TEST_CASE("SIGTERM and SIGINT write the render done so far with its true spp, exit 128 + signal", "[stop][cli]") {
   for (int sig : {SIGTERM, SIGINT}) {
     Dir d("sig" + std::to_string(sig));
-    Proc p(long_render(d / "out.exr"), d / "err.txt");
-    sleep_s(1.5);
+    auto args = long_render(d / "out.exr");
+    if (sig == SIGINT) *(std::find(args.begin(), args.end(), "--spp")) = "--time", args[5] = "60";  // progressive
+    Proc p(args, d / "err.txt");
+    wait_for(d / "out.exr.ck");
+    sleep_s(0.5);
     kill(p.pid, sig);
     const int rc = p.wait(20);
     INFO("signal " << sig << ", stderr: " << p.err());
@@ -129,7 +141,11 @@ TEST_CASE("SIGTERM and SIGINT write the render done so far with its true spp, ex
     CHECK(spp > 0);
     CHECK(spp < 100000);
     CHECK(attrs["rendeq:stop_reason"] == "interrupted");
-    CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr"});  // no temporary left behind
+    // No temporary left behind; the checkpoint holds the same samples.
+    CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr", "out.exr.ck"});
+    PartialInfo ck;
+    read_partial(d / "out.exr.ck", ck);
+    CHECK(ck.end == std::uint64_t(spp));
   }
 }
 
@@ -139,7 +155,8 @@ TEST_CASE("an interrupted partial render records the range it holds; merge refus
   args.insert(args.end(), {"--samples", "0:100000"});
   args.erase(std::find(args.begin(), args.end(), "--spp"), std::find(args.begin(), args.end(), "--spp") + 2);
   Proc p(args, d / "err.txt");
-  sleep_s(1.5);
+  wait_for(d / "a.exr.ck");
+  sleep_s(0.5);
   kill(p.pid, SIGINT);
   const int rc = p.wait(20);
   INFO("stderr: " << p.err());
@@ -163,7 +180,7 @@ TEST_CASE("an interrupted partial render records the range it holds; merge refus
 TEST_CASE("a SIGINT inherited as ignored stays ignored", "[stop][cli]") {
   Dir d("ignored");
   Proc p(long_render(d / "out.exr", 600), d / "err.txt", /*ignore_int=*/true);
-  sleep_s(0.5);
+  wait_for(d / "out.exr.ck");
   kill(p.pid, SIGINT);
   const int rc = p.wait(120);
   INFO("stderr: " << p.err());
@@ -206,6 +223,22 @@ TEST_CASE("two signals stop at once: the old output stays, no temporary is left"
   CHECK(rc == 130);
   CHECK(read_text(d / "out.exr") == "previous output");
   CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr"});
+}
+
+TEST_CASE("a signal to any other command leaves no temporary behind", "[stop][cli]") {
+  // converge writes files all along (cached renders, tables): SIGTERM at a few times, none left over.
+  for (double when : {0.7, 1.3, 2.1}) {
+    Dir d("converge" + std::to_string(int(when * 10)));
+    Proc p({"converge", std::string(RENDEQ_SOURCE_DIR) + "/scenes/furnace.json", "--resolution", "32x32",
+            "--max-time", "30", "--max-spp", "4096", "--threads", "2", "-o", d / "out"},
+           d / "err.txt");
+    sleep_s(when);
+    kill(p.pid, SIGTERM);
+    const int rc = p.wait(20);
+    INFO("SIGTERM at " << when << " s; stderr: " << p.err());
+    CHECK(rc == 143);
+    for (auto& e : fs::recursive_directory_iterator(d.dir)) CHECK(e.path().extension() != ".tmp");
+  }
 }
 
 TEST_CASE("kill -9 at a random time, resume: bit-identical to one uninterrupted render", "[stop][cli][checkpoint]") {

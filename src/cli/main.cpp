@@ -2,6 +2,7 @@
 #include <iostream>
 #include <vector>
 #include "cli/commands.hpp"
+#include "cli/signals.hpp"
 #include "rendeq/dist/mpi.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/input.hpp"
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
       }
     }
   }
+  cli::exit_cleanly_on_signals();
   int rc = run_cli(argc, argv);
   if (cli::g_share) {
     cli::g_share.reset();

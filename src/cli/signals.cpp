@@ -25,17 +25,27 @@ extern "C" void on_stop_signal(int sig) {
   _exit(128 + sig);
 }
 
-bool install(int sig, struct sigaction& old) {
+extern "C" void on_exit_signal(int sig) {
+  remove_pending_temporaries();
+  _exit(128 + sig);
+}
+
+bool install(int sig, struct sigaction& old, void (*handler)(int) = on_stop_signal) {
   struct sigaction now{};
   sigaction(sig, nullptr, &old);
   if (old.sa_handler == SIG_IGN) return false;  // inherited as ignored: stays ignored
-  now.sa_handler = on_stop_signal;
+  now.sa_handler = handler;
   sigemptyset(&now.sa_mask);
   now.sa_flags = SA_RESTART;
   sigaction(sig, &now, nullptr);
   return true;
 }
 }  // namespace
+
+void exit_cleanly_on_signals() {
+  struct sigaction old{};
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) install(sig, old, on_exit_signal);
+}
 
 StopSignals::StopSignals() {
   g_stop = false;

@@ -9,6 +9,11 @@
 
 namespace rendeq::cli {
 
+// For every command: SIGINT, SIGTERM and SIGHUP remove the temporaries being written and exit with
+// 128 + the signal (signals ignored when rendeq started stay ignored). `render` replaces this with
+// StopSignals while it renders.
+void exit_cleanly_on_signals();
+
 class StopSignals {
  public:
   StopSignals();   // installs the handlers
