@@ -6,6 +6,8 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "temp_dir.hpp"
+
 namespace rendeq::testing {
 int run_command(const std::string& cmd, std::string* output);
 std::string read_text(const std::string& path);
@@ -16,25 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path dir;
-  TempDir() {
-    dir = fs::temp_directory_path() / ("rendeq-badinput-" + std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~TempDir() { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return (dir / name).string();
-  }
-  // Everything in the directory except the given inputs.
-  std::vector<std::string> files() const {
-    std::vector<std::string> out;
-    for (auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
+struct BadInputDir : rendeq::testing::TempDir {
+  BadInputDir() : rendeq::testing::TempDir("badinput") {}
 };
 
 const std::string kBin = RENDEQ_BINARY;
@@ -63,7 +48,7 @@ void expect_usage_error(const Run& r, const std::string& part) {
 }  // namespace
 
 TEST_CASE("CLI: a bad scene exits 2 with one line and leaves no output behind", "[badinput][sanitize]") {
-  TempDir t;
+  BadInputDir t;
   std::string bad = t.write("bad.json", R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fvo": 30}})");
   std::string out = (t.dir / "out.exr").string();
   std::string old = t.write("old.exr", "OLD IMAGE");
@@ -81,7 +66,7 @@ TEST_CASE("CLI: a bad scene exits 2 with one line and leaves no output behind", 
 }
 
 TEST_CASE("CLI: a missing scene file or mesh exits 2", "[badinput]") {
-  TempDir t;
+  BadInputDir t;
   expect_usage_error(run_rendeq("render " + (t.dir / "none.json").string() + " -o " + (t.dir / "o.exr").string() + " -q"),
                      "none.json: cannot open the scene file");
   std::string s = t.write("m.json", R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0]},
@@ -91,7 +76,7 @@ TEST_CASE("CLI: a missing scene file or mesh exits 2", "[badinput]") {
 }
 
 TEST_CASE("CLI: an unwritable output is refused before the render starts", "[badinput]") {
-  TempDir t;
+  BadInputDir t;
   const std::string scene = kSrc + "/scenes/cornell-box.json";
   // 2^24 spp at 256x256 would take days: a quick exit proves the check comes first.
   for (std::string opt : {std::string("-o /nonexistent-dir/out.exr"), "-o " + t.dir.string(),
@@ -119,7 +104,7 @@ TEST_CASE("CLI: CLI11's own errors map to exit code 2", "[badinput]") {
 }
 
 TEST_CASE("CLI: a 100000x100000 image is refused before it allocates", "[badinput][hard]") {
-  TempDir t;
+  BadInputDir t;
   const std::string scene = kSrc + "/scenes/cornell-box.json";
   const std::string out = " -o " + (t.dir / "big.exr").string() + " -q";
   // Under a 2 GB address-space limit: 1e10 pixels would need 240 GB for image and variance.

@@ -15,6 +15,8 @@
 #include "rendeq/scene/input.hpp"
 #include "rendeq/scene/loader.hpp"
 
+#include "temp_dir.hpp"
+
 namespace rendeq::testing {
 int run_command(const std::string& cmd, std::string* output);
 }  // namespace rendeq::testing
@@ -24,19 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path dir;
-  TempDir() {
-    dir = fs::temp_directory_path() / ("rendeq-inputs-" + std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~TempDir() { fs::remove_all(dir); }
-  std::string path(const std::string& name) const { return (dir / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return path(name);
-  }
+// The temporary directory with FIFOs and device nodes made in it.
+struct InputDir : rendeq::testing::TempDir {
+  InputDir() : rendeq::testing::TempDir("inputs") {}
   std::string fifo(const std::string& name) const {
     REQUIRE(::mkfifo(path(name).c_str(), 0600) == 0);
     return path(name);
@@ -95,7 +87,7 @@ const std::string kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 }  // namespace
 
 TEST_CASE("inputs: a FIFO as scene, OBJ or MTL is refused at once, never opened", "[inputs][sanitize]") {
-  TempDir t;
+  InputDir t;
   // Opening a FIFO for reading blocks until a writer comes: any hang here is the bug.
   auto t0 = std::chrono::steady_clock::now();
   expect_parts(load_file_error(t.fifo("scene.json")), {"scene.json: cannot open the scene file: it is not a regular file (a FIFO)"});
@@ -111,7 +103,7 @@ TEST_CASE("inputs: a FIFO as scene, OBJ or MTL is refused at once, never opened"
 }
 
 TEST_CASE("inputs: a device node as scene, OBJ or MTL is 'not a regular file', not 'does not exist'", "[inputs][sanitize]") {
-  TempDir t;
+  InputDir t;
   const std::string zero = t.zero_device("zero");
   if (zero.empty()) return;
   // Read to the end, /dev/zero grew to 780 MB and ended in bad_alloc.
@@ -124,7 +116,7 @@ TEST_CASE("inputs: a device node as scene, OBJ or MTL is 'not a regular file', n
 }
 
 TEST_CASE("inputs: a directory or a missing file is named as such", "[inputs][sanitize]") {
-  TempDir t;
+  InputDir t;
   fs::create_directories(t.dir / "d.json");
   // Today's message was a JSON syntax error at 1:1.
   expect_parts(load_file_error(t.path("d.json")), {"d.json: cannot open the scene file: it is a directory"});
@@ -137,7 +129,7 @@ TEST_CASE("inputs: a directory or a missing file is named as such", "[inputs][sa
 }
 
 TEST_CASE("inputs: a scene or MTL over the size limit is refused before it is read", "[inputs][sanitize]") {
-  TempDir t;
+  InputDir t;
   // Sparse files (resize_file is ftruncate): no disk is used, and nothing is read.
   std::ofstream(t.dir / "big.json").close();
   fs::resize_file(t.dir / "big.json", kMaxSceneBytes + 1);
@@ -156,7 +148,7 @@ TEST_CASE("inputs: a scene or MTL over the size limit is refused before it is re
 }
 
 TEST_CASE("inputs: every file read is recorded in Scene::inputs, each once", "[inputs][sanitize]") {
-  TempDir t;
+  InputDir t;
   t.write("a.mtl", "newmtl a\nKd 0.5 0.5 0.5\n");
   t.write("uses.obj", "mtllib a.mtl\nusemtl a\n" + kTriangle);
   const std::string scene = t.write("s.json", mesh_scene("uses.obj"));
@@ -219,7 +211,7 @@ TEST_CASE("inputs: control bytes and invalid UTF-8 are escaped in messages", "[i
   expect_parts(msg, {"unknown shape type 'sph\\x1bere' (did you mean 'sphere'?)"});
   CHECK(msg.find('\x1b') == std::string::npos);
   // In an OBJ: an invalid UTF-8 byte (0xff), DEL and ESC in a vertex component; valid UTF-8 stays.
-  TempDir t;
+  InputDir t;
   t.write("ctl.obj", "v 0 0 \xff\x7f\x1b\xc3\xa9\n" + kTriangle);
   msg = load_text_error(mesh_scene("ctl.obj"), t.path("s.json"));
   expect_parts(msg, {"ctl.obj:1: vertex component '\\xff\\x7f\\x1b\xc3\xa9' is not a finite number"});
@@ -233,7 +225,7 @@ TEST_CASE("inputs: an integer given as 1.5 is 'must be an integer'", "[inputs][s
   expect_parts(msg, {"int.json: /shapes/0/indices/1: index must be an integer, got 1.5"});
   msg = load_text_error(R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "resolution": [8, 2.25]}})", "int.json");
   expect_parts(msg, {"int.json: /camera/resolution/1: resolution must be a whole number of pixels (an integer), got 2.25"});
-  TempDir t;
+  InputDir t;
   t.write("i.mtl", "newmtl a\nillum 1.5\n");
   t.write("i.obj", "mtllib i.mtl\n" + kTriangle);
   expect_parts(load_text_error(mesh_scene("i.obj"), t.path("s.json")), {"i.mtl:2: 'illum' must be an integer, got 1.5"});
@@ -252,7 +244,7 @@ TEST_CASE("inputs: emission that makes every sample non-finite is refused", "[in
   expect_parts(load_text_error(with(R"("lights": [{"type": "environment", "radiance": 1e38}])"), "e.json"),
                {"e.json: /lights/0/radiance: radiance 1e+38 is above the limit of 1e30"});
   CHECK(load_text_error(with(R"("shapes": [{"type": "sphere", "emission": {"radiance": 1e30}}])"), "e.json").empty());
-  TempDir t;
+  InputDir t;
   t.write("ke.mtl", "newmtl a\nKe 1 1e31 1\n");
   t.write("ke.obj", "mtllib ke.mtl\nusemtl a\n" + kTriangle);
   expect_parts(load_text_error(mesh_scene("ke.obj"), t.path("s.json")), {"ke.mtl:2: 'Ke' value 1e31 is above the limit of 1e30"});
@@ -274,7 +266,7 @@ Run rendeq_cli(const std::string& args) {
 }  // namespace
 
 TEST_CASE("inputs CLI: a FIFO, a device or a directory as scene exits 2 at once", "[inputs]") {
-  TempDir t;
+  InputDir t;
   const std::string out = " -o " + t.path("o.exr") + " -q";
   std::vector<std::pair<std::string, std::string>> cases{{t.fifo("f.json"), "is not a regular file (a FIFO)"},
                                                          {t.path("d.json"), "is a directory"}};
@@ -291,7 +283,7 @@ TEST_CASE("inputs CLI: a FIFO, a device or a directory as scene exits 2 at once"
 }
 
 TEST_CASE("inputs CLI: --resolution is parsed with overflow detection", "[inputs]") {
-  TempDir t;
+  InputDir t;
   const std::string scene = std::string(RENDEQ_SOURCE_DIR) + "/scenes/cornell-box.json";
   const std::string out = " -o " + t.path("o.exr") + " -q --spp 1";
   // sscanf's %d wrapped 4294967297 to 1: a 1x1 render with exit code 0.
@@ -310,7 +302,7 @@ TEST_CASE("inputs CLI: --resolution is parsed with overflow detection", "[inputs
 }
 
 TEST_CASE("inputs CLI: emission of 3e38 exits 2 instead of rendering black", "[inputs]") {
-  TempDir t;
+  InputDir t;
   const std::string scene = t.write("e.json", "{" + kCamera + R"(, "shapes": [{"type": "sphere", "emission": {"radiance": 3e38}}]})");
   Run r = rendeq_cli("render " + scene + " -o " + t.path("o.exr") + " -q --spp 1");
   INFO("stderr: " << r.err);

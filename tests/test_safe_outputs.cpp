@@ -18,6 +18,8 @@
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/stats.hpp"
 
+#include "temp_dir.hpp"
+
 namespace rendeq::testing {
 int run_command(const std::string& cmd, std::string* output);
 std::string read_text(const std::string& path);
@@ -34,26 +36,6 @@ const char* kScene = R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0],
   "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
   "lights": [{"type": "point", "position": [2, 4, 2], "intensity": [20, 20, 20]}]})";
 
-struct TempDir {
-  fs::path dir;
-  explicit TempDir(const std::string& tag) {
-    dir = fs::temp_directory_path() / ("rendeq-outputs-" + tag + "-" + std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~TempDir() { fs::remove_all(dir); }
-  std::string path(const std::string& name) const { return (dir / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return path(name);
-  }
-  std::vector<std::string> files() const {
-    std::vector<std::string> out;
-    for (auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-};
 
 struct Run {
   int rc;
@@ -89,7 +71,7 @@ mode_t current_umask() {
 }  // namespace
 
 TEST_CASE("outputs: an output naming the scene file is refused and the scene is unchanged", "[outputs]") {
-  TempDir t("scene");
+  TempDir t("outputs-scene");
   const std::string scene = t.write("s.json", kScene);
   fs::create_directories(t.dir / "sub");
   fs::create_symlink("s.json", t.dir / "link.json");
@@ -109,7 +91,7 @@ TEST_CASE("outputs: an output naming the scene file is refused and the scene is 
 }
 
 TEST_CASE("outputs: two outputs naming the same file are refused", "[outputs]") {
-  TempDir t("same");
+  TempDir t("outputs-same");
   t.write("s.json", kScene);
   const std::string old = t.write("x.exr", "OLD");
   fs::create_symlink("x.exr", t.dir / "y.exr");
@@ -123,7 +105,7 @@ TEST_CASE("outputs: two outputs naming the same file are refused", "[outputs]") 
 }
 
 TEST_CASE("outputs: a mesh or MTL file of the scene is never an output", "[outputs]") {
-  TempDir t("mesh");
+  TempDir t("outputs-mesh");
   const std::string obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
   const std::string mtl = "newmtl red\nKd 0.5 0.1 0.1\n";
   t.write("m.obj", obj);
@@ -140,7 +122,7 @@ TEST_CASE("outputs: a mesh or MTL file of the scene is never an output", "[outpu
 }
 
 TEST_CASE("outputs: merge never overwrites one of its partial renders", "[outputs]") {
-  TempDir t("merge");
+  TempDir t("outputs-merge");
   t.write("s.json", kScene);
   REQUIRE(run_in(t, "render s.json -q --samples 0:1 -o p0.exr").rc == 0);
   REQUIRE(run_in(t, "render s.json -q --samples 1:2 -o p1.exr").rc == 0);
@@ -154,7 +136,7 @@ TEST_CASE("outputs: merge never overwrites one of its partial renders", "[output
 }
 
 TEST_CASE("outputs: a device, FIFO or directory is never replaced", "[outputs]") {
-  TempDir t("special");
+  TempDir t("outputs-special");
   t.write("s.json", kScene);
   REQUIRE(::mkfifo(t.path("fifo").c_str(), 0644) == 0);
   fs::create_directories(t.dir / "dir");
@@ -178,7 +160,7 @@ TEST_CASE("outputs: a device, FIFO or directory is never replaced", "[outputs]")
 }
 
 TEST_CASE("outputs: a symlink output replaces its target's content and stays a symlink", "[outputs]") {
-  TempDir t("symlink");
+  TempDir t("outputs-symlink");
   t.write("s.json", kScene);
   t.write("real.exr", "OLD");
   fs::create_symlink("real.exr", t.dir / "link.exr");
@@ -196,7 +178,7 @@ TEST_CASE("outputs: a symlink output replaces its target's content and stays a s
 
 TEST_CASE("outputs: no temporary is left after a success; the old mode is kept, a new file gets 0666 & ~umask",
           "[outputs]") {
-  TempDir t("success");
+  TempDir t("outputs-success");
   t.write("s.json", kScene);
   t.write("o.exr", "OLD");
   ::chmod(t.path("o.exr").c_str(), 0640);
@@ -211,7 +193,7 @@ TEST_CASE("outputs: no temporary is left after a success; the old mode is kept, 
 }
 
 TEST_CASE("outputs: a file name that is not UTF-8 does not make --stats fail", "[outputs]") {
-  TempDir t("utf8");
+  TempDir t("outputs-utf8");
   t.write("sc\xff.json", kScene);
   Run r = run_in(t, "render 'sc\xff.json' --spp 1 -q -o 'o\xff.exr' --png 'p\xfe.png' --stats 'st\xff.json'");
   INFO(r.err);
@@ -251,7 +233,7 @@ Run rendeq_with_file_limit(const TempDir& t, std::vector<std::string> args, rlim
 
 TEST_CASE("outputs: a write that fails (file too large, as a full disk) exits 1, leaves the old file and no temporary",
           "[outputs]") {
-  TempDir t("efbig");
+  TempDir t("outputs-efbig");
   t.write("s.json", kScene);
   const std::string old = t.write("o.exr", "OLD IMAGE");
   Run r = rendeq_with_file_limit(t, {"render", "s.json", "--spp", "1", "-q", "--resolution", "128x128", "-o", "o.exr"}, 2048);
@@ -271,7 +253,7 @@ TEST_CASE("outputs: a write that fails (file too large, as a full disk) exits 1,
 
 TEST_CASE("outputs: the temporary file is created exclusively and never through a planted symlink",
           "[outputs][sanitize]") {
-  TempDir t("excl");
+  TempDir t("outputs-excl");
   const std::string victim = t.write("victim", "SECRET");
   fs::create_symlink("victim", t.dir / "planted");
   fs::create_symlink("nowhere", t.dir / "dangling");
@@ -300,7 +282,7 @@ TEST_CASE("outputs: the temporary file is created exclusively and never through 
 }
 
 TEST_CASE("outputs: writers replace the file atomically, keep its mode and leave no temporary", "[outputs][sanitize]") {
-  TempDir t("writers");
+  TempDir t("outputs-writers");
   const std::string p = t.write("a.txt", "OLD");
   ::chmod(p.c_str(), 0640);
   write_text(p, "NEW");
@@ -330,7 +312,7 @@ TEST_CASE("outputs: writers replace the file atomically, keep its mode and leave
 }
 
 TEST_CASE("outputs: remove_pending_temporaries removes the temporary of a write in progress", "[outputs][sanitize]") {
-  TempDir t("signal");
+  TempDir t("outputs-signal");
   const std::string p = t.write("o.txt", "OLD");
   std::size_t during = 0, after = 0;
   CHECK_THROWS_AS(write_atomically_fd(p, [&](int fd) {
@@ -347,7 +329,7 @@ TEST_CASE("outputs: remove_pending_temporaries removes the temporary of a write 
 }
 
 TEST_CASE("outputs: a PNG or text write past RLIMIT_FSIZE fails cleanly (in a child process)", "[outputs][sanitize]") {
-  TempDir t("efbig-unit");
+  TempDir t("outputs-efbig-unit");
   const std::string png = t.write("o.png", "OLD PNG"), txt = t.write("o.txt", "OLD TEXT");
   std::vector<unsigned char> noise(3 * 256 * 256);
   std::uint32_t x = 2463534242u;  // xorshift32 [Marsaglia 2003]: incompressible bytes, a PNG of ~200 KB

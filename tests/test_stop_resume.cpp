@@ -15,6 +15,7 @@
 #include <thread>
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/partial.hpp"
+#include "temp_dir.hpp"
 
 namespace rendeq::testing {
 int run_command(const std::string& cmd, std::string* output);
@@ -31,21 +32,10 @@ namespace {
 const std::string kBin = RENDEQ_BINARY;
 const std::string kBox = std::string(RENDEQ_SOURCE_DIR) + "/scenes/cornell-box.json";
 
-struct Dir {
-  fs::path dir;
-  explicit Dir(const std::string& tag) {
-    dir = fs::temp_directory_path() / ("rendeq-stop-" + tag + "-" + std::to_string(getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Dir() { fs::remove_all(dir); }
-  std::string operator/(const std::string& n) const { return (dir / n).string(); }
-  std::vector<std::string> files() const {
-    std::vector<std::string> out;
-    for (auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
+// A temporary directory; d / "name" is the path of a file in it.
+struct Dir : TempDir {
+  explicit Dir(const std::string& tag) : TempDir("stop-" + tag) {}
+  std::string operator/(const std::string& n) const { return path(n); }
 };
 
 // A rendeq process with stderr in a file; SIGINT ignored if asked (as for a background job).
