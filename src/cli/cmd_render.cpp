@@ -262,9 +262,10 @@ int run(const RenderArgs& a) {
   st.share = share;
   const bool writer = !share || share->rank() == 0;
 
-  // What identifies these samples, for partials and checkpoints.
+  // What identifies these samples, for partials and checkpoints (hashing every input file: only then).
   PartialInfo info;
-  if (!local) info = {std::uint64_t(st.sample_begin), 0, sample_key(*scene, a, st), st.seed, a.sampler, a.scene, build_id()};
+  if (range_end > 0 || !a.checkpoint.empty() || !a.resume.empty())
+    info = {std::uint64_t(st.sample_begin), 0, sample_key(*scene, a, st), st.seed, a.sampler, a.scene, build_id()};
   Film resumed;
   if (!a.resume.empty()) load_resume(a, info, range_end, st, resumed);
   auto write_checkpoint = [&](const Film& film, int spp) {
