@@ -62,9 +62,9 @@ void check_memory(const Camera& cam, const RenderArgs& a, bool local) {
   const double have = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
   if (have > 0 && need > have) {
     char msg[200];
-    std::snprintf(msg, sizeof msg, "%dx%d needs %.1f GiB for its film, more than this machine's %.1f GiB of memory",
+    std::snprintf(msg, sizeof msg, "%dx%d pixels need %.1f GiB, more than this machine's %.1f GiB of memory",
                   cam.width, cam.height, need / 1073741824.0, have / 1073741824.0);
-    throw CLI::ValidationError("--resolution", msg);
+    throw CLI::ValidationError("film", msg);
   }
 }
 
