@@ -6,12 +6,7 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "temp_dir.hpp"
-
-namespace rendeq::testing {
-int run_command(const std::string& cmd, std::string* output);
-std::string read_text(const std::string& path);
-}  // namespace rendeq::testing
+#include "cli_support.hpp"
 
 using namespace rendeq::testing;
 namespace fs = std::filesystem;

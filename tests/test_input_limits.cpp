@@ -15,11 +15,7 @@
 #include "rendeq/scene/input.hpp"
 #include "rendeq/scene/loader.hpp"
 
-#include "temp_dir.hpp"
-
-namespace rendeq::testing {
-int run_command(const std::string& cmd, std::string* output);
-}  // namespace rendeq::testing
+#include "cli_support.hpp"
 
 using namespace rendeq;
 namespace fs = std::filesystem;

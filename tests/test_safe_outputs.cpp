@@ -18,12 +18,7 @@
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/stats.hpp"
 
-#include "temp_dir.hpp"
-
-namespace rendeq::testing {
-int run_command(const std::string& cmd, std::string* output);
-std::string read_text(const std::string& path);
-}  // namespace rendeq::testing
+#include "cli_support.hpp"
 
 using namespace rendeq;
 using namespace rendeq::testing;

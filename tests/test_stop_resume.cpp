@@ -15,12 +15,7 @@
 #include <thread>
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/partial.hpp"
-#include "temp_dir.hpp"
-
-namespace rendeq::testing {
-int run_command(const std::string& cmd, std::string* output);
-std::string read_text(const std::string& path);
-}  // namespace rendeq::testing
+#include "cli_support.hpp"
 
 using namespace rendeq;
 using namespace rendeq::testing;
@@ -178,41 +173,27 @@ TEST_CASE("a SIGINT inherited as ignored stays ignored", "[stop][cli]") {
   CHECK(exr_attrs(d / "out.exr")["rendeq:spp"] == "600");
 }
 
-TEST_CASE("the first pass of a big image is cut promptly; nothing is written, the old output stays", "[stop][cli]") {
-  Dir d("firstpass");
-  {
-    std::ofstream(d / "out.exr") << "previous output";
+TEST_CASE("the first pass of a big image is cut promptly, by one signal or two; nothing is written, the old output stays",
+          "[stop][cli]") {
+  for (int signals : {1, 2}) {
+    Dir d("firstpass" + std::to_string(signals));
+    {
+      std::ofstream(d / "out.exr") << "previous output";
+    }
+    // One sample of 2048x2048 takes seconds; one signal cuts the pass at the next tile, a second exits at once.
+    Proc p({"render", kBox, "--resolution", "2048x2048", "--spp", "4", "--threads", "2", "-q", "-o", d / "out.exr"},
+           d / "err.txt");
+    sleep_s(1.0);
+    for (int i = 0; i < signals; ++i) kill(p.pid, SIGINT);
+    auto t0 = Clock::now();
+    const int rc = p.wait(30);
+    const double after = std::chrono::duration<double>(Clock::now() - t0).count();
+    INFO(signals << " signal(s); stderr: " << p.err());
+    CHECK(rc == 130);
+    CHECK(after < 3.0);  // the pass itself takes several seconds on 2 cores
+    CHECK(read_text(d / "out.exr") == "previous output");
+    CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr"});  // no temporary left
   }
-  // One sample of 2048x2048 takes seconds; the pass is cut at the next tile.
-  Proc p({"render", kBox, "--resolution", "2048x2048", "--spp", "4", "--threads", "2", "-q", "-o", d / "out.exr"},
-         d / "err.txt");
-  sleep_s(1.0);
-  kill(p.pid, SIGINT);
-  auto t0 = Clock::now();
-  const int rc = p.wait(30);
-  const double after = std::chrono::duration<double>(Clock::now() - t0).count();
-  INFO("stderr: " << p.err());
-  CHECK(rc == 130);
-  CHECK(after < 3.0);  // the pass itself takes several seconds on 2 cores
-  CHECK(read_text(d / "out.exr") == "previous output");
-  CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr"});
-}
-
-TEST_CASE("two signals stop at once: the old output stays, no temporary is left", "[stop][cli]") {
-  Dir d("twice");
-  {
-    std::ofstream(d / "out.exr") << "previous output";
-  }
-  Proc p({"render", kBox, "--resolution", "2048x2048", "--spp", "4", "--threads", "2", "-q", "-o", d / "out.exr"},
-         d / "err.txt");
-  sleep_s(1.0);
-  kill(p.pid, SIGINT);
-  kill(p.pid, SIGINT);
-  const int rc = p.wait(30);
-  INFO("stderr: " << p.err());
-  CHECK(rc == 130);
-  CHECK(read_text(d / "out.exr") == "previous output");
-  CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr"});
 }
 
 TEST_CASE("a signal to any other command leaves no temporary behind", "[stop][cli]") {

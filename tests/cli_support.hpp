@@ -1,6 +1,7 @@
 #pragma once
-// A temporary directory for one test (removed with everything in it at the end): tests never touch
-// files outside it. The name holds a tag and the process id, so parallel ctest runs do not collide.
+// Helpers of the CLI tests: a temporary directory per test (removed with everything in it at the end:
+// tests never touch files outside it; the name holds a tag and the process id, so parallel ctest runs
+// do not collide), and running a command (defined in test_hard_support.cpp).
 #include <unistd.h>
 #include <algorithm>
 #include <filesystem>
@@ -9,6 +10,11 @@
 #include <vector>
 
 namespace rendeq::testing {
+
+// Runs `cmd` with sh, its stdout and stderr in *output; returns its exit code (-1 if killed).
+int run_command(const std::string& cmd, std::string* output);
+// The whole content of a file ("" if it cannot be read).
+std::string read_text(const std::string& path);
 
 struct TempDir {
   std::filesystem::path dir;
