@@ -3,12 +3,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include "cli/commands.hpp"
+#include "cli/converge_report.hpp"
 #include "cli/values.hpp"
 #include "rendeq/analysis/convergence.hpp"
 #include "rendeq/integrators/local.hpp"
@@ -59,16 +58,6 @@ std::vector<std::string> parse_list(const std::string& list, const std::string& 
   if (names.empty()) throw CLI::ValidationError(option, "empty list");
   return names;
 }
-
-std::string fmt(double v, int prec = 4) {
-  if (v < 0) return "not reached";
-  std::ostringstream os;
-  os << std::setprecision(prec) << v;
-  return os.str();
-}
-
-// A time in the summary JSON: null when the target was not reached.
-nlohmann::json time_json(double t) { return t < 0 ? nlohmann::json(nullptr) : nlohmann::json(t); }
 
 // The reference: --ref, else the tracked reference/NAME.exr of the same size, else a cached render
 // (sobol sampler, until its estimated relative RMSE is --ref-error or it has --ref-spp samples).
@@ -148,16 +137,43 @@ void find_reference(const ConvergeArgs& a, const Scene& scene, Image& ref, Image
                                             std::to_string(scene.camera.height));
 }
 
-// One curve of the study: an estimator with a sampler.
-struct Series {
-  std::string name, estimator, sampler;
-  Estimator est = Estimator::kMis;
-  SamplerKind kind = SamplerKind::kSobol;
-  std::uint64_t index = 0;  // seeds: independent per point and series
-  std::vector<ConvergencePoint> pts;
-  double total = 0;
-  bool done = false;
-};
+// Renders every series at 1, 2, 4, ... spp until --max-spp, its --max-time, or its error within
+// twice the reference's own. The series are interleaved at each sample count, so a change in the
+// machine's load hits all alike.
+void run_series(const ConvergeArgs& a, const Scene& scene, const Image& ref, const Image& ref_var, double ref_err,
+                std::vector<Series>& series) {
+  for (int spp = 1; spp <= a.max_spp; spp *= 2) {
+    bool any = false;
+    for (Series& s : series) {
+      if (s.done) continue;
+      if (s.total >= a.max_time) {
+        s.done = true;
+        continue;
+      }
+      any = true;
+      RenderSettings st;
+      st.estimator = s.est;
+      st.sampler = s.kind;
+      st.spp = spp;
+      st.seed = a.seed + std::uint64_t(spp) + ((s.index + 1) << 32);  // independent points and series
+      st.threads = a.threads;
+      RenderResult r = render(scene, st);
+      ConvergencePoint p = measure_error(r.image, ref, ref_var);
+      p.estimator = s.name;
+      p.sampler = s.sampler;
+      p.spp = spp;
+      p.seconds = r.stats.seconds;
+      s.total += r.stats.seconds;
+      s.pts.push_back(p);
+      std::fprintf(stderr, "converge: %-17s %6d spp %8.3f s  rel RMSE %.4g\n", s.name.c_str(), spp, p.seconds, p.rel_rmse);
+      if (p.rel_rmse < 2.0 * ref_err) {
+        std::fprintf(stderr, "converge: %s stops: its error is within twice the reference's own\n", s.name.c_str());
+        s.done = true;
+      }
+    }
+    if (!any) break;
+  }
+}
 
 int run(const ConvergeArgs& a) {
   LoadOptions lo;
@@ -197,45 +213,12 @@ int run(const ConvergeArgs& a) {
       series.push_back(s);
     }
 
-  // The series are interleaved at each sample count, so a change in the machine's load hits all alike.
-  for (int spp = 1; spp <= a.max_spp; spp *= 2) {
-    bool any = false;
-    for (Series& s : series) {
-      if (s.done) continue;
-      if (s.total >= a.max_time) {
-        s.done = true;
-        continue;
-      }
-      any = true;
-      RenderSettings st;
-      st.estimator = s.est;
-      st.sampler = s.kind;
-      st.spp = spp;
-      st.seed = a.seed + std::uint64_t(spp) + ((s.index + 1) << 32);  // independent points and series
-      st.threads = a.threads;
-      RenderResult r = render(*scene, st);
-      ConvergencePoint p = measure_error(r.image, ref, ref_var);
-      p.estimator = s.name;
-      p.sampler = s.sampler;
-      p.spp = spp;
-      p.seconds = r.stats.seconds;
-      s.total += r.stats.seconds;
-      s.pts.push_back(p);
-      std::fprintf(stderr, "converge: %-17s %6d spp %8.3f s  rel RMSE %.4g\n", s.name.c_str(), spp, p.seconds, p.rel_rmse);
-      if (p.rel_rmse < 2.0 * ref_err) {
-        std::fprintf(stderr, "converge: %s stops: its error is within twice the reference's own\n", s.name.c_str());
-        s.done = true;
-      }
-    }
-    if (!any) break;
-  }
+  run_series(a, *scene, ref, ref_var, ref_err, series);
   std::vector<EstimatorSummary> sums;
-  std::vector<ConvergencePoint> all;
   for (const Series& s : series) {
     EstimatorSummary sum = summarize(s.name, s.pts, estimator_misses(*scene, s.est));
     sum.sampler = s.sampler;
     sums.push_back(sum);
-    all.insert(all.end(), s.pts.begin(), s.pts.end());
   }
 
   // The local models join as single points: fast and biased (no shadows, no interreflection). Their
@@ -259,115 +242,16 @@ int run(const ConvergeArgs& a) {
       p.spp = st.spp;
       p.seconds = r.stats.seconds;
       local_pts.push_back(p);
-      all.push_back(p);
     }
   }
 
-  // CSV: one row per point. `series` is the curve's name, `estimator` the estimator (or local model).
-  std::ostringstream csv;
-  csv << "series,estimator,sampler,spp,seconds,rmse,relmse,rel_rmse\n" << std::setprecision(9);
-  for (const Series& s : series)
-    for (const auto& p : s.pts)
-      csv << s.name << "," << s.estimator << "," << s.sampler << "," << p.spp << "," << p.seconds << "," << p.rmse << ","
-          << p.relmse << "," << p.rel_rmse << "\n";
-  for (const auto& p : local_pts)
-    csv << p.estimator << "," << p.estimator << "," << p.sampler << "," << p.spp << "," << p.seconds << "," << p.rmse
-        << "," << p.relmse << "," << p.rel_rmse << "\n";
-  write_text((fs::path(a.out_dir) / "convergence.csv").string(), csv.str());
-
-  std::ostringstream md;
-  md << "Convergence of `" << a.scene << "` (" << scene->camera.width << "x" << scene->camera.height
-     << ") against " << origin << " (its own estimated relative RMSE " << fmt(ref_err, 3) << ").\n\n"
-     << "| series | sampler | slope (log rel. RMSE / log time) | time to 10% | 5% | 2% | 1% | efficiency 1/(MSE·s) | "
-        "last point | rel. RMSE | relMSE | note |\n"
-     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (std::size_t i = 0; i < sums.size(); ++i) {
-    const EstimatorSummary& s = sums[i];
-    std::ostringstream slope;
-    slope << std::setprecision(3) << s.slope;
-    md << "| " << s.estimator << " | " << s.sampler << " | "
-       << (s.biased || s.fitted < 2 ? "not fitted" : slope.str());
-    for (double t : s.time_to) md << " | " << (s.biased ? "-" : t < 0 ? "not reached" : fmt(t, 3) + " s");
-    md << " | " << (s.fitted > 0 ? fmt(s.efficiency, 3) : "-");
-    if (series[i].pts.empty()) {
-      md << " | - | - | -";
-    } else {
-      const ConvergencePoint& last = series[i].pts.back();
-      md << " | " << last.spp << " spp, " << fmt(last.seconds, 3) << " s | " << fmt(last.rel_rmse, 3) << " | "
-         << fmt(last.relmse, 3);
-    }
-    md << " | " << (s.biased ? "biased: misses " + s.misses : "unbiased") << " |\n";
-  }
-  // With both samplers: how much each estimator gains from the QMC points.
-  const bool both = std::find(samplers.begin(), samplers.end(), "sobol") != samplers.end() &&
-                    std::find(samplers.begin(), samplers.end(), "independent") != samplers.end();
-  if (both) {
-    md << "\nSobol against independent samples, per estimator (ratios of the rows above):\n\n"
-       << "| estimator | efficiency sobol / independent | rel. RMSE independent / sobol at the last common spp |\n"
-       << "| --- | --- | --- |\n";
-    for (const std::string& e : names) {
-      const EstimatorSummary *so = nullptr, *in = nullptr;
-      const Series *sso = nullptr, *sin = nullptr;
-      for (std::size_t i = 0; i < sums.size(); ++i)
-        if (series[i].estimator == e) {
-          if (series[i].sampler == "sobol") so = &sums[i], sso = &series[i];
-          else in = &sums[i], sin = &series[i];
-        }
-      md << "| " << e << " | "
-         << (so->fitted > 0 && in->fitted > 0 && in->efficiency > 0 ? fmt(so->efficiency / in->efficiency, 3) : "-") << " | ";
-      std::size_t n = std::min(sso->pts.size(), sin->pts.size());
-      if (n > 0 && sso->pts[n - 1].rel_rmse > 0)
-        md << fmt(sin->pts[n - 1].rel_rmse / sso->pts[n - 1].rel_rmse, 3) << " (" << sso->pts[n - 1].spp << " spp)";
-      else
-        md << "-";
-      md << " |\n";
-    }
-  }
-  if (!local_pts.empty()) {
-    md << "\nThe classic local models, one point each (" << a.local_spp
-       << " spp; biased: no shadows, no interreflection):\n\n| model | time (s) | rel. RMSE | relMSE |\n| --- | --- | --- | --- |\n";
-    for (const auto& p : local_pts)
-      md << "| " << p.estimator << " | " << fmt(p.seconds, 3) << " | " << fmt(p.rel_rmse, 3) << " | " << fmt(p.relmse, 3)
-         << " |\n";
-  }
-  write_text((fs::path(a.out_dir) / "convergence.md").string(), md.str());
-  std::cout << md.str();
-
-  // summary.json: per series; a target not reached is null, as is the slope of fewer than two points.
-  nlohmann::json j;
-  j["scene"] = a.scene;
-  j["resolution"] = {scene->camera.width, scene->camera.height};
-  j["reference"] = origin;
-  j["reference_estimated_rel_rmse"] = ref_err;
-  j["study"] = {{"estimators", names}, {"samplers", samplers}, {"max_time", a.max_time}, {"max_spp", a.max_spp},
-                {"seed", a.seed}};
-  j["series"] = nlohmann::json::object();
-  for (std::size_t i = 0; i < sums.size(); ++i) {
-    const EstimatorSummary& s = sums[i];
-    nlohmann::json to = {{"0.1", time_json(s.time_to[0])}, {"0.05", time_json(s.time_to[1])},
-                         {"0.02", time_json(s.time_to[2])}, {"0.01", time_json(s.time_to[3])}};
-    nlohmann::json last = nullptr;
-    if (!series[i].pts.empty()) {
-      const ConvergencePoint& p = series[i].pts.back();
-      last = {{"spp", p.spp}, {"seconds", p.seconds}, {"rmse", p.rmse}, {"relmse", p.relmse}, {"rel_rmse", p.rel_rmse}};
-    }
-    j["series"][s.estimator] = {
-        {"estimator", series[i].estimator},
-        {"sampler", s.sampler},
-        {"biased", s.biased},
-        {"misses", s.misses},
-        {"slope", s.fitted >= 2 ? nlohmann::json(s.slope) : nlohmann::json(nullptr)},
-        {"points", series[i].pts.size()},
-        {"seconds_to_rel_rmse", to},
-        {"efficiency", s.fitted > 0 ? nlohmann::json(s.efficiency) : nlohmann::json(nullptr)},
-        {"last", last}};
-  }
-  j["local"] = nlohmann::json::object();
-  for (const auto& p : local_pts)
-    j["local"][p.estimator] = {{"spp", p.spp}, {"seconds", p.seconds}, {"rmse", p.rmse}, {"relmse", p.relmse},
-                               {"rel_rmse", p.rel_rmse}};
-  make_utf8(j);  // paths are bytes
-  write_text((fs::path(a.out_dir) / "summary.json").string(), j.dump(2) + "\n");
+  Study study{a.scene, origin, scene->camera.width, scene->camera.height, ref_err, names, samplers,
+              a.max_time, a.max_spp, a.seed, a.local_spp, std::move(series), std::move(sums), std::move(local_pts)};
+  write_text((dir / "convergence.csv").string(), study_csv(study));
+  const std::string md = study_markdown(study);
+  write_text((dir / "convergence.md").string(), md);
+  std::cout << md;
+  write_text((dir / "summary.json").string(), study_json(study).dump(2) + "\n");
 
   run_plot_script("plot_convergence.py", {(fs::path(a.out_dir) / "convergence.csv").string(),
                                           (fs::path(a.out_dir) / "convergence.png").string(), a.scene});
