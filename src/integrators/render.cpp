@@ -148,6 +148,18 @@ Setup make_setup(const Scene& scene, const RenderSettings& st) {
   return su;
 }
 
+// Samples per pixel of the next pass: one first (to time it), then about kPassSeconds worth, never
+// past the time budget (0: stop), and at most doubling the samples so far (so the error is checked
+// often enough). `fresh`: samples rendered by this run (not resumed); `done`: all so far.
+int next_pass_size(const RenderSettings& st, double elapsed, int fresh, int done) {
+  if (fresh == 0) return 1;
+  const double per_spp = elapsed / fresh;
+  if (st.time_budget > 0 && elapsed + per_spp > st.time_budget) return 0;
+  double want = kPassSeconds;
+  if (st.time_budget > 0) want = std::min(want, st.time_budget - elapsed);
+  return int(std::clamp(want / std::max(per_spp, 1e-9), 1.0, double(std::max(1, done))));
+}
+
 // The progressive pass loop. `film` and `done` hold the resumed state on entry and the result on exit.
 struct LoopResult {
   int passes = 0;
@@ -168,18 +180,8 @@ LoopResult run_passes(const Scene& scene, const RenderSettings& st, const Setup&
   enum Stop { kGo = 0, kTime, kError, kInterrupt };
   while (done < max_spp) {
     double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    double per_spp = done > done0 ? elapsed / (done - done0) : 0.0;
-    // Pass size: one sample first (to time it), then about kPassSeconds worth, never past the
-    // budget, and at most doubling the samples so far (so the error is checked often enough).
-    // Rank 0 decides for everyone.
-    int n = 1;
-    if (done > done0) {
-      double want = kPassSeconds;
-      if (st.time_budget > 0) want = std::min(want, st.time_budget - elapsed);
-      n = int(std::clamp(want / std::max(per_spp, 1e-9), 1.0, double(std::max(1, done))));
-      if (st.time_budget > 0 && elapsed + per_spp > st.time_budget) n = 0;
-    }
-    // Every rank gets at least one sample of a pass when there are enough left.
+    // Every rank gets at least one sample of a pass when there are enough left; rank 0 decides.
+    int n = next_pass_size(st, elapsed, done - done0, done);
     n = share.broadcast(std::min(std::max(n, ranks), max_spp - done));
     if (n == 0) {
       lr.reason = "time";
