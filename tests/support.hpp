@@ -31,12 +31,14 @@ inline RenderResult render_randomized(const Scene& scene, RenderSettings st, int
     st.seed = seed + 0x9E3779B97F4A7C15ULL * std::uint64_t(r);
     RenderResult one = render(scene, st);
     std::vector<DVec3> a(one.film.size()), b(one.film.size());
-    for (std::size_t i = 0; i < one.film.size(); ++i)
+    for (std::size_t i = 0; i < one.film.size(); ++i) {
+      const int n = one.pixel_spp.empty() ? spp : int(one.pixel_spp[i]);  // adaptive: the pixel's own
       for (int c = 0; c < 3; ++c) {
         const PixelSums& p = one.film.sums(i);
-        a[i][c] = from_fixed(p.s[c] - p.odd[c], Film::kValueBits) / double(spp - spp / 2);
-        b[i][c] = from_fixed(p.odd[c], Film::kValueBits) / double(spp / 2);
+        a[i][c] = from_fixed(p.s[c] - p.odd[c], Film::kValueBits) / double(n - n / 2);
+        b[i][c] = from_fixed(p.odd[c], Film::kValueBits) / double(n / 2);
       }
+    }
     reps.push_back(std::move(a));
     reps.push_back(std::move(b));
     if (r == 0) out = std::move(one);

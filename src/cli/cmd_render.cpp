@@ -30,6 +30,7 @@ struct RenderArgs {
   bool quiet = false;
   bool variance = false;
   bool spp_given = false;
+  bool adaptive = false;  // README, "Adaptive sampling"
   double time = 0, target_error = 0;
   std::string samples;  // "A:B": a partial render of sample indices [A, B)
   std::string effects, kernel = "planned";
@@ -90,6 +91,10 @@ RenderSettings make_settings(const RenderArgs& a, bool local) {
     }
   }
   if ((a.time > 0 || a.target_error > 0) && !a.spp_given) st.spp = 0;  // open-ended
+  st.adaptive = a.adaptive;
+  if (a.adaptive && (local || !a.samples.empty() || !a.checkpoint.empty() || !a.resume.empty()))
+    throw CLI::ValidationError("--adaptive", "allocates the samples of a whole render: not with --integrator local, "
+                                             "--samples, --checkpoint or --resume");
   return st;
 }
 
@@ -185,6 +190,7 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
       {"rendeq:version", RENDEQ_VERSION},
       {"rendeq:command_line", command_line()}};
   if (res.stats.resumed_spp > 0) attrs["rendeq:resumed_spp"] = std::to_string(res.stats.resumed_spp);
+  if (st.adaptive) attrs["rendeq:adaptive"] = "pilot_spp=" + std::to_string(res.stats.pilot_spp);
   if (local) {
     attrs["rendeq:local"] = "lighting=" + a.lighting + " shading=" + a.shading + " tessellation=" +
                             std::to_string(a.tessellation) + " ambient=" + a.ambient +
@@ -337,6 +343,8 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--resume", a->resume, "continue the render saved in a checkpoint (same scene, settings, seed, build)");
   c->add_option("--sampler", a->sampler, "sobol (default: Owen-scrambled Sobol points) or independent (PCG32)")
       ->check(CLI::IsMember({"sobol", "independent"}));
+  c->add_flag("--adaptive", a->adaptive,
+              "adaptive sampling: a pilot allocates more samples to the pixels that need them (--spp: the mean)");
   c->add_option("--samples", a->samples, "partial render of sample indices A:B of every pixel, for rendeq merge");
   c->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 4096));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");

@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <unistd.h>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 #include "rendeq/integrators/render.hpp"
+#include "rendeq/integrators/adaptive.hpp"
 #include "rendeq/math/rng.hpp"
 
 namespace rendeq {
@@ -48,10 +50,11 @@ struct Totals {
   NanReport first_nan;
 };
 
-// Renders samples [s0, s1) of every pixel into the film. If `cut` is set while it runs, the tiles
-// not yet started are skipped and it returns false (the film then holds an incomplete pass).
+// Renders samples [s0, s1) of every pixel into the film (with a sample map: samples
+// [map.count(s0), map.count(s1)) of each pixel). If `cut` is set while it runs, the tiles not yet
+// started are skipped and it returns false (the film then holds an incomplete pass).
 bool render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, bool debug_nan, Film& film,
-                 int s0, int s1, Totals& totals, const std::atomic<bool>* cut) {
+                 int s0, int s1, Totals& totals, const std::atomic<bool>* cut, const SampleMap* map) {
   const Camera& cam = scene.camera;
   const int W = cam.width, H = cam.height;
   const int tx = (W + kTile - 1) / kTile, ty = (H + kTile - 1) / kTile;
@@ -68,7 +71,9 @@ bool render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, 
       for (int y = y0; y < std::min(y0 + kTile, H); ++y) {
         for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
           const std::uint64_t pixel = std::uint64_t(y) * W + x;
-          for (int s = s0; s < s1; ++s) {
+          const int a = map ? int(map->count(pixel, std::uint64_t(s0))) : s0;
+          const int b = map ? int(map->count(pixel, std::uint64_t(s1))) : s1;
+          for (int s = a; s < b; ++s) {
             BounceSampler film_rng(kp.sampler, kp.seed, pixel, std::uint64_t(s), 0);
             // Box filter: a uniform position inside the pixel (README, "Pixel reconstruction").
             const Vec2 j = film_rng.get2(kDimFilmX);
@@ -117,6 +122,9 @@ class SoloShare final : public SampleShare {
 Image error_variance(const Film& film, std::uint64_t n, SamplerKind sampler) {
   return sampler == SamplerKind::kSobol ? film.replica_variance(n) : film.variance(n);
 }
+Image error_variance(const Film& film, const std::vector<std::uint32_t>& n, SamplerKind sampler) {
+  return sampler == SamplerKind::kSobol ? film.replica_variance(n) : film.variance(n);
+}
 
 namespace {
 
@@ -124,7 +132,21 @@ struct Setup {
   EffectPlan plan;
   PathKernel kernel;
   KernelParams kp;
+  const SampleMap* map = nullptr;  // adaptive sampling
+  double pilot_seconds = 0;
 };
+
+// The mean image and its error variance of a film after `done` samples per pixel (adaptive: per the map).
+void image_of(const Film& film, int done, const Setup& su, SamplerKind sampler, Image& mean, Image& var) {
+  if (su.map) {
+    const std::vector<std::uint32_t> n = su.map->counts(std::uint64_t(done));
+    mean = film.mean(n);
+    var = error_variance(film, n, sampler);
+  } else {
+    mean = film.mean(std::uint64_t(done));
+    var = error_variance(film, std::uint64_t(done), sampler);
+  }
+}
 
 // The plan and the kernel it selects, decided once per render.
 Setup make_setup(const Scene& scene, const RenderSettings& st) {
@@ -151,13 +173,34 @@ Setup make_setup(const Scene& scene, const RenderSettings& st) {
 // Samples per pixel of the next pass: one first (to time it), then about kPassSeconds worth, never
 // past the time budget (0: stop), and at most doubling the samples so far (so the error is checked
 // often enough). `fresh`: samples rendered by this run (not resumed); `done`: all so far.
-int next_pass_size(const RenderSettings& st, double elapsed, int fresh, int done) {
+// `spent`: the part of `elapsed` that went into those samples (not the adaptive pilot).
+int next_pass_size(const RenderSettings& st, double elapsed, double spent, int fresh, int done) {
   if (fresh == 0) return 1;
-  const double per_spp = elapsed / fresh;
+  const double per_spp = spent / fresh;
   if (st.time_budget > 0 && elapsed + per_spp > st.time_budget) return 0;
   double want = kPassSeconds;
   if (st.time_budget > 0) want = std::min(want, st.time_budget - elapsed);
   return int(std::clamp(want / std::max(per_spp, 1e-9), 1.0, double(std::max(1, done))));
+}
+
+// Adaptive sampling: the pilot (kPilotSpp samples per pixel with their own randomization, a seed
+// derived from the render's) and the allocation from it. Every rank renders the same pilot, so
+// they agree on the map. False if interrupted.
+bool run_pilot(const Scene& scene, const RenderSettings& st, const Setup& su, Totals& totals, SampleMap& map,
+               RenderStats& stats) {
+  if (st.sample_begin != 0 || st.resume)
+    throw std::invalid_argument("render(): adaptive sampling allocates the whole range [0, spp): no sample ranges or resume");
+  const auto p0 = Clock::now();
+  KernelParams pk = su.kp;
+  pk.seed = mix64(st.seed ^ 0x5bd1e9955bd1e995ULL);
+  Film a(scene.camera.width, scene.camera.height), b = a;
+  if (!render_pass(scene, su.kernel, pk, false, a, 0, kPilotSpp / 2, totals, st.interrupt, nullptr)) return false;
+  pk.seed = mix64(pk.seed);
+  if (!render_pass(scene, su.kernel, pk, false, b, 0, kPilotSpp / 2, totals, st.interrupt, nullptr)) return false;
+  map = allocate_samples(a, b, kPilotSpp / 2);
+  stats.pilot_spp = kPilotSpp;
+  stats.pilot_seconds = std::chrono::duration<double>(Clock::now() - p0).count();
+  return true;
 }
 
 // The progressive pass loop. `film` and `done` hold the resumed state on entry and the result on exit.
@@ -167,21 +210,21 @@ struct LoopResult {
   std::string reason = "spp";
 };
 // `base`: the film this process started from (the resumed one, or nullptr: empty).
+// `t0`: the start of the render (the time budget counts from there, the pilot included).
 LoopResult run_passes(const Scene& scene, const RenderSettings& st, const Setup& su, SampleShare& share,
-                      const Film* base, Film& film, int& done, Totals& totals) {
+                      const Film* base, Film& film, int& done, Totals& totals, Clock::time_point t0) {
   const int rank = share.rank(), ranks = share.size();
   ProgressBar bar(st.progress && rank == 0);
   const bool open_ended = st.time_budget > 0 || st.target_error > 0;
   const int max_spp = st.spp > 0 ? st.spp : (open_ended ? (1 << 24) : 16);
   const int done0 = done;
-  const auto t0 = Clock::now();
   double last_checkpoint = 0;
   LoopResult lr;
   enum Stop { kGo = 0, kTime, kError, kInterrupt };
   while (done < max_spp) {
     double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     // Every rank gets at least one sample of a pass when there are enough left; rank 0 decides.
-    int n = next_pass_size(st, elapsed, done - done0, done);
+    int n = next_pass_size(st, elapsed, elapsed - su.pilot_seconds, done - done0, done);
     n = share.broadcast(std::min(std::max(n, ranks), max_spp - done));
     if (n == 0) {
       lr.reason = "time";
@@ -193,7 +236,7 @@ LoopResult run_passes(const Scene& scene, const RenderSettings& st, const Setup&
     auto p0 = Clock::now();
     // The first pass may be long (one sample of a big image): an interrupt cuts it, and it is undone.
     const std::atomic<bool>* cut = done == done0 ? st.interrupt : nullptr;
-    bool complete = hi <= lo || render_pass(scene, su.kernel, su.kp, st.debug_nan, film, lo, hi, totals, cut);
+    bool complete = hi <= lo || render_pass(scene, su.kernel, su.kp, st.debug_nan, film, lo, hi, totals, cut, su.map);
     lr.busy += std::chrono::duration<double>(Clock::now() - p0).count();
     if (share.any(!complete)) {
       film = base ? *base : Film(film.width(), film.height());
@@ -207,9 +250,9 @@ LoopResult run_passes(const Scene& scene, const RenderSettings& st, const Setup&
     if (st.target_error > 0 && done >= 2) {
       Film total = film;
       share.reduce_film(total);
-      if (rank == 0 && estimated_relative_rmse(total.mean(std::uint64_t(done)),
-                                               error_variance(total, std::uint64_t(done), st.sampler)) <= st.target_error)
-        stop = kError;
+      Image mean, var;
+      if (rank == 0) image_of(total, done, su, st.sampler, mean, var);
+      if (rank == 0 && estimated_relative_rmse(mean, var) <= st.target_error) stop = kError;
     }
     double frac = st.time_budget > 0 ? elapsed / st.time_budget : double(done) / max_spp;
     bar.show(frac, elapsed, frac > 0 ? elapsed * (1 - frac) / frac : -1, done);
@@ -256,7 +299,14 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
   Film film = base ? *base : Film(W, H);
   int done = st.resume ? st.resume_spp : 0;
   auto t0 = Clock::now();
-  LoopResult lr = run_passes(scene, st, su, share, base, film, done, totals);
+  SampleMap map;
+  LoopResult lr;
+  if (st.adaptive && !run_pilot(scene, st, su, totals, map, res.stats)) {
+    lr.reason = "interrupted";
+  } else {
+    if (st.adaptive) su.map = &map, su.pilot_seconds = res.stats.pilot_seconds;
+    lr = run_passes(scene, st, su, share, base, film, done, totals, t0);
+  }
 
   auto r0 = Clock::now();
   share.reduce_film(film);
@@ -264,8 +314,7 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
   std::uint64_t counts[4] = {totals.ext, totals.shadow, totals.nans, totals.clamped};
   share.reduce_sum(counts, 4);
   res.stats.rank_seconds = share.gather(lr.busy);
-  res.image = film.mean(std::uint64_t(done));
-  res.variance = error_variance(film, std::uint64_t(done), st.sampler);
+  image_of(film, done, su, st.sampler, res.image, res.variance);
   RenderStats& s = res.stats;
   s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   s.spp = done;
@@ -273,6 +322,16 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
   s.passes = lr.passes;
   s.stop_reason = lr.reason;
   s.paths = std::uint64_t(W) * H * std::uint64_t(done - s.resumed_spp);
+  if (st.adaptive) {
+    std::vector<std::uint32_t> n = map.counts(std::uint64_t(done));
+    s.paths = std::uint64_t(W) * H * std::uint64_t(s.pilot_spp) * std::uint64_t(share.size());
+    for (std::uint32_t c : n) s.paths += c;
+    if (!n.empty()) {
+      s.min_pixel_spp = *std::min_element(n.begin(), n.end());
+      s.max_pixel_spp = *std::max_element(n.begin(), n.end());
+    }
+    res.pixel_spp = std::move(n);
+  }
   s.primary_rays = s.paths;
   s.extension_rays = counts[0];
   s.shadow_rays = counts[1];

@@ -50,6 +50,9 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   j["effect_plan"] = {{"kernel", s.plan.kernel_name()}, {"rules", rules}};
   j["seed"] = st.seed;
   j["sampler"] = sampler_name(st.sampler);
+  if (st.adaptive)  // README, "Adaptive sampling": spp is the mean per pixel, paths include the pilot
+    j["adaptive"] = {{"pilot_spp", s.pilot_spp}, {"pilot_seconds", s.pilot_seconds},
+                     {"min_pixel_spp", s.min_pixel_spp}, {"max_pixel_spp", s.max_pixel_spp}};
   j["integrator"] = integrator_name(st.integrator);
   j["max_depth"] = st.max_depth;
   j["estimator"] = st.estimator == Estimator::kMis ? "mis" : st.estimator == Estimator::kNee ? "nee" : "bsdf";

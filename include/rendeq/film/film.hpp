@@ -85,8 +85,15 @@ class Film {
   // (A - B)^2 / 4 for replica means A and B [Owen, "Monte Carlo theory, methods and examples",
   // ch. 17; L'Ecuyer & Lemieux 2002]. One degree of freedom per pixel: unbiased, noisy per pixel.
   Image replica_variance(std::uint64_t n) const;
+  // The same with a sample count per pixel (adaptive sampling: pixel i has indices [0, n[i])).
+  Image mean(const std::vector<std::uint32_t>& n) const;
+  Image variance(const std::vector<std::uint32_t>& n) const;
+  Image replica_variance(const std::vector<std::uint32_t>& n) const;
 
  private:
+  template <class Count> Image mean_of(Count n) const;
+  template <class Count> Image variance_of(Count n) const;
+  template <class Count> Image replica_variance_of(Count n) const;
   int width_ = 0, height_ = 0;
   std::vector<PixelSums> px_;
 };

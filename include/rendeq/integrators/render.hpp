@@ -42,6 +42,9 @@ struct RenderSettings {
   int sample_begin = 0;       // first sample index: renders indices [sample_begin, sample_begin + spp)
   std::uint64_t seed = 0;
   SamplerKind sampler = SamplerKind::kSobol;  // README, "Random numbers"
+  // Adaptive sample allocation (integrators/adaptive.hpp): spp is then the mean per pixel. Needs
+  // sample_begin = 0 (the allocation is of the whole range [0, spp)).
+  bool adaptive = false;
   int max_depth = -1;         // -1: unlimited. 0: emission seen directly, 1: direct lighting, 2: one bounce...
   EffectLimits effects;       // restrictions of the effect plan (--effects)
   bool shadows = true;        // false: lights are never occluded (same as effects.shadows = false)
@@ -82,6 +85,11 @@ struct RenderStats {
   std::uint64_t nan_samples = 0;      // NaN/Inf/negative samples, dropped (counted as zero)
   std::uint64_t clamped_samples = 0;  // samples above Film::kMaxSample
   double estimated_rel_error = 0.0;   // estimated relative RMSE (README, "Error metrics")
+  // Adaptive sampling: the pilot's samples per pixel (0: not adaptive) and seconds, and the fewest
+  // and most samples a pixel got.
+  int pilot_spp = 0;
+  double pilot_seconds = 0;
+  std::uint32_t min_pixel_spp = 0, max_pixel_spp = 0;
   NanReport first_nan;
   EffectPlan plan;
   std::vector<double> rank_seconds;  // MPI: each rank's time rendering its share (rank 0 only)
@@ -93,6 +101,7 @@ struct RenderResult {
   Image image;     // mean radiance per pixel
   Image variance;  // per-pixel variance of the mean, per channel (error_variance)
   Film film;       // the exact per-pixel sums (for partial renders and merges)
+  std::vector<std::uint32_t> pixel_spp;  // adaptive sampling: each pixel's sample count (else empty)
   RenderStats stats;
 };
 
@@ -102,6 +111,8 @@ RenderResult render(const Scene& scene, const RenderSettings& settings);
 // [0, n)) made with `sampler`: the per-sample variance for independent samples, the replica
 // variance for QMC (film.hpp).
 Image error_variance(const Film& film, std::uint64_t n, SamplerKind sampler);
+// The same with a sample count per pixel (adaptive sampling).
+Image error_variance(const Film& film, const std::vector<std::uint32_t>& n, SamplerKind sampler);
 
 // What one path kernel needs per render; decided once from the plan.
 struct KernelParams {
