@@ -159,16 +159,16 @@ TEST_CASE("outputs: a symlink output replaces its target's content and stays a s
   t.write("s.json", kScene);
   t.write("real.exr", "OLD");
   fs::create_symlink("real.exr", t.dir / "link.exr");
-  fs::create_symlink("new.exr", t.dir / "dangling.exr");
-  Run r = run_in(t, "render s.json --spp 1 -q -o link.exr --png dangling.exr");
+  fs::create_symlink("new.png", t.dir / "dangling.png");
+  Run r = run_in(t, "render s.json --spp 1 -q -o link.exr --png dangling.png");
   INFO(r.err);
   REQUIRE(r.rc == 0);
   CHECK(fs::is_symlink(t.dir / "link.exr"));
   CHECK(fs::read_symlink(t.dir / "link.exr") == "real.exr");
   CHECK(is_exr(t.path("real.exr")));
-  CHECK(fs::is_symlink(t.dir / "dangling.exr"));
-  CHECK(read_text(t.path("new.exr")).rfind("\x89PNG", 0) == 0);
-  CHECK(t.files() == std::vector<std::string>{"dangling.exr", "link.exr", "new.exr", "real.exr", "s.json"});
+  CHECK(fs::is_symlink(t.dir / "dangling.png"));
+  CHECK(read_text(t.path("new.png")).rfind("\x89PNG", 0) == 0);
+  CHECK(t.files() == std::vector<std::string>{"dangling.png", "link.exr", "new.png", "real.exr", "s.json"});
 }
 
 TEST_CASE("outputs: no temporary is left after a success; the old mode is kept, a new file gets 0666 & ~umask",

@@ -27,6 +27,7 @@ std::string fmt(double v) {
 
 int run(const CompareArgs& a) {
   check_outputs({a.heatmap, a.json}, {a.a, a.ref});
+  check_image_name(a.heatmap, "--heatmap", ".png");
   Image img = read_exr(a.a), ref = read_exr(a.ref);
   if (img.width != ref.width || img.height != ref.height)
     throw CLI::ValidationError("compare", a.a + " is " + std::to_string(img.width) + "x" + std::to_string(img.height) +

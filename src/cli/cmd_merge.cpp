@@ -19,6 +19,8 @@ struct MergeArgs {
 
 int run(const MergeArgs& a) {
   check_outputs({a.out, a.png}, a.parts);
+  check_image_name(a.out, "-o", ".exr");
+  check_image_name(a.png, "--png", ".png");
   PartialInfo info;
   Film film = merge_partials(a.parts, info);
   const SamplerKind sampler = info.sampler == "independent" ? SamplerKind::kIndependent : SamplerKind::kSobol;

@@ -247,6 +247,8 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   auto scene = load_scene(a.scene, lo);
   inputs.insert(inputs.end(), scene->inputs.begin(), scene->inputs.end());
   check_outputs(outputs, inputs);
+  check_image_name(a.out, "-o", ".exr");  // after the checks against inputs, which say more
+  check_image_name(a.png, "--png", ".png");
   const Camera& cam = scene->camera;
   if (std::uint64_t(cam.width) * std::uint64_t(cam.height) > kMaxPixels)
     throw SceneError(a.scene + ": /camera/resolution: more than the limit of 2^28 pixels");

@@ -1,6 +1,7 @@
 // Output checks before a long run (README, "Outputs are never lost"): an output never names an input
 // or another output, is a regular file if it exists, and can be created.
 #include <sys/stat.h>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -113,6 +114,28 @@ void check_outputs(const std::vector<std::string>& outputs, const std::vector<st
     outs.push_back(std::move(r));
   }
   for (const Resolved& o : outs) check_writable(o.given);
+}
+
+void check_image_name(const std::string& path, const std::string& option, const std::string& ext) {
+  if (path.empty()) return;
+  auto extension = [](const std::string& p) {
+    std::string e = fs::path(p).extension().string();
+    for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+  };
+  // The name given and, for a symlink, the file it writes (resolve_output).
+  const std::string target = resolve_output(path);
+  const bool link = fs::path(target).filename() != fs::path(path).filename();
+  const std::string got = extension(path), got_target = extension(target);
+  if (got == ext && got_target == ext) return;
+  const bool exr = ext == ".exr";
+  const std::string what = exr ? "an OpenEXR image (linear HDR)" : "a PNG image (8-bit sRGB)";
+  const std::string bad = got != ext ? got : got_target;
+  std::string msg = path + ": " + (got == ext && link ? "is a symlink to " + target + "; " : "") + option + " writes " +
+                    what + ", " + (bad.empty() ? "but the name has no extension" : "but the name ends in " + bad);
+  if (got != ext) msg += ": name it " + fs::path(path).replace_extension(ext).string();
+  if (exr && got == ".png") msg += " (and add --png " + path + " for a tonemapped preview)";
+  throw IoError(msg);
 }
 
 // UTF-8 validation by the byte-sequence table of RFC 3629, sec. 4 (no overlong forms, no surrogates

@@ -31,6 +31,10 @@ void check_writable(const std::string& path);
 // hard links all match. Refuses an output that exists and is not a regular file (device, FIFO,
 // directory, socket). Then check_writable.
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
+// The name says the format (README, "Outputs are never lost"): throws IoError unless `path` ends in
+// `ext` (".exr" or ".png", any case), so `-o out.png` never gets EXR bytes nor `--png x.exr` PNG
+// bytes. `option` names the option in the message ("-o", "--png").
+void check_image_name(const std::string& path, const std::string& option, const std::string& ext);
 
 // The file an output path really writes: the canonical parent directory + file name, with a symlink at
 // the end followed (to a regular file or to a name that does not exist yet, in an existing directory),
