@@ -166,9 +166,10 @@ Bsdf make_bsdf(std::string_view name, const Params& params) {
     }
   });
   if (!out) {
-    std::string hint = closest_name(name, bsdf_names());
+    std::string hint = closest_name(name, bsdf_names()), list;
+    for (const auto& n : bsdf_names()) list += (list.empty() ? "" : ", ") + n;
     throw ParamError("unknown material type '" + std::string(name) + "'" +
-                     (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+                     (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; the types: " + list);
   }
   return *out;
 }

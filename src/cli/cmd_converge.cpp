@@ -280,7 +280,8 @@ Command add_converge_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
   c->add_option_function<std::string>(
-      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1");
+      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1")
+      ->default_str(std::to_string(a->seed));
   c->add_option("--threads", a->threads, "worker threads (0: all cores)");
   c->add_flag("!--no-local", a->local, "leave out the local models' points");
   c->add_option("--local-spp", a->local_spp, "spp of the local models' points")->check(CLI::Range(1, 1 << 16));

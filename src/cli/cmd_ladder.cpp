@@ -172,7 +172,8 @@ Command add_ladder_command(CLI::App& app) {
   c->add_option("--ref-spp", a->ref_spp, "spp of the reference when it is rendered")->check(CLI::Range(1, 1 << 24));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
   c->add_option_function<std::string>(
-      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1");
+      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1")
+      ->default_str(std::to_string(a->seed));
   c->add_option("--threads", a->threads, "worker threads (0: all cores)");
   c->add_option("--exposure", a->exposure, "PNG exposure in stops")->check(finite_number());
   return {c, [a] { return run(*a); }};

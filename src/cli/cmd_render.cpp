@@ -336,7 +336,8 @@ Command add_render_command(CLI::App& app) {
       ->check(finite_number())
       ->check(CLI::Range(1e-9, 10.0));
   c->add_option_function<std::string>(
-      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1");
+      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1")
+      ->default_str(std::to_string(a->seed));
   c->add_option("--checkpoint", a->checkpoint,
                 "write the exact sums so far to FILE (a partial render) between passes and when stopped");
   c->add_option("--checkpoint-every", a->checkpoint_every, "seconds between checkpoints (default 300; 0: every pass)")

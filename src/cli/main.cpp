@@ -3,6 +3,7 @@
 #include <vector>
 #include "cli/commands.hpp"
 #include "cli/signals.hpp"
+#include "cli/usage.hpp"
 #include "rendeq/dist/mpi.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/input.hpp"
@@ -50,6 +51,7 @@ int run_cli(int argc, char** argv) {
   CLI::App app{"rendeq: a Monte Carlo path tracer, ground truth for the local lighting models"};
   app.set_version_flag("--version", RENDEQ_VERSION);
   app.require_subcommand(1);
+  app.option_defaults()->always_capture_default();  // --help shows each option's default
   std::vector<cli::Command> commands{
       cli::add_render_command(app),
       cli::add_converge_command(app),
@@ -58,9 +60,14 @@ int run_cli(int argc, char** argv) {
       cli::add_compare_command(app),
       cli::add_brdf_test_command(app),
   };
+  cli::prepare_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (const std::string msg = cli::usage_message(app, e, argc, argv); !msg.empty()) {
+      std::cerr << "rendeq: " << printable(msg) << "\nRun with --help for more information.\n";
+      return 2;
+    }
     int rc = app.exit(e);
     return rc == 0 ? 0 : 2;  // CLI11's own codes (106, 109, ...) map to 2: bad usage
   }

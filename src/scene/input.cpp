@@ -22,7 +22,7 @@ std::string type_problem(mode_t mode) {
 }
 
 std::string errno_problem(int e) {
-  if (e == ENOENT || e == ENOTDIR) return "does not exist";
+  if (e == ENOENT || e == ENOTDIR) return std::string("does not exist (") + std::strerror(e) + ")";
   return std::string("cannot be read (") + std::strerror(e) + ")";
 }
 

@@ -26,6 +26,14 @@ inline std::string unknown(const std::string& kind, const std::string& name, con
   return "unknown " + kind + " '" + shown(name) + "'" + context + (hint.empty() ? "" : " (did you mean '" + hint + "'?)");
 }
 
+// The same for a type, listing every valid one: "unknown material type 'glas' (did you mean
+// 'glass'?); the types: lambert, phong, blinn_phong, mirror".
+inline std::string unknown_type(const std::string& kind, const std::string& name, const std::vector<std::string>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  return unknown(kind, name, names) + "; the types: " + list;
+}
+
 // A double as the shortest text that reads back as the same value (1.5, 3e+38).
 inline std::string number_text(double v) {
   char buf[32];

@@ -61,7 +61,7 @@ struct Loader {
         for (const auto& ps : T::kParams) names.emplace_back(ps.name);
       }
     });
-    if (!specs) m["type"].error(unknown("material type", type, bsdf_names()));
+    if (!specs) m["type"].error(unknown_type("material type", type, bsdf_names()));
     const bool has_kd_ks = std::find(names.begin(), names.end(), "ks") != names.end();
     bool renormalize = false;
     Params p;
@@ -283,7 +283,7 @@ struct Loader {
     if (k == keys.end()) {
       std::vector<std::string> names;
       for (auto& [n, v] : keys) names.push_back(n);
-      s["type"].error(unknown("shape type", type, names));
+      s["type"].error(unknown_type("shape type", type, names));
     }
     s.expect_object(k->second);
     Transform tr = s.has("transform") ? parse_transform(s["transform"]) : Transform{};
@@ -324,7 +324,7 @@ struct Loader {
       if (scene.environment >= 0) l.error("only one environment light is allowed");
       scene.environment = int(scene.lights.size());
     } else {
-      l["type"].error(unknown("light type", type, {"point", "directional", "environment"}) +
+      l["type"].error(unknown_type("light type", type, {"point", "directional", "environment"}) +
                       "; area lights are shapes with an 'emission'");
     }
     scene.lights.push_back(light);
