@@ -14,6 +14,7 @@
 #include "rendeq/io/partial.hpp"
 #include "rendeq/io/stats.hpp"
 #include "rendeq/scene/loader.hpp"
+#include "rendeq/scene/warnings.hpp"
 
 namespace rendeq::cli {
 
@@ -259,6 +260,7 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
 int run(const RenderArgs& a) {
   const bool local = a.integrator == "local";
   auto scene = prepare(a, local);
+  print_warnings(scene->warnings);  // README, "Warnings": also in the stats JSON
   RenderSettings st = make_settings(a, local);
   const std::uint64_t range_end = parse_sample_range(a, local, st);
   if (a.explain)
@@ -292,6 +294,10 @@ int run(const RenderArgs& a) {
   RenderResult res = local ? render_local(*scene, st, make_local_settings(a)) : render(*scene, st);
 
   if (!writer) return 0;  // MPI: rank 0 writes
+  if (res.stats.spp > 0 && is_black_image(res.image) && dark_scene_reason(*scene).empty()) {  // else said before
+    scene->warnings.push_back(a.scene + ": the image is black (every pixel is 0), with an estimated error of 0");
+    print_warnings({scene->warnings.back()});
+  }
   if (res.stats.spp == 0) {
     std::fprintf(stderr, "rendeq: interrupted before the first pass finished: nothing written\n");
     return signals.exit_code() ? signals.exit_code() : 1;

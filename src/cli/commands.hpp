@@ -24,6 +24,10 @@ SampleShare* mpi_share();
 // "WxH" for --resolution, each side a whole number in [1, 65536] written in decimal digits only (no
 // sign or spaces; overflow detected); throws CLI::ValidationError naming the option and the value.
 std::pair<int, int> parse_resolution(const std::string& s);
+// Prints each warning as "rendeq: warning: ..." on stderr (escaped; README, "Warnings").
+void print_warnings(const std::vector<std::string>& warnings);
+// Is every pixel of the image 0 (a render that saw no light)?
+bool is_black_image(const Image& img);
 // Runs scripts/NAME (python3-matplotlib) from the source tree with the arguments; false on failure.
 bool run_plot_script(const std::string& name, const std::vector<std::string>& args);
 

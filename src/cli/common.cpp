@@ -33,6 +33,16 @@ std::pair<int, int> parse_resolution(const std::string& s) {
   return {w, h};
 }
 
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::fprintf(stderr, "rendeq: warning: %s\n", rendeq::printable(w).c_str());
+}
+
+bool is_black_image(const Image& img) {
+  for (const Color& c : img.px)
+    if (c.x != 0.f || c.y != 0.f || c.z != 0.f) return false;
+  return !img.px.empty();
+}
+
 bool run_plot_script(const std::string& name, const std::vector<std::string>& args) {
   std::string cmd = "/usr/bin/python3 '" + (std::filesystem::path(RENDEQ_SOURCE_DIR) / "scripts" / name).string() + "'";
   for (const auto& a : args) cmd += " '" + a + "'";

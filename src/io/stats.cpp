@@ -59,6 +59,7 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   j["resolution"] = {scene.camera.width, scene.camera.height};
   j["scene"] = scene.path;
   j["version"] = RENDEQ_VERSION;
+  j["warnings"] = scene.warnings;  // README, "Warnings": [] when there is nothing to say
   make_utf8(j);  // the scene path and names from OBJ/MTL files are bytes
   return j;
 }

@@ -7,6 +7,7 @@
 #include "json_node.hpp"
 #include "rendeq/scene/input.hpp"
 #include "rendeq/scene/loader.hpp"
+#include "rendeq/scene/warnings.hpp"
 #include "scene_builder.hpp"
 
 namespace rendeq {
@@ -46,6 +47,7 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
     scene->camera.height = opt.resolution->second;
   }
   scene->camera.finalize();
+  if (std::string dark = dark_scene_reason(*scene); !dark.empty()) scene->warnings.push_back(path + ": " + dark);
   if (opt.commit) scene->commit();
   return scene;
 }

@@ -73,6 +73,7 @@ class Scene {
 
   std::string path;  // the scene file
   std::vector<std::string> inputs;  // every file the scene was read from (scene, meshes, MTLs), as opened
+  std::vector<std::string> warnings;  // what the loader could not render as written, "FILE:LINE: ..." (README, "Warnings")
   Camera camera;
   std::vector<Material> materials;
   std::vector<Mesh> meshes;
