@@ -1,11 +1,31 @@
 // A mesh shape: an OBJ file with its MTL materials (README, "OBJ and MTL").
 #include <map>
+#include <sstream>
 #include "obj_text.hpp"
 #include "scene_builder.hpp"
 
 namespace rendeq::detail {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// The BRDF of an MTL material: the `rendeq_brdf` line if there is one (checked by obj_text: lambert,
+// phong, blinn_phong or mirror), else illum 3, 5 or 7 -> mirror, Ks = 0 -> lambert, else phong.
+std::string mtl_brdf(const tinyobj::material_t& m) {
+  auto it = m.unknown_parameter.find("rendeq_brdf");
+  if (it != m.unknown_parameter.end()) {
+    std::istringstream is(it->second);  // tinyobjloader keeps the rest of the line
+    std::string name;
+    is >> name;
+    return name;
+  }
+  if (m.illum == 3 || m.illum == 5 || m.illum == 7) return "mirror";
+  const bool no_ks = m.specular[0] == 0.f && m.specular[1] == 0.f && m.specular[2] == 0.f;
+  return no_ks ? "lambert" : "phong";
+}
+
+}  // namespace
 
 void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<std::uint32_t>& override_mat,
                         const std::optional<Emission>& em) {
@@ -25,26 +45,28 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
   const auto& shapes = data.shapes;
   const auto& mtls = data.materials;
 
-  // MTL mapping (README, "OBJ and MTL"): Kd->kd, Ks->ks, Ns->shininess, Ke->emission, illum 3/5/7 -> mirror.
+  // MTL mapping (README, "OBJ and MTL"): Kd->kd, Ks->ks, Ns->shininess, Ke->emission, the BRDF by mtl_brdf.
+  // The MTL's warnings only when its materials are used (a "material" on the shape overrides them).
+  if (!override_mat) scene.warnings.insert(scene.warnings.end(), data.mtl_warnings.begin(), data.mtl_warnings.end());
+  scene.warnings.insert(scene.warnings.end(), data.warnings.begin(), data.warnings.end());
   std::vector<std::uint32_t> mtl_ids;
   std::vector<std::optional<Emission>> mtl_em;
   for (const auto& m : mtls) {
     Color kd(m.diffuse[0], m.diffuse[1], m.diffuse[2]), ks(m.specular[0], m.specular[1], m.specular[2]);
     Color ke(m.emission[0], m.emission[1], m.emission[2]);
     Params prm;
-    std::string type;
-    if (m.illum == 3 || m.illum == 5 || m.illum == 7) {
-      type = "mirror";
+    const std::string type = mtl_brdf(m);
+    if (type == "mirror") {
       prm.set("reflectance", {ks.x, ks.y, ks.z});
-    } else if (is_black(ks)) {
-      type = "lambert";
+    } else if (type == "lambert") {
       prm.set("albedo", {kd.x, kd.y, kd.z});
     } else {
-      type = "phong";
       prm.set("kd", {kd.x, kd.y, kd.z});
       prm.set("ks", {ks.x, ks.y, ks.z});
       prm.set("shininess", {m.shininess});
-      if (renormalize) renormalize_kd_ks(prm, Phong::kParams.data(), Phong::kParams.size());
+      if (renormalize && type == "phong") renormalize_kd_ks(prm, Phong::kParams.data(), Phong::kParams.size());
+      if (renormalize && type == "blinn_phong")
+        renormalize_kd_ks(prm, BlinnPhong::kParams.data(), BlinnPhong::kParams.size());
     }
     try {
       mtl_ids.push_back(add_material(m.name, make_bsdf(type, prm)));

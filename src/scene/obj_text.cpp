@@ -1,10 +1,12 @@
 // OBJ and MTL text checks, then tinyobjloader on the text already read (src/scene/obj_text.hpp).
 #define TINYOBJLOADER_USE_MAPBOX_EARCUT_DISABLED
 #include "obj_text.hpp"
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <streambuf>
@@ -81,6 +83,7 @@ template <class F> void for_each_line(const std::string& text, F&& f) {
 struct ObjCheck {
   std::vector<fs::path> mtls;  // the MTL files the OBJ names (mtllib), resolved against its directory
   std::set<long> nan_normals;  // 0-based indices of normals with a "nan" component
+  std::vector<std::pair<int, std::string>> usemtl;  // (line, material name) of each usemtl
 };
 
 // Positions and texture coordinates must be finite numbers. A normal may have a "nan" component: it
@@ -153,6 +156,9 @@ ObjCheck check_obj_text(const std::string& file, const std::string& text) {
           if (v > 0) forward.push_back({ln, v, kinds[q]});
         }
       }
+    } else if (k == "usemtl") {
+      if (t.size() < 2) err(ln, "usemtl without a material name");
+      out.usemtl.push_back({ln, t[1]});
     } else if (k == "mtllib") {
       for (std::size_t i = 1; i < t.size(); ++i) mtls.push_back(fs::path(file).parent_path() / t[i]);
     }
@@ -167,36 +173,130 @@ ObjCheck check_obj_text(const std::string& file, const std::string& text) {
   return out;
 }
 
-void check_mtl_text(const std::string& file, const std::string& text) {
-  auto err = [&](int line, const std::string& what) { fail_plain(file + ":" + std::to_string(line), what); };
-  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
-    if (t.empty()) return;
-    const std::string& k = t[0];
-    static const std::set<std::string> colours{"Ka", "Kd", "Ks", "Ke", "Kt", "Tf"};
-    static const std::set<std::string> scalars{"Ns", "Ni", "d", "Tr", "illum"};
-    if (k == "newmtl" && t.size() < 2) err(ln, "newmtl without a name");
-    bool col = colours.count(k) != 0, sca = scalars.count(k) != 0;
-    if (!col && !sca) return;
-    if (t.size() != 2 && !(col && t.size() == 4))
-      err(ln, "'" + k + "' takes " + (col ? "one or three numbers" : "one number"));
-    for (std::size_t i = 1; i < t.size(); ++i) {
-      double v;
-      if (!parse_real(t[i], v)) err(ln, "'" + k + "' value '" + shown(t[i]) + "' is not a finite number");
-      if (v < 0.0) err(ln, "'" + k + "' value " + t[i] + " is negative");
-      if (k == "illum" && v != std::floor(v)) err(ln, "'illum' must be an integer, got " + t[i]);
-      if (k == "Ke" && v > kMaxEmission)
-        err(ln, "'Ke' value " + t[i] + " is above the limit of 1e30 for emitted radiance (every sample would overflow)");
-    }
-  });
+// The MTL keys rendeq reads (README, "OBJ and MTL"), those that mean nothing lost at their default
+// value, and those it does not read: a line of the last two kinds that changes the material warns
+// (once per key and file, with the first line and the count of the others).
+const std::set<std::string> kMtlColours{"Ka", "Kd", "Ks", "Ke", "Kt", "Tf"};
+const std::set<std::string> kMtlScalars{"Ns", "Ni", "d", "Tr", "illum", "Pr", "Pm", "Ps", "Pc", "Pcr", "aniso",
+                                        "anisor", "sharpness"};
+const std::set<std::string> kMtlTextures{"map_Ka", "map_Kd", "map_Ks", "map_Ke", "map_Ns", "map_d", "map_bump",
+                                         "map_Bump", "bump", "disp", "map_disp", "decal", "refl", "norm",
+                                         "map_Pr", "map_Pm", "map_Ps", "map_Pc", "map_Pcr", "map_aniso"};
+
+// Why an MTL line is not rendered as written ("" if it is), from its key and numbers.
+std::string mtl_ignored(const std::string& k, const std::vector<double>& v) {
+  auto nonzero = [&] { return std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; }); };
+  if (kMtlTextures.count(k)) {
+    const bool constant = k.size() == 6 && k.rfind("map_K", 0) == 0;
+    return "'" + k + "' is ignored: rendeq has no textures yet" + (constant ? " (the constant " + k.substr(4) + " is used)" : "");
+  }
+  if (k == "Ka" && nonzero())
+    return "'Ka' is ignored: a path tracer has no ambient term (the local models take theirs from the scene's "
+           "\"local\": {\"ambient\"})";
+  if ((k == "d" && v[0] < 1.0) || (k == "Tr" && v[0] > 0.0))
+    return "'" + k + " " + (std::ostringstream() << v[0]).str() +
+           "' is ignored: no transparency (the material is rendered opaque)";
+  if ((k == "Tf" || k == "Kt") && nonzero()) return "'" + k + "' is ignored: no transmission (the material is rendered opaque)";
+  if ((k == "Pr" || k == "Pm" || k == "Ps" || k == "Pc" || k == "Pcr" || k == "aniso" || k == "anisor") && nonzero())
+    return "'" + k + "' is ignored: the PBR extension of MTL is not supported";
+  if (k == "illum") {
+    const int n = int(v[0]);
+    static const char* what[11] = {"", "", "", "", "transparency", "Fresnel reflection", "refraction",
+                                   "refraction and Fresnel reflection", "reflection without ray tracing",
+                                   "transparency without ray tracing", "shadows on invisible surfaces"};
+    if (n == 5 || n == 7)
+      return "illum " + std::to_string(n) + " (" + what[n] + ") is rendered as a mirror of reflectance Ks (" +
+             (n == 5 ? "no Fresnel term)" : "no refraction, no Fresnel term)");
+    if (n == 4 || n == 6 || (n >= 8 && n <= 10))
+      return "illum " + std::to_string(n) + " (" + what[n] + ") is rendered as illum 2 (opaque, Kd and Ks)";
+    if (n > 10) return "illum " + std::to_string(n) + " is not an MTL illumination model (0 to 10): rendered as illum 2";
+  }
+  return "";
 }
 
+// One warning per (file, reason): the first line, and how many more lines have it.
+struct MtlWarnings {
+  std::vector<std::pair<std::string, std::pair<int, int>>> seen;  // reason -> (first line, count)
+  void add(int line, const std::string& why) {
+    for (auto& [w, lc] : seen)
+      if (w == why) return void(++lc.second);
+    seen.push_back({why, {line, 1}});
+  }
+  void flush(const std::string& file, std::vector<std::string>& out) const {
+    for (const auto& [w, lc] : seen)
+      out.push_back(printable(file + ":" + std::to_string(lc.first) + ": " + w +
+                              (lc.second == 2 ? " (and on 1 more line)"
+                               : lc.second > 2 ? " (and on " + std::to_string(lc.second - 1) + " more lines)" : "")));
+  }
+};
+
+void check_mtl_brdf(const std::function<void(const std::string&)>& err, const std::vector<std::string>& t) {
+  const std::vector<std::string> types{"lambert", "phong", "blinn_phong", "mirror"};
+  if (t.size() != 2) err("'rendeq_brdf' takes one name: lambert, phong, blinn_phong or mirror");
+  if (std::find(types.begin(), types.end(), t[1]) == types.end()) {
+    const std::string hint = suggest_name(t[1], types);
+    err("'rendeq_brdf' must be lambert, phong, blinn_phong or mirror, got '" + shown(t[1]) + "'" +
+        (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+  }
+}
+
+void check_mtl_text(const std::string& file, const std::string& text, std::vector<std::string>& warnings) {
+  MtlWarnings warn;
+  // An illum that is not rendered as written warns unless the material's rendeq_brdf overrides it.
+  std::pair<int, std::string> illum;
+  bool brdf = false;
+  auto end_material = [&] {
+    if (!illum.second.empty() && !brdf) warn.add(illum.first, illum.second);
+    illum = {}, brdf = false;
+  };
+  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
+    auto err = [&](const std::string& what) { fail_plain(file + ":" + std::to_string(ln), what); };
+    if (t.empty()) return;
+    const std::string& k = t[0];
+    if (k == "newmtl") {
+      if (t.size() < 2) err("newmtl without a name");
+      return end_material();
+    }
+    if (k == "rendeq_brdf") {
+      check_mtl_brdf(err, t);
+      brdf = true;
+      return;
+    }
+    if (kMtlTextures.count(k)) return warn.add(ln, mtl_ignored(k, {}));
+    const bool col = kMtlColours.count(k) != 0, sca = kMtlScalars.count(k) != 0;
+    if (!col && !sca) {
+      std::vector<std::string> known{"newmtl", "rendeq_brdf"};
+      for (const auto* set : {&kMtlColours, &kMtlScalars, &kMtlTextures}) known.insert(known.end(), set->begin(), set->end());
+      const std::string hint = suggest_name(k, known);
+      return warn.add(ln, "unknown MTL key '" + shown(k) + "' is ignored" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+    }
+    if (t.size() != 2 && !(col && t.size() == 4)) err("'" + k + "' takes " + (col ? "one or three numbers" : "one number"));
+    std::vector<double> values;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      double v;
+      if (!parse_real(t[i], v)) err("'" + k + "' value '" + shown(t[i]) + "' is not a finite number");
+      if (v < 0.0) err("'" + k + "' value " + t[i] + " is negative");
+      if (k == "illum" && v != std::floor(v)) err("'illum' must be an integer, got " + t[i]);
+      if (k == "Ke" && v > kMaxEmission)
+        err("'Ke' value " + t[i] + " is above the limit of 1e30 for emitted radiance (every sample would overflow)");
+      values.push_back(v);
+    }
+    const std::string why = mtl_ignored(k, values);
+    if (why.empty()) return;
+    if (k == "illum") illum = {ln, why};
+    else warn.add(ln, why);
+  });
+  end_material();
+  warn.flush(file, warnings);
+}
 
 // tinyobjloader asks for each `mtllib` name; it gets the text read (and checked) before, or, for a
 // name the check did not see (tinyobjloader splits `mtllib` differently), the file read and checked
 // now. tinyobjloader never opens a file itself.
 class MtlTexts : public tinyobj::MaterialReader {
  public:
-  MtlTexts(const fs::path& obj, std::vector<std::string>& inputs) : obj_(obj), inputs_(inputs) {}
+  MtlTexts(const fs::path& obj, std::vector<std::string>& inputs, std::vector<std::string>& warnings)
+      : obj_(obj), inputs_(inputs), warnings_(warnings) {}
   // Reads, checks and keeps the MTL at `p` (once).
   const std::string& add(const fs::path& p) {
     auto it = texts_.find(p.string());
@@ -208,7 +308,7 @@ class MtlTexts : public tinyobj::MaterialReader {
     } catch (const InputFileError& e) {
       fail(obj_.string(), "mtllib", "material file '" + p.string() + "' " + e.what());
     }
-    check_mtl_text(p.string(), text);
+    check_mtl_text(p.string(), text, warnings_);
     return texts_.emplace(p.string(), std::move(text)).first->second;
   }
   bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
@@ -222,8 +322,31 @@ class MtlTexts : public tinyobj::MaterialReader {
  private:
   fs::path obj_;
   std::vector<std::string>& inputs_;
+  std::vector<std::string>& warnings_;
   std::map<std::string, std::string> texts_;
 };
+
+// Every usemtl names a material of the MTL files: else an error with the OBJ line, the MTL files
+// and the closest name (tinyobjloader only warns, and the faces get no material).
+void check_usemtl(const std::string& obj, const ObjCheck& checked, const std::vector<tinyobj::material_t>& materials) {
+  std::vector<std::string> names;
+  for (const auto& m : materials) names.push_back(m.name);
+  for (const auto& [line, name] : checked.usemtl) {
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    const std::string where = obj + ":" + std::to_string(line);
+    if (checked.mtls.empty()) fail_plain(where, "usemtl '" + shown(name) + "': the OBJ names no material file (mtllib)");
+    std::string files;
+    for (const auto& f : checked.mtls) files += (files.empty() ? "" : ", ") + f.string();
+    std::string list;
+    for (std::size_t i = 0; i < names.size() && i < 8; ++i) list += (i ? ", " : "") + shown(names[i]);
+    const std::string hint = suggest_name(name, names);
+    fail_plain(where, "usemtl '" + shown(name) + "': no such material in " + files +
+                          (!hint.empty()         ? " (did you mean '" + hint + "'?)"
+                           : names.empty()       ? " (it defines none)"
+                           : names.size() <= 8   ? " (the materials: " + list + ")"
+                                                 : " (" + std::to_string(names.size()) + " materials, none close)"));
+  }
+}
 
 }  // namespace
 
@@ -231,9 +354,9 @@ ObjData parse_obj(const fs::path& p, const std::string& text, std::vector<std::s
   const std::string obj = p.string();
   ObjCheck checked = check_obj_text(obj, text);
   inputs.push_back(obj);
-  MtlTexts mtls(p, inputs);
-  for (const fs::path& mtl : checked.mtls) mtls.add(mtl);
   ObjData d;
+  MtlTexts mtls(p, inputs, d.mtl_warnings);
+  for (const fs::path& mtl : checked.mtls) mtls.add(mtl);
   d.nan_normals = std::move(checked.nan_normals);
   // As tinyobj::ObjReader::ParseFromFile with its default config (triangulate, vertex colours), but
   // from the text and the MTL texts already read.
@@ -243,11 +366,12 @@ ObjData parse_obj(const fs::path& p, const std::string& text, std::vector<std::s
   if (!tinyobj::LoadObj(&d.attrib, &d.shapes, &d.materials, &warn, &err, &in, &mtls, /*triangulate=*/true,
                         /*default_vcols_fallback=*/true))
     fail_plain(obj, "cannot read OBJ: " + err);
-  // tinyobjloader's warnings about materials mean lost input: refuse them.
-  auto at = warn.find("not found");
-  if (at != std::string::npos) {
-    std::string line = warn.substr(warn.rfind('\n', at) == std::string::npos ? 0 : warn.rfind('\n', at) + 1);
-    fail_plain(obj, line.substr(0, line.find('\n')));
+  check_usemtl(obj, checked, d.materials);
+  // tinyobjloader's warnings about materials mean lost input: refuse them; pass the others on.
+  std::istringstream lines(warn);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("not found") != std::string::npos) fail_plain(obj, line);
+    if (line.find_first_not_of(" \t.") != std::string::npos) d.warnings.push_back(printable(obj + ": " + line));
   }
   for (float v : d.attrib.vertices)
     if (!std::isfinite(v)) fail_plain(obj, "non-finite vertex coordinate");

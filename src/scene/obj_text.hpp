@@ -15,6 +15,8 @@ struct ObjData {
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
   std::set<long> nan_normals;  // 0-based indices of normals with a "nan" component
+  std::vector<std::string> mtl_warnings;  // "FILE:LINE: ..." for MTL lines that are not rendered as written
+  std::vector<std::string> warnings;      // tinyobjloader's other warnings, "FILE: ..."
 };
 
 // Checks and parses the OBJ text read from `obj` and the MTL files it names (read here, resolved
