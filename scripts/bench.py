@@ -254,8 +254,17 @@ def fmt_time(t, how):
     return f"{how}{t:.3g} s"
 
 
+def variant_flags(v):
+    """The render flags of a sampling variant: a sampler name, with '+adaptive' for --adaptive."""
+    base, _, extra = v.partition("+")
+    return ["--sampler", base] + (["--adaptive"] if extra == "adaptive" else [])
+
+
 def sampling(args):
-    samplers = ["independent", "sobol"]
+    samplers = [v.strip() for v in args.samplers.split(",") if v.strip()]
+    if samplers[:2] != ["independent", "sobol"] or any(v not in ("sobol+adaptive", "independent+adaptive")
+                                                       for v in samplers[2:]):
+        sys.exit("--samplers: independent,sobol first, then optionally sobol+adaptive, independent+adaptive")
     names = [n.strip() for n in args.scenes.split(",") if n.strip()]
     res = ["--resolution", "256x256", "--threads", "2", "--estimator", "mis"]
     rows, gains = [], []
@@ -271,7 +280,7 @@ def sampling(args):
             img = os.path.join(tmp, "o.exr")  # what run() writes
 
             def one(sampler, spp, seed):
-                st = run(scene, res + ["--sampler", sampler, "--spp", str(spp), "--seed", str(seed)], tmp)
+                st = run(scene, res + variant_flags(sampler) + ["--spp", str(spp), "--seed", str(seed)], tmp)
                 return st, measure(img, ref, noise, tmp)
 
             run(scene, res + ["--spp", "4"], tmp)  # warm-up
@@ -283,7 +292,7 @@ def sampling(args):
                 r = {s: one(s, args.spp, 7000000 + k) for s in order}
                 for s in samplers:
                     fixed[s].append(r[s])
-                    print(f"  {stem} {s:11s} {args.spp:5d} spp seed {k} {r[s][0]['seconds']:8.3f} s  "
+                    print(f"  {stem} {s:14s} {args.spp:5d} spp seed {k} {r[s][0]['seconds']:8.3f} s  "
                           f"rel RMSE {r[s][1][0]:.4g}  relMSE {r[s][1][1]:.4g}", file=sys.stderr)
                 cost.append(r["independent"][0]["paths_per_second"] / r["sobol"][0]["paths_per_second"])
             t_fixed = time.monotonic() - t_fixed
@@ -302,7 +311,7 @@ def sampling(args):
                 r = {s: one(s, spp, 8000000 + spp) for s in order}
                 for s in samplers:
                     curve[s].append((spp, r[s][0]["seconds"], r[s][1][0]))
-                    print(f"  {stem} {s:11s} {spp:5d} spp {r[s][0]['seconds']:8.3f} s  rel RMSE {r[s][1][0]:.4g}  "
+                    print(f"  {stem} {s:14s} {spp:5d} spp {r[s][0]['seconds']:8.3f} s  rel RMSE {r[s][1][0]:.4g}  "
                           f"relMSE {r[s][1][1]:.4g}", file=sys.stderr)
                 cost.append(r["independent"][0]["paths_per_second"] / r["sobol"][0]["paths_per_second"])
                 last, top = time.monotonic() - t_step, spp
@@ -320,8 +329,10 @@ def sampling(args):
                 rows.append((stem, s, top, None if fit is None else fit[0], rms, min(e), max(e), statistics.fmean(q),
                              min(q), max(q), t, pps, ratio if s == "sobol" else None, crossing(curve[s], 0.02),
                              crossing(curve[s], 0.01), noise))
-            (ei, qi, ti), (es, qs, ts) = summary["independent"], summary["sobol"]
-            gains.append((stem, (ei / es) ** 2, qi / qs, ti / ts, len(cost), noise))
+            ei, qi, ti = summary["independent"]
+            for s in samplers[1:]:
+                es, qs, ts = summary[s]
+                gains.append((stem, s, (ei / es) ** 2, qi / qs, ti / ts, len(cost), noise))
     corr = "reference noise subtracted" if all(r[-1] for r in rows) else "raw: reference noise included"
     print(f"\nSamplers at 256x256, 2 threads, estimator mis; {args.spp} spp x {args.seeds} seeds; time to a target "
           f"from one render per spp at 16, 32, ... ({corr}; binary {os.path.relpath(BIN, ROOT)})\n")
@@ -331,14 +342,13 @@ def sampling(args):
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for (stem, s, top, slope, rms, emin, emax, q, qmin, qmax, t, pps, ratio, c2, c1, noise) in rows:
         print(f"| {stem} | {s} | {rms:.4f} | {emin:.4f} – {emax:.4f} | {q:.4g} | {qmin:.4g} – {qmax:.4g} | {t:.3f} | "
-              f"{pps / 1e6:.2f} M | {'(baseline)' if ratio is None else f'{ratio:.3f}'} | 16–{top} spp | "
+              f"{pps / 1e6:.2f} M | {'(baseline)' if s == 'independent' else '-' if ratio is None else f'{ratio:.3f}'} | 16–{top} spp | "
               f"{'-' if slope is None else f'{slope:.3f}'} | {fmt_time(*c2)} | {fmt_time(*c1)} |")
     print()
-    for stem, mse, rel, tr, n, noise in gains:
+    for stem, s, mse, rel, tr, n, noise in gains:
         ref = f" The reference's own estimated relative RMSE: {noise[2]:.4f}." if noise else ""
-        print(f"- {stem}, at {args.spp} spp, independent / sobol: MSE {mse:.2f}x, relMSE {rel:.2f}x; with the time per run "
-              f"(per-path cost: median of {n} paired runs) sobol reaches equal error in 1/{mse * tr:.2f} of the time "
-              f"(relMSE: 1/{rel * tr:.2f}).{ref}")
+        print(f"- {stem}, at {args.spp} spp, independent / {s}: MSE {mse:.2f}x, relMSE {rel:.2f}x; with the median time "
+              f"per run {s} reaches equal error in 1/{mse * tr:.2f} of the time (relMSE: 1/{rel * tr:.2f}).{ref}")
 
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -350,6 +360,8 @@ ap.add_argument("--seeds", type=int, default=5, help="sampling: seeds per sample
 ap.add_argument("--max-spp", type=int, default=2048, help="sampling: top of the 16, 32, ... sweep")
 ap.add_argument("--budget", type=float, default=14,
                 help="sampling: minutes; a sweep step that would not fit is not started (0: no limit)")
+ap.add_argument("--samplers", default="independent,sobol,sobol+adaptive",
+                help="sampling: the variants, independent,sobol first; sobol+adaptive adds --adaptive")
 ap.add_argument("--scenes", default="cornell-box,cornell-box-spheres",
                 help="sampling: comma-separated scene names (scenes/NAME.json, reference/NAME.exr) or paths")
 a = ap.parse_args()

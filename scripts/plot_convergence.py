@@ -4,7 +4,7 @@
 usage: plot_convergence.py convergence.csv out.png [title]
 
 Each (estimator, sampler) series is a line: one colour per estimator, solid for the sobol sampler,
-dashed for independent samples. The local models (estimator names local-*) are single points with
+dashed for independent samples, dash-dotted for sobol+adaptive. The local models (estimator names local-*) are single points with
 their own markers. A thin dotted t^(-1/2) guide per estimator, through its first point (of the
 independent series when there is one), spans only that estimator's own time range and shows the ideal
 Monte Carlo slope. Every series and local point has a legend entry; the legend sits outside the axes,
@@ -19,7 +19,7 @@ from matplotlib.lines import Line2D
 ESTIMATOR_COLOURS = {"bsdf": "tab:blue", "nee": "tab:orange", "mis": "tab:green"}
 EXTRA_COLOURS = ["tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan"]
 LOCAL_STYLE = {"local-flat": ("s", "tab:red"), "local-gouraud": ("D", "tab:gray"), "local-phong": ("^", "black")}
-SAMPLER_LINES = {"sobol": "-", "independent": "--"}
+SAMPLER_LINES = {"sobol": "-", "independent": "--", "sobol+adaptive": "-.", "independent+adaptive": ":"}
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 title = sys.argv[3] if len(sys.argv) > 3 else ""

@@ -119,3 +119,20 @@ TEST_CASE("adaptive: refused with sample ranges, checkpoints, resume and the loc
   const std::string js = rendeq::testing::read_text(t.path("s.json"));
   CHECK(js.find("\"pilot_spp\": 8") != std::string::npos);
 }
+
+TEST_CASE("converge --samplers sobol+adaptive adds an adaptive series; an unknown variant is refused", "[adaptive][converge][cli]") {
+  rendeq::testing::TempDir t("adaptive-converge");
+  const std::string bin = RENDEQ_BINARY, scene = source_path("scenes/cornell-box.json");
+  const std::string base = "cd '" + t.dir.string() + "' && " + bin + " converge '" + scene +
+                           "' -o out --resolution 16x16 --max-spp 2 --max-time 0.05 --ref-spp 16 --estimators mis --no-local";
+  std::string out;
+  int rc = rendeq::testing::run_command(base + " --samplers sobol,sobol+adaptive", &out);
+  INFO(out);
+  REQUIRE(rc == 0);
+  const std::string csv = rendeq::testing::read_text(t.path("out/convergence.csv"));
+  CHECK(csv.find("\nmis/sobol+adaptive,mis,sobol+adaptive,1,") != std::string::npos);
+  CHECK(csv.find("\nmis/sobol,mis,sobol,1,") != std::string::npos);
+  rc = rendeq::testing::run_command(base + " --samplers sobol+fast", &out);
+  CHECK(rc == 2);
+  CHECK(out.find("unknown sampler 'sobol+fast'") != std::string::npos);
+}

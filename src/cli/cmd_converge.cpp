@@ -38,11 +38,17 @@ Estimator parse_estimator(const std::string& s) {
   throw CLI::ValidationError("--estimators", "unknown estimator '" + s + "' (known: bsdf, nee, mis)");
 }
 
+// A sampler, optionally with adaptive sampling: "sobol", "independent", "sobol+adaptive", ...
 SamplerKind parse_sampler(const std::string& s) {
-  if (s == "sobol") return SamplerKind::kSobol;
-  if (s == "independent") return SamplerKind::kIndependent;
-  throw CLI::ValidationError("--samplers", "unknown sampler '" + s + "' (known: independent, sobol)");
+  const std::string base = s.substr(0, s.find('+')), extra = s.size() > base.size() ? s.substr(base.size()) : "";
+  if (extra.empty() || extra == "+adaptive") {
+    if (base == "sobol") return SamplerKind::kSobol;
+    if (base == "independent") return SamplerKind::kIndependent;
+  }
+  throw CLI::ValidationError("--samplers", "unknown sampler '" + s +
+                                               "' (known: independent, sobol, each optionally +adaptive)");
 }
+bool is_adaptive(const std::string& s) { return s.size() > 9 && s.compare(s.size() - 9, 9, "+adaptive") == 0; }
 
 // A comma-separated list, each name checked by `parse`; repeated names count once.
 template <class Parse>
@@ -154,6 +160,7 @@ void run_series(const ConvergeArgs& a, const Scene& scene, const Image& ref, con
       RenderSettings st;
       st.estimator = s.est;
       st.sampler = s.kind;
+      st.adaptive = is_adaptive(s.sampler);
       st.spp = spp;
       st.seed = a.seed + std::uint64_t(spp) + ((s.index + 1) << 32);  // independent points and series
       st.threads = a.threads;
@@ -268,7 +275,8 @@ Command add_converge_command(CLI::App& app) {
   c->add_option("--ref", a->ref, "reference EXR (default: reference/NAME.exr, else a cached high-spp render)");
   c->add_option("--estimators", a->estimators, "comma-separated: bsdf, nee, mis");
   c->add_option("--samplers", a->samplers,
-                "comma-separated: sobol (default), independent; each (estimator, sampler) pair is one series");
+                "comma-separated: sobol (default), independent, sobol+adaptive, independent+adaptive; each "
+                "(estimator, sampler) pair is one series");
   c->add_option("--max-time", a->max_time, "seconds per series (its doubling stops once exceeded)")
       ->check(finite_number())
       ->check(CLI::PositiveNumber);
