@@ -171,7 +171,7 @@ TEST_CASE("missing and broken mesh files", "[badinput][sanitize]") {
   expect_mesh_error("bad_huge.obj", {"bad_huge.obj:3: vertex component '1e999' is not a finite number"});
   expect_mesh_error("uses_bad_mtl.obj", {"bad_nan.mtl:2: 'Kd' value 'nan' is not a finite number"});
   expect_mesh_error("missing_mtl.obj", {"missing_mtl.obj: mtllib: material file '", "missing.mtl' does not exist"});
-  expect_mesh_error("unknown_usemtl.obj", {"unknown_usemtl.obj: ", "nosuch"});
+  expect_mesh_error("unknown_usemtl.obj", {"unknown_usemtl.obj:5: usemtl 'nosuch': no such material in ", "bright.mtl"});
   // An MTL with Kd + Ks > 1: refused, or renormalized when the mesh shape asks.
   expect_mesh_error("uses_bright_mtl.obj", {"uses_bright_mtl.obj: material 'bright': phong: kd + ks > 1", "renormalize"});
   CHECK(load_error(mesh_scene("uses_bright_mtl.obj", R"(, "renormalize": true)")) == "");

@@ -94,7 +94,7 @@ TEST_CASE("CLI: CLI11's own errors map to exit code 2", "[badinput]") {
   expect_usage_error(run_rendeq("render " + scene + " --integrator bogus"), "integrator");
   expect_usage_error(run_rendeq("render"), "scene");
   expect_usage_error(run_rendeq(""), "subcommand is required");
-  expect_usage_error(run_rendeq("paint " + scene), "subcommand is required");  // "paint" is no command
+  expect_usage_error(run_rendeq("paint " + scene), "unknown command 'paint'; the commands: render");
   CHECK(run_rendeq("--version").rc == 0);
 }
 

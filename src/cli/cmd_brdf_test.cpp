@@ -15,7 +15,7 @@ namespace rendeq::cli {
 namespace {
 
 struct BrdfTestArgs {
-  std::string brdf, json, png_dir = ".";
+  std::string brdf, json, png_dir = ".", histograms = "failed";
   std::vector<std::string> params;
   std::vector<double> thetas;
   std::uint64_t samples = 100000, seed = 1;
@@ -55,7 +55,9 @@ int run(const BrdfTestArgs& a) {
   // The Sidak family is the whole fixed grid (default or sweep), whatever subset runs.
   opt.family_size = suite_test_count(opt.thetas_deg);
   if (!a.thetas.empty()) opt.thetas_deg = a.thetas;
-  opt.png_dir = a.png_dir;
+  opt.png_dir = a.histograms == "none" ? std::string() : a.png_dir;
+  opt.all_histograms = a.histograms == "all";
+  if (opt.all_histograms) check_writable(a.png_dir + "/brdf-test.png");  // a histogram per case: fail now, not per case
   if (!a.json.empty()) {
     check_outputs({a.json}, {});
     // The histograms' paths go into the JSON, which is UTF-8 (README, "Outputs are never lost").
@@ -90,7 +92,7 @@ int run(const BrdfTestArgs& a) {
     auto res = run_bsdf_tests<B>(grid, opt);
     for (const auto& r : res) {
       if (!a.quiet || !r.pass()) std::printf("%s\n", table_row(r).c_str());
-      if (!r.png.empty()) std::printf("  histogram: %s\n", r.png.c_str());
+      if (!r.png.empty() && (!a.quiet || !r.pass())) std::printf("  histogram: %s\n", r.png.c_str());
     }
     all.insert(all.end(), res.begin(), res.end());
   });
@@ -138,9 +140,12 @@ Command add_brdf_test_command(CLI::App& app) {
   c->add_option("--samples", a->samples, "chi-square samples per case (albedo: as many, x4 at grazing)")
       ->check(CLI::Range(std::uint64_t(1000), std::uint64_t(1) << 32));
   c->add_option_function<std::string>(
-      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1");
+      "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1")
+      ->default_str(std::to_string(a->seed));
   c->add_option("--json", a->json, "write every result as JSON");
-  c->add_option("--png-dir", a->png_dir, "directory for the histograms of failed chi-square tests");
+  c->add_option("--png-dir", a->png_dir, "directory for the chi-square histograms (PNG)");
+  c->add_option("--histograms", a->histograms, "which chi-square histograms to write: failed (the failed tests), all, none")
+      ->check(CLI::IsMember({"failed", "all", "none"}));
   c->add_option("--theta", a->thetas, "outgoing polar angles in degrees (default: the grid's)")
       ->check(finite_number())
       ->check(CLI::Range(0.0, 89.99));

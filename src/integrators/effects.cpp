@@ -53,6 +53,7 @@ bool inside_convex(const Scene& s, const Vec3& p) {
 EffectPlan plan_effects(const Scene& scene, Estimator estimator, int max_depth, const EffectLimits& limits) {
   EffectPlan p;
   auto rule = [&](std::string name, std::string decision, std::string reason) {
+    decision.erase(decision.find_last_not_of(' ') + 1);  // "area " from the lists below: no trailing space
     p.rules.push_back({std::move(name), std::move(decision), std::move(reason)});
   };
   for (const Light& l : scene.lights) {

@@ -56,7 +56,8 @@ std::string dark_scene_reason(const Scene& scene) {
     else if (faces_away(l, camera, box)) ++away;
     else return "";  // an area light that may be seen or light something
   }
-  const std::string black = ": no light can reach the camera, the image is black";
+  const std::string black = std::string(": no light can reach the camera, the image is black") +
+                            (is_black(scene.local_ambient) ? "" : " (but for the local models' ambient term)");
   if (scene.lights.empty()) return "the scene has no lights (no light, no shape with an emission, no environment)" + black;
   if (lit == 0) return "every light of the scene has zero emission" + black;
   if (delta > 0 && some_surface_reflects(scene)) return "";

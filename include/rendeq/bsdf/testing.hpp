@@ -136,7 +136,7 @@ struct CaseResult {
   std::uint64_t unsampled_support = 0;         // reciprocity pairs with f > 0 but pdf == 0
   double delta_error = 0.0;                    // delta BRDFs: max deviation found
   std::vector<std::string> failures;           // names of the failed checks, empty if all pass
-  std::string png;                             // histogram image written for a failed chi-square
+  std::string png;                             // histogram image written (failed chi-square, or all_histograms)
   double seconds = 0.0;
   bool pass() const { return failures.empty(); }
   float max_albedo() const { return max_component(albedo); }
@@ -154,6 +154,7 @@ struct TestOptions {
   // run at the Sidak level 1 - (1 - kAlpha)^(1/T), whatever subset of the grid is actually run.
   std::size_t family_size = 0;
   std::string png_dir;             // where failed chi-square histograms go; empty: none written
+  bool all_histograms = false;     // also write the histograms of the chi-square tests that pass
   bool parallel = true;
 };
 
@@ -344,17 +345,16 @@ CaseResult run_case(const B& b, const std::string& params_label, double theta_de
   r.chi2 = cs.statistic;
   r.dof = cs.dof;
   r.p_value = cs.p_value;
-  if (!(cs.p_value >= level)) {
-    fail("chi2");
-    if (!opt.png_dir.empty()) {
-      char name[64];
-      std::snprintf(name, sizeof name, "-theta%05.1f-seed%016llx.png", theta_deg, (unsigned long long)case_seed);
-      r.png = opt.png_dir + "/brdf-test-" + r.brdf + name;
-      try {
-        write_histogram_png(r.png, h);
-      } catch (const std::exception&) {
-        r.png = "(could not write " + r.png + ")";
-      }
+  const bool chi2_failed = !(cs.p_value >= level);
+  if (chi2_failed) fail("chi2");
+  if ((chi2_failed || opt.all_histograms) && !opt.png_dir.empty()) {
+    char name[64];
+    std::snprintf(name, sizeof name, "-theta%05.1f-seed%016llx.png", theta_deg, (unsigned long long)case_seed);
+    r.png = opt.png_dir + "/brdf-test-" + r.brdf + name;
+    try {
+      write_histogram_png(r.png, h);
+    } catch (const std::exception&) {
+      r.png = "(could not write " + r.png + ")";
     }
   }
   // 2. mass: binomial test of the fraction of returned samples against the pdf's integral
