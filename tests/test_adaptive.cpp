@@ -96,10 +96,10 @@ TEST_CASE("adaptive: bit-identical for 1 and 2 threads, seeded, unlike the unifo
   CHECK(std::memcmp(a.image.px.data(), c.image.px.data(), a.image.px.size() * sizeof(Color)) != 0);
 }
 
-TEST_CASE("adaptive: refused with sample ranges, checkpoints, resume and the local models", "[adaptive][cli]") {
+TEST_CASE("adaptive: refused with sample ranges, checkpoints and resume; the local models take it", "[adaptive][cli]") {
   rendeq::testing::TempDir t("adaptive");
   const std::string bin = RENDEQ_BINARY, scene = source_path("scenes/cornell-box.json");
-  const char* extra[] = {"--samples 0:8", "--checkpoint ck.partial", "--integrator local"};
+  const char* extra[] = {"--samples 0:8", "--checkpoint ck.partial", "--resume ck.partial"};
   for (const char* e : extra) {
     std::string out;
     int rc = rendeq::testing::run_command("cd '" + t.dir.string() + "' && " + bin + " render '" + scene +
@@ -118,6 +118,10 @@ TEST_CASE("adaptive: refused with sample ranges, checkpoints, resume and the loc
   REQUIRE(rc == 0);
   const std::string js = rendeq::testing::read_text(t.path("s.json"));
   CHECK(js.find("\"pilot_spp\": 8") != std::string::npos);
+  rc = rendeq::testing::run_command("cd '" + t.dir.string() + "' && " + bin + " render '" + scene +
+                                        "' -q --resolution 16x16 --spp 4 --adaptive --integrator local -o l.exr",
+                                    &out);
+  CHECK(rc == 0);
 }
 
 TEST_CASE("converge --samplers sobol+adaptive adds an adaptive series; an unknown variant is refused", "[adaptive][converge][cli]") {

@@ -51,15 +51,12 @@ constexpr std::uint64_t kMaxPixels = 1ull << 28;
 // Refuses up front a render whose buffers would not fit in this machine's memory: the film's exact
 // sums (144 B per pixel, film.hpp), the mean and variance images, a copy for the error estimate or a
 // checkpoint, the resumed film, and the planes of a partial or checkpoint file.
-void check_memory(const Camera& cam, const RenderArgs& a, bool local) {
+void check_memory(const Camera& cam, const RenderArgs& a) {
   const double px = double(cam.width) * double(cam.height);
-  double per_px = 24;
-  if (!local) {
-    per_px += 144;
-    if (a.target_error > 0 || !a.checkpoint.empty()) per_px += 144;
-    if (!a.resume.empty()) per_px += 144;
-    if (!a.samples.empty() || !a.checkpoint.empty()) per_px += 144;
-  }
+  double per_px = 24 + 144;
+  if (a.target_error > 0 || !a.checkpoint.empty()) per_px += 144;
+  if (!a.resume.empty()) per_px += 144;
+  if (!a.samples.empty() || !a.checkpoint.empty()) per_px += 144;
   const double need = px * per_px;
   const double have = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
   if (have > 0 && need > have) {
@@ -68,6 +65,25 @@ void check_memory(const Camera& cam, const RenderArgs& a, bool local) {
                   cam.width, cam.height, need / 1073741824.0, have / 1073741824.0);
     throw CLI::ValidationError("film", msg);
   }
+}
+
+// The local model's settings as the EXR header records them ("" for the path tracer).
+std::string local_description(const RenderArgs& a) {
+  if (a.integrator != "local") return "";
+  return "lighting=" + a.lighting + " shading=" + a.shading + " tessellation=" + std::to_string(a.tessellation) +
+         " ambient=" + a.ambient + " specular=" + (a.classic_specular ? "classic" : "normalized");
+}
+
+LocalSettings make_local_settings(const RenderArgs& a) {
+  LocalSettings ls;
+  ls.lighting = a.lighting == "phong" ? LocalLighting::kPhong
+                : a.lighting == "blinn-phong" ? LocalLighting::kBlinnPhong : LocalLighting::kMaterial;
+  ls.shading = a.shading == "flat" ? LocalShading::kFlat
+               : a.shading == "gouraud" ? LocalShading::kGouraud : LocalShading::kPhong;
+  ls.ambient = a.ambient == "environment" ? LocalAmbient::kEnvironment : LocalAmbient::kScene;
+  ls.tessellation = a.tessellation;
+  ls.normalized_specular = !a.classic_specular;
+  return ls;
 }
 
 RenderSettings make_settings(const RenderArgs& a, bool local) {
@@ -93,23 +109,10 @@ RenderSettings make_settings(const RenderArgs& a, bool local) {
   }
   if ((a.time > 0 || a.target_error > 0) && !a.spp_given) st.spp = 0;  // open-ended
   st.adaptive = a.adaptive;
-  if (a.adaptive && (local || !a.samples.empty() || !a.checkpoint.empty() || !a.resume.empty()))
-    throw CLI::ValidationError("--adaptive", "allocates the samples of a whole render: not with --integrator local, "
-                                             "--samples, --checkpoint or --resume");
+  if (local) st.local = make_local_settings(a);
   return st;
 }
 
-LocalSettings make_local_settings(const RenderArgs& a) {
-  LocalSettings ls;
-  ls.lighting = a.lighting == "phong" ? LocalLighting::kPhong
-                : a.lighting == "blinn-phong" ? LocalLighting::kBlinnPhong : LocalLighting::kMaterial;
-  ls.shading = a.shading == "flat" ? LocalShading::kFlat
-               : a.shading == "gouraud" ? LocalShading::kGouraud : LocalShading::kPhong;
-  ls.ambient = a.ambient == "environment" ? LocalAmbient::kEnvironment : LocalAmbient::kScene;
-  ls.tessellation = a.tessellation;
-  ls.normalized_specular = !a.classic_specular;
-  return ls;
-}
 
 // --samples A:B: st.sample_begin and st.spp; returns B (0 without --samples).
 std::uint64_t parse_sample_range(const RenderArgs& a, bool local, RenderSettings& st) {
@@ -125,8 +128,8 @@ std::uint64_t parse_sample_range(const RenderArgs& a, bool local, RenderSettings
   }
   if (e <= b || e > (1ull << 24))
     throw CLI::ValidationError("--samples", "expected A:B with 0 <= A < B <= 2^24, got '" + a.samples + "'");
-  if (a.time > 0 || a.target_error > 0 || local)
-    throw CLI::ValidationError("--samples", "a partial render takes a fixed sample range (no --time, --target-error, local)");
+  if (a.time > 0 || a.target_error > 0)
+    throw CLI::ValidationError("--samples", "a partial render takes a fixed sample range (no --time, --target-error)");
   st.sample_begin = int(b);
   st.spp = int(e - b);
   return e;
@@ -136,7 +139,8 @@ std::uint64_t parse_sample_range(const RenderArgs& a, bool local, RenderSettings
 std::string sample_key(const Scene& scene, const RenderArgs& a, const RenderSettings& st) {
   return render_key(scene, std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height) + "|" +
                                a.integrator + "|" + a.estimator + "|" + std::to_string(st.max_depth) + "|" +
-                               a.effects + "|" + a.kernel + "|" + a.sampler + "|" + RENDEQ_VERSION);
+                               a.effects + "|" + a.kernel + "|" + a.sampler + "|" + local_description(a) + "|" +
+                               RENDEQ_VERSION);
 }
 
 // --resume: reads the checkpoint and refuses one of another render; st.resume points into `film`.
@@ -192,11 +196,7 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
       {"rendeq:command_line", command_line()}};
   if (res.stats.resumed_spp > 0) attrs["rendeq:resumed_spp"] = std::to_string(res.stats.resumed_spp);
   if (st.adaptive) attrs["rendeq:adaptive"] = "pilot_spp=" + std::to_string(res.stats.pilot_spp);
-  if (local) {
-    attrs["rendeq:local"] = "lighting=" + a.lighting + " shading=" + a.shading + " tessellation=" +
-                            std::to_string(a.tessellation) + " ambient=" + a.ambient +
-                            " specular=" + (a.classic_specular ? "classic" : "normalized");
-  }
+  if (local) attrs["rendeq:local"] = local_description(a);
   std::vector<ExrLayer> layers{{"", &res.image}};
   if (a.variance) layers.push_back({"variance.", &res.variance});
   write_exr(a.out, layers, attrs);
@@ -224,12 +224,13 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
   if (lo.resolution && std::uint64_t(lo.resolution->first) * std::uint64_t(lo.resolution->second) > kMaxPixels)
     throw CLI::ValidationError("--resolution", a.resolution + " is more than the limit of 2^28 pixels");
+  if (a.adaptive && (!a.samples.empty() || !a.checkpoint.empty() || !a.resume.empty()))
+    throw CLI::ValidationError("--adaptive", "allocates the samples of a whole render: not with --samples, "
+                                             "--checkpoint or --resume");
   for (const CLI::Option* o : a.local_opts)
     if (!local && o->count() > 0) throw CLI::ValidationError(o->get_name(), "only applies to --integrator local");
   if (a.tessellation == 1)
     throw CLI::ValidationError("--tessellation", "a sphere needs at least 2 latitude bands (0: the default)");
-  if (local && (!a.checkpoint.empty() || !a.resume.empty()))
-    throw CLI::ValidationError("--checkpoint", "checkpoints and resume are for the path and direct integrators");
   if (mpi_share() && (!a.checkpoint.empty() || !a.resume.empty()))
     throw CLI::ValidationError("mpirun", "checkpoints and resume are not supported under MPI yet");
   // The checkpoint may be the file resumed from (it is then replaced atomically by a longer one).
@@ -253,7 +254,7 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   const Camera& cam = scene->camera;
   if (std::uint64_t(cam.width) * std::uint64_t(cam.height) > kMaxPixels)
     throw SceneError(a.scene + ": /camera/resolution: more than the limit of 2^28 pixels");
-  check_memory(cam, a, local);
+  check_memory(cam, a);
   return scene;
 }
 
@@ -267,8 +268,7 @@ int run(const RenderArgs& a) {
     std::cerr << plan_effects(*scene, st.estimator, st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth,
                               st.effects).explain();
   SampleShare* share = mpi_share();
-  if (share && (local || range_end > 0))
-    throw CLI::ValidationError("mpirun", "MPI renders take the path/direct integrator over all samples (no --samples, no local)");
+  if (share && range_end > 0) throw CLI::ValidationError("mpirun", "MPI renders take all samples (no --samples)");
   st.share = share;
   const bool writer = !share || share->rank() == 0;
 
@@ -291,7 +291,7 @@ int run(const RenderArgs& a) {
   // SIGINT/SIGTERM: finish the current pass (about half a second), write what there is (signals.hpp).
   StopSignals signals;
   st.interrupt = &signals.flag();
-  RenderResult res = local ? render_local(*scene, st, make_local_settings(a)) : render(*scene, st);
+  RenderResult res = render(*scene, st);  // one render loop; the local models are one of its kernels
 
   if (!writer) return 0;  // MPI: rank 0 writes
   if (res.stats.spp > 0 && is_black_image(res.image) && dark_scene_reason(*scene).empty()) {  // else said before

@@ -3,10 +3,7 @@
 // samples and box filter as render(), so the two integrators can be compared pixel for pixel).
 #include "rendeq/integrators/local.hpp"
 #include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <atomic>
-#include <chrono>
 #include <map>
 #include <stdexcept>
 #include "rendeq/math/rng.hpp"
@@ -307,64 +304,20 @@ Color LocalModel::shade_triangle(std::uint32_t mesh, std::uint32_t tri, const Ve
   return shade_hit(hit, wo);
 }
 
-RenderResult render_local(const Scene& scene, const RenderSettings& st, const LocalSettings& ls) {
-  constexpr int kTile = 16;
-  std::unique_ptr<tbb::global_control> limit;
-  if (st.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(st.threads));
-  auto t0 = std::chrono::steady_clock::now();
-  LocalModel model(scene, ls);
-  const Camera& cam = scene.camera;
-  const int W = cam.width, H = cam.height;
-  RenderResult res;
-  res.image = Image(W, H);
-  res.variance = Image(W, H);
-  res.stats.spp = st.spp;
-  const int tx = (W + kTile - 1) / kTile, ty = (H + kTile - 1) / kTile;
-  std::atomic<std::uint64_t> nans{0};
-  // The tile loop of render() (src/integrators/render.cpp): same film positions, same box filter,
-  // same per-pixel order of summation, so the result is independent of the thread count.
-  tbb::parallel_for(tbb::blocked_range<int>(0, tx * ty, 1), [&](const tbb::blocked_range<int>& r) {
-    for (int tile = r.begin(); tile != r.end(); ++tile) {
-      std::uint64_t tile_nans = 0;
-      const int x0 = (tile % tx) * kTile, y0 = (tile / tx) * kTile;
-      for (int y = y0; y < std::min(y0 + kTile, H); ++y)
-        for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
-          const std::uint64_t pixel = std::uint64_t(y) * W + x;
-          DVec3 sum(0.0), sum2(0.0), odd(0.0);
-          for (int s = 0; s < st.spp; ++s) {
-            BounceSampler film(st.sampler, st.seed, pixel, std::uint64_t(s), 0);
-            const Vec2 j = film.get2(kDimFilmX);
-            Ray ray = cam.generate(float(x) + j.x, float(y) + j.y);
-            Color L = model.shade(ray);
-            if (!is_finite(L) || L.x < 0.f || L.y < 0.f || L.z < 0.f) {
-              ++tile_nans;
-              continue;
-            }
-            DVec3 l(L);
-            sum += l;
-            sum2 += l * l;
-            if (s & 1) odd += l;
-          }
-          const double n = double(std::max(1, st.spp));
-          DVec3 mean = sum / n;
-          DVec3 var = n > 1.0 ? glm::max(DVec3(0.0), (sum2 - n * mean * mean) / (n - 1.0)) / n : DVec3(0.0);
-          if (st.sampler == SamplerKind::kSobol && n > 1.0) {
-            // QMC: the two replicas' difference (film.hpp, Film::replica_variance).
-            DVec3 d = (sum - odd) / double(st.spp - st.spp / 2) - odd / double(st.spp / 2);
-            var = 0.25 * d * d;
-          }
-          res.image.at(x, y) = Color(mean);
-          res.variance.at(x, y) = Color(var);
-        }
-      nans += tile_nans;
-    }
-  });
-  res.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  res.stats.paths = std::uint64_t(W) * H * st.spp;
-  res.stats.primary_rays = res.stats.paths;
-  res.stats.nan_samples = nans;
-  return res;
+namespace {
+// The kernel of the render loop for the local models: the colour the model gives a camera ray.
+Color shade_camera_ray(const Scene&, const KernelParams& kp, std::uint64_t, std::uint64_t, const Ray& ray,
+                       PathCounters&) {
+  return kp.local->shade(ray);
+}
+}  // namespace
+
+PathKernel local_kernel() { return shade_camera_ray; }
+
+RenderResult render_local(const Scene& scene, RenderSettings st, const LocalSettings& ls) {
+  st.integrator = IntegratorKind::kLocal;
+  st.local = ls;
+  return render(scene, st);
 }
 
 }  // namespace rendeq

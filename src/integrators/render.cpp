@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/integrators/adaptive.hpp"
+#include "rendeq/integrators/local.hpp"
 #include "rendeq/math/rng.hpp"
 
 namespace rendeq {
@@ -148,8 +149,16 @@ void image_of(const Film& film, int done, const Setup& su, SamplerKind sampler, 
   }
 }
 
-// The plan and the kernel it selects, decided once per render.
-Setup make_setup(const Scene& scene, const RenderSettings& st) {
+// The plan and the kernel it selects, decided once per render. `local`: the local model of a kLocal
+// render (its kernel shades camera rays; no plan).
+Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel* local) {
+  if (local) {
+    Setup su{EffectPlan{}, local_kernel(), {}};
+    su.kp.seed = st.seed;
+    su.kp.sampler = st.sampler;
+    su.kp.local = local;
+    return su;
+  }
   const int max_depth = st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth;
   EffectLimits limits = st.effects;
   limits.shadows = limits.shadows && st.shadows;
@@ -279,7 +288,6 @@ LoopResult run_passes(const Scene& scene, const RenderSettings& st, const Setup&
 }  // namespace
 
 RenderResult render(const Scene& scene, const RenderSettings& st) {
-  if (st.integrator == IntegratorKind::kLocal) throw std::invalid_argument("render(): the local models render with render_local()");
   const Camera& cam = scene.camera;
   const int W = cam.width, H = cam.height;
   if (st.resume && (st.resume->width() != W || st.resume->height() != H || st.resume_spp < 0))
@@ -290,7 +298,9 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
   if (st.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(st.threads));
 
-  Setup su = make_setup(scene, st);
+  std::unique_ptr<LocalModel> local;
+  if (st.integrator == IntegratorKind::kLocal) local = std::make_unique<LocalModel>(scene, st.local);
+  Setup su = make_setup(scene, st, local.get());
   Totals totals;
   SoloShare solo;
   SampleShare& share = st.share ? *st.share : solo;

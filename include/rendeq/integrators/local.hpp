@@ -10,28 +10,12 @@
 #include <string>
 #include <vector>
 #include "rendeq/bsdf/common.hpp"
+#include "rendeq/integrators/local_settings.hpp"
 #include "rendeq/integrators/render.hpp"
 
 namespace rendeq {
 
 struct SurfaceHit;
-
-enum class LocalLighting { kMaterial, kPhong, kBlinnPhong };  // kMaterial: each BRDF's own model
-enum class LocalShading { kFlat, kGouraud, kPhong };
-enum class LocalAmbient { kScene, kEnvironment };  // l_a from "local": {"ambient"} or the environment
-
-struct LocalSettings {
-  LocalLighting lighting = LocalLighting::kMaterial;
-  LocalShading shading = LocalShading::kPhong;
-  // Latitude bands of the sphere meshes (2x as many longitude segments). 0: kDefaultTessellation for
-  // flat and Gouraud shading, the exact sphere for Phong shading; N > 0 tessellates for every shading.
-  int tessellation = 0;
-  LocalAmbient ambient = LocalAmbient::kScene;
-  // c_s = ks * (the lobe's normalization) so the specular term is the BRDF's lobe (default), or the
-  // lecture's unnormalized c_s = ks.
-  bool normalized_specular = true;
-  static constexpr int kDefaultTessellation = 32;
-};
 
 // A light of the local model: a point light (isotropic part plus Lambertian facet lobes) or a
 // directional light.
@@ -103,8 +87,11 @@ class LocalModel {
   std::vector<std::vector<Color>> cache_;
 };
 
-// Renders the scene with the local model; same film, samples and box filter as render().
-RenderResult render_local(const Scene& scene, const RenderSettings& st, const LocalSettings& ls);
+// Renders the scene with the local model: render() with IntegratorKind::kLocal and `ls` (the same
+// loop, film, samples and box filter as the path tracer).
+RenderResult render_local(const Scene& scene, RenderSettings st, const LocalSettings& ls);
+// The kernel of the render loop that shades camera rays with KernelParams::local.
+PathKernel local_kernel();
 
 std::string local_lighting_name(LocalLighting l);
 std::string local_shading_name(LocalShading s);

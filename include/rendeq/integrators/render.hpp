@@ -7,12 +7,13 @@
 #include <vector>
 #include "rendeq/film/film.hpp"
 #include "rendeq/integrators/effects.hpp"
+#include "rendeq/integrators/local_settings.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/scene/scene.hpp"
 
 namespace rendeq {
 
-enum class IntegratorKind { kPath, kDirect, kLocal };  // kLocal: render_local() (integrators/local.hpp)
+enum class IntegratorKind { kPath, kDirect, kLocal };  // kLocal: the classic local models (local.hpp)
 
 // How the path tracer finds light (README, "Estimators"):
 //  kMis:  next-event estimation and BSDF sampling, combined by the power heuristic (default);
@@ -46,6 +47,7 @@ struct RenderSettings {
   // sample_begin = 0 (the allocation is of the whole range [0, spp)).
   bool adaptive = false;
   int max_depth = -1;         // -1: unlimited. 0: emission seen directly, 1: direct lighting, 2: one bounce...
+  LocalSettings local;        // IntegratorKind::kLocal: the lighting model, shading, ...
   EffectLimits effects;       // restrictions of the effect plan (--effects)
   bool shadows = true;        // false: lights are never occluded (same as effects.shadows = false)
   bool general_kernel = false;  // true: ignore the plan's specialisation (everything-on kernel)
@@ -114,6 +116,7 @@ Image error_variance(const Film& film, std::uint64_t n, SamplerKind sampler);
 // The same with a sample count per pixel (adaptive sampling).
 Image error_variance(const Film& film, const std::vector<std::uint32_t>& n, SamplerKind sampler);
 
+class LocalModel;
 // What one path kernel needs per render; decided once from the plan.
 struct KernelParams {
   std::uint64_t seed = 0;
@@ -121,6 +124,7 @@ struct KernelParams {
   int max_depth = -1;
   unsigned continue_lobes = kDiffuse | kGlossy | kSpecular;
   bool debug_nan = false;
+  const LocalModel* local = nullptr;  // IntegratorKind::kLocal: the model the kernel shades with
 };
 struct PathCounters {
   std::uint64_t extension_rays = 0, shadow_rays = 0;
