@@ -197,8 +197,9 @@ int next_pass_size(const RenderSettings& st, double elapsed, double spent, int f
 // they agree on the map. False if interrupted.
 bool run_pilot(const Scene& scene, const RenderSettings& st, const Setup& su, Totals& totals, SampleMap& map,
                RenderStats& stats) {
-  if (st.sample_begin != 0 || st.resume)
-    throw std::invalid_argument("render(): adaptive sampling allocates the whole range [0, spp): no sample ranges or resume");
+  if (st.sample_begin != 0 || st.resume || st.checkpoint)  // a partial holds one count for every pixel
+    throw std::invalid_argument("render(): adaptive sampling allocates the whole range [0, spp): no sample ranges, "
+                                "checkpoints or resume");
   const auto p0 = Clock::now();
   KernelParams pk = su.kp;
   pk.seed = mix64(st.seed ^ 0x5bd1e9955bd1e995ULL);
