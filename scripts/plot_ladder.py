@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from matplotlib import cm, colors
 
-PANEL_W = 2.0      # inches per panel
+PANEL_W = 1.8      # inches per panel
 GAP = 0.06         # between panels and between the two rows
 TITLE_H = 0.42     # two 9 pt lines above the image row
 LEFT = 0.3         # the row labels
@@ -46,11 +46,11 @@ def main(d, vmax):
         x = LEFT + i * (PANEL_W + GAP)
         top = axes_at(x, 0.05 + ph + GAP, PANEL_W, ph)
         bottom = axes_at(x, 0.05, PANEL_W, ph)
-        top.imshow(img, aspect="auto", interpolation="nearest")
+        top.imshow(img, aspect="auto")
         top.set_title(f"{i + 1}. {r['rung']}\n{float(r['seconds']):.2f} s, rel. RMSE {float(r['rel_rmse']):.3g}",
                       fontsize=FONT, pad=3)
         # The heat map PNG has the map at its top left and its own colour bar on the right: the map only.
-        bottom.imshow(err[:img.shape[0], :img.shape[1]], aspect="auto", interpolation="nearest")
+        bottom.imshow(err[:img.shape[0], :img.shape[1]], aspect="auto")
         for ax in (top, bottom):
             ax.set_xticks([])
             ax.set_yticks([])
@@ -61,7 +61,7 @@ def main(d, vmax):
     bar = fig.colorbar(cm.ScalarMappable(norm=colors.Normalize(0, vmax), cmap="viridis"), cax=cax)
     bar.ax.tick_params(labelsize=FONT - 1)
     bar.set_label("|error|\nmean over RGB", fontsize=FONT)  # two lines: fits a 1-inch bar
-    fig.savefig(os.path.join(d, "ladder-strip.png"), bbox_inches="tight", pad_inches=0.04)
+    fig.savefig(os.path.join(d, "ladder-strip.png"), bbox_inches="tight", pad_inches=0.04, pil_kwargs={"optimize": True})
 
 
 if __name__ == "__main__":
