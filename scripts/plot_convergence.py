@@ -103,4 +103,4 @@ ax.grid(True, which="both", lw=0.3)
 ax.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
           frameon=False)
 fig.tight_layout()
-fig.savefig(sys.argv[2])
+fig.savefig(sys.argv[2], pil_kwargs={"optimize": True})
