@@ -59,7 +59,9 @@ TEST_CASE("converge writes CSV, table and plot, and reports a biased estimator",
                         "\nlocal-phong,"})
     CHECK_THAT(c, Catch::Contains(e));
   CHECK_THAT(m, Catch::Contains("| bsdf | sobol | not fitted") && Catch::Contains("biased: misses light from point"));
-  CHECK_THAT(m, Catch::Contains("| mis | sobol | -0."));
+  // A slope is fitted for mis (against log time: at 16x16 pixels the times are milliseconds, so its
+  // value and even its sign follow the machine's load; ctest -j2 on a busy machine gave a positive one).
+  CHECK_THAT(m, Catch::Matches("(.|\n)*\\| mis \\| sobol \\| -?[0-9]+\\.[0-9]+ \\|(.|\n)*"));
   CHECK_THAT(m, Catch::Contains("| 8 spp, "));  // the last point, with its rel. RMSE and relMSE
   CHECK(fs::exists(d / "convergence.png"));
   // The reference was rendered for the study and cached inside the run's own directory.
