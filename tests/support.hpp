@@ -3,6 +3,7 @@
 // with tolerances derived from their own per-pixel variance.
 #include <cmath>
 #include <string>
+#include "rendeq/bsdf/test_stats.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/scene/loader.hpp"
 
@@ -72,17 +73,10 @@ inline RegionStat region(const RenderResult& r, int x0, int y0, int x1, int y1, 
   return {s / n, std::sqrt(v) / n};
 }
 
-// Two-sided normal quantile for a per-test level: |z| below it passes. Acklam-free: bisection on
-// erfc, exact enough for thresholds [Abramowitz & Stegun 26.2.2].
-inline double z_threshold(double alpha_per_test) {
-  double lo = 0, hi = 40;
-  for (int i = 0; i < 200; ++i) {
-    double mid = 0.5 * (lo + hi);
-    (std::erfc(mid / std::sqrt(2.0)) > alpha_per_test ? lo : hi) = mid;
-  }
-  return hi;
-}
+// Two-sided normal quantile for a per-test level: |z| below it passes (the statistics of the BRDF
+// tester, bsdf/test_stats.hpp).
+inline double z_threshold(double alpha_per_test) { return bsdftest::normal_two_sided_quantile(alpha_per_test); }
 // Sidak correction: per-test level for a family of T tests at overall level alpha [Sidak 1967].
-inline double sidak(double alpha, double T) { return 1.0 - std::pow(1.0 - alpha, 1.0 / T); }
+inline double sidak(double alpha, double T) { return bsdftest::sidak_level(alpha, std::size_t(T)); }
 
 }  // namespace rendeq::test

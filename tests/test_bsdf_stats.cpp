@@ -20,12 +20,18 @@ TEST_CASE("incomplete gamma and chi-square tail match known values", "[bsdf][sta
   // Large dof: mean dof has p near 1/2 (Wilson-Hilferty: P(X > k) ~ 0.4906 at k = 400)
   CHECK(chi2_sf(400.0, 400.0) == Approx(0.4906).margin(2e-3));
   CHECK(chi2_sf(0.0, 5) == 1.0);
+  // ... and inverted
+  CHECK(chi2_upper_quantile(0.01, 10) == Approx(23.209).epsilon(1e-4));
+  CHECK(chi2_upper_quantile(0.05, 10) == Approx(18.307).epsilon(1e-4));
+  CHECK(chi2_upper_quantile(0.01, 100) == Approx(135.807).epsilon(1e-4));
+  CHECK(chi2_sf(chi2_upper_quantile(1e-6, 3.0), 3.0) == Approx(1e-6).epsilon(1e-9));
 }
 
 TEST_CASE("normal quantile and Sidak level", "[bsdf][stats]") {
   CHECK(normal_upper_quantile(0.5) == Approx(0.0).margin(1e-12));
   CHECK(normal_upper_quantile(0.025) == Approx(1.959964).epsilon(1e-6));
   CHECK(normal_upper_quantile(1e-6) == Approx(4.753424).epsilon(1e-6));
+  CHECK(normal_two_sided_quantile(0.05) == Approx(1.959964).epsilon(1e-6));
   CHECK(sidak_level(0.01, 1) == Approx(0.01));
   double a = sidak_level(0.01, 1000);
   CHECK(std::pow(1.0 - a, 1000.0) == Approx(0.99).epsilon(1e-12));

@@ -39,13 +39,8 @@ bool is_net(const std::vector<Vec2>& pts, int m) {
   return true;
 }
 
-// Upper quantile of the chi-square distribution by the Wilson-Hilferty approximation
-// [Wilson & Hilferty 1931; Johnson, Kotz & Balakrishnan, vol. 1, eq. 18.24].
-double chi2_quantile(double df, double alpha) {
-  double z = z_threshold(2 * alpha);  // one-sided
-  double h = 2.0 / (9.0 * df);
-  return df * std::pow(1.0 - h + z * std::sqrt(h), 3.0);
-}
+// Upper quantile of the chi-square distribution (the BRDF tester's, bsdf/test_stats.hpp).
+double chi2_quantile(double df, double alpha) { return bsdftest::chi2_upper_quantile(alpha, df); }
 
 }  // namespace
 

@@ -1,7 +1,8 @@
-// Distribution functions for the statistical BRDF tests (include/rendeq/bsdf/testing.hpp).
+// Distribution functions of the statistical tests (include/rendeq/bsdf/test_stats.hpp).
+#include "rendeq/bsdf/test_stats.hpp"
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include "rendeq/bsdf/testing.hpp"
 
 namespace rendeq::bsdftest {
 
@@ -56,6 +57,19 @@ double chi2_sf(double chi2, double dof) {
   return gamma_q(0.5 * dof, 0.5 * std::max(chi2, 0.0));
 }
 
+double chi2_upper_quantile(double p, double dof) {
+  // chi2_sf falls from 1 at 0 to 0 at infinity: bisection on [0, hi], hi doubled until past p.
+  if (!(p > 0.0)) return std::numeric_limits<double>::infinity();
+  if (!(p < 1.0) || !(dof > 0.0)) return 0.0;
+  double lo = 0.0, hi = std::max(1.0, dof);
+  while (chi2_sf(hi, dof) > p) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    double mid = 0.5 * (lo + hi);
+    if (chi2_sf(mid, dof) > p) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 double normal_upper_quantile(double p) {
   // z with P(Z > z) = p = erfc(z/sqrt 2)/2 [Abramowitz & Stegun 26.2.29], solved by bisection.
   if (!(p > 0.0)) return std::numeric_limits<double>::infinity();
@@ -67,6 +81,8 @@ double normal_upper_quantile(double p) {
   }
   return 0.5 * (lo + hi);
 }
+
+double normal_two_sided_quantile(double p) { return normal_upper_quantile(0.5 * p); }
 
 double sidak_level(double alpha, std::size_t tests) {
   // Per-test level that keeps the family-wise error at alpha for independent tests

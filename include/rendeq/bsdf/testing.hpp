@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 #include "rendeq/bsdf/list.hpp"
+#include "rendeq/bsdf/test_stats.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/math/warp.hpp"
 
@@ -54,16 +55,6 @@ inline std::vector<double> sweep_thetas() {
 }
 // The azimuth of wo: any value works for isotropic BRDFs; not 0 so that no axis is special.
 inline constexpr double kPhiODeg = 40.0;
-
-// ---------------------------------------------------------------- distributions (src/bsdftest/stats.cpp)
-// Regularized upper incomplete gamma Q(a, x) = 1 - P(a, x) [Press et al., Numerical Recipes, sec. 6.2].
-double gamma_q(double a, double x);
-// Upper tail of the chi-square distribution, P(X >= chi2).
-double chi2_sf(double chi2, double dof);
-// z with P(Z > z) = p for a standard normal Z.
-double normal_upper_quantile(double p);
-// Sidak per-test level 1 - (1 - alpha)^(1/tests).
-double sidak_level(double alpha, std::size_t tests);
 
 // ---------------------------------------------------------------- histogram (src/bsdftest/histogram.cpp)
 // Chart of the sphere of directions around an axis: s = 1 - cos(theta') in [0, 2] and phi' in
