@@ -21,14 +21,13 @@
 //                                          around lobe_axis instead of wi (Blinn-Phong-like lobes)
 //   std::optional<Color> reference_albedo(const Vec3& wo) const;  exact albedo where known
 #include <pcg_random.hpp>
-#include <tbb/parallel_for.h>
-#include <chrono>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 #include "rendeq/bsdf/list.hpp"
 #include "rendeq/bsdf/test_stats.hpp"
@@ -187,17 +186,7 @@ inline Vec3 outgoing_direction(double theta_deg) {
   DVec3 w(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
   return Vec3(glm::normalize(w));
 }
-inline std::uint64_t name_hash(std::string_view s) {  // FNV-1a [Fowler, Noll, Vo 1991]
-  std::uint64_t h = 1469598103934665603ULL;
-  for (char c : s) h = (h ^ std::uint64_t(static_cast<unsigned char>(c))) * 1099511628211ULL;
-  return h;
-}
 inline float next_float(pcg32& rng) { return to_unit_float(rng()); }
-inline double rel_diff(double a, double b) {
-  double m = std::max(std::fabs(a), std::fabs(b));
-  return m > 0.0 ? std::fabs(a - b) / m : 0.0;
-}
-inline bool finite_color(const Color& c) { return is_finite(c); }
 
 // Number of statistical tests of one parameter set at one theta_o: chi-square, mass, albedo <= 1 in
 // each of 3 channels, and albedo == reference in each channel where a reference exists. Delta BRDFs
@@ -221,256 +210,65 @@ inline std::size_t suite_test_count(const std::vector<double>& thetas = default_
   return n;
 }
 
-// ---------------------------------------------------------------- one case
-template <class B>
-CaseResult run_case(const B& b, const std::string& params_label, double theta_deg, const TestOptions& opt,
-                    std::uint64_t case_seed) {
-  auto t0 = std::chrono::steady_clock::now();
-  CaseResult r;
-  r.brdf = std::string(B::kName);
-  r.params = params_label;
-  r.theta_deg = theta_deg;
-  const Vec3 wo = outgoing_direction(theta_deg);
-  const std::size_t family = opt.family_size ? opt.family_size : suite_test_count();
-  const double level = sidak_level(kAlpha, family);
-  const double z2 = normal_upper_quantile(level / 2.0);
-  auto fail = [&](const char* what) {
-    if (std::find(r.failures.begin(), r.failures.end(), what) == r.failures.end()) r.failures.emplace_back(what);
-  };
-  auto finish = [&] {
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-  };
-  r.reference = reference_albedo(b, wo);
+// ---------------------------------------------------------------- one case (src/bsdftest/checks.cpp)
+// A BRDF under test behind one interface, so that the checks are compiled once (one function per
+// check in src/bsdftest/checks.cpp): BrdfAdapter<B> wraps any type with the BRDF interface and its
+// optional hooks.
+class BrdfView {
+ public:
+  virtual ~BrdfView() = default;
+  virtual std::string_view name() const = 0;
+  virtual unsigned flags() const = 0;
+  virtual Color eval(const Vec3& wo, const Vec3& wi) const = 0;
+  virtual float pdf(const Vec3& wo, const Vec3& wi) const = 0;
+  virtual BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u) const = 0;
+  virtual Vec3 lobe_axis(const Vec3& wo) const = 0;
+  virtual bool half_vector_lobe() const = 0;
+  virtual std::optional<Color> reference_albedo(const Vec3& wo) const = 0;
+};
 
-  if (b.flags() & kSpecular) {  // 6. delta BRDFs
-    r.delta = true;
-    pcg32 rng(case_seed, 4);
-    const DVec3 refl(-wo.x, -wo.y, wo.z);  // reflection about the normal [pbrt-v4, sec. 9.3]
-    std::optional<Color> first;
-    for (int i = 0; i < 256; ++i) {
-      float ul = next_float(rng);
-      Vec2 u(next_float(rng), next_float(rng));
-      BsdfSample s = b.sample(wo, ul, u);
-      if (!s || !s.is_delta()) {
-        fail("delta");
-        continue;
-      }
-      double d = std::max({std::fabs(s.wi.x - refl.x), std::fabs(s.wi.y - refl.y), std::fabs(s.wi.z - refl.z)});
-      if (!first) first = s.weight;
-      for (int c = 0; c < 3; ++c) d = std::max(d, double(std::fabs(s.weight[c] - (*first)[c])));
-      if (r.reference)
-        for (int c = 0; c < 3; ++c) d = std::max(d, double(std::fabs(s.weight[c] - (*r.reference)[c])));
-      r.delta_error = std::max(r.delta_error, d);
-      if (!(d <= kDeltaTol)) fail("delta");
-      // eval and pdf of the reflection itself and of any other direction are 0
-      Vec3 other = warp::uniform_sphere(Vec2(next_float(rng), next_float(rng)));
-      for (const Vec3& wi : {s.wi, other, Vec3(std::fabs(other.x), other.y, std::fabs(other.z))})
-        if (!is_black(b.eval(wo, wi)) || b.pdf(wo, wi) != 0.f) fail("delta");
-    }
-    if (first) {
-      r.albedo = *first;
-      r.albedo_samples = 256;
-      for (int c = 0; c < 3; ++c)
-        if (!(r.albedo[c] <= 1.0 + kAlbedoTol) || !(r.albedo[c] >= 0.f)) fail("energy");
-    }
-    r.sampled_mass = first ? 1.0 : 0.0;
-    r.pdf_mass = 1.0;
-    return finish();
-  }
+template <class B> class BrdfAdapter final : public BrdfView {
+ public:
+  explicit BrdfAdapter(const B& b) : b_(b) {}
+  std::string_view name() const override { return B::kName; }
+  unsigned flags() const override { return unsigned(b_.flags()); }
+  Color eval(const Vec3& wo, const Vec3& wi) const override { return b_.eval(wo, wi); }
+  float pdf(const Vec3& wo, const Vec3& wi) const override { return b_.pdf(wo, wi); }
+  BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u) const override { return b_.sample(wo, u_lobe, u); }
+  Vec3 lobe_axis(const Vec3& wo) const override { return bsdftest::lobe_axis(b_, wo); }
+  bool half_vector_lobe() const override { return bsdftest::half_vector_lobe<B>(); }
+  std::optional<Color> reference_albedo(const Vec3& wo) const override { return bsdftest::reference_albedo(b_, wo); }
 
-  // 1-3. chi-square, mass and consistency from one set of samples
-  Chart chart = Chart::make(wo, lobe_axis(b, wo), half_vector_lobe<B>());
-  std::uint64_t bad_pdf = 0;
-  Density density = [&](double s, double phi) -> double {
-    Vec3 wi;
-    double jac;
-    if (!chart.direction(s, phi, wi, jac)) return 0.0;
-    double p = b.pdf(wo, wi);
-    if (!std::isfinite(p) || p < 0.0) {
-      ++bad_pdf;
-      return 0.0;
-    }
-    return p * jac;
-  };
-  Histogram h = make_histogram(density, opt.rings, opt.sectors, opt.samples);
-  if (bad_pdf) {
-    r.bad_values += bad_pdf;
-    fail("finite");
-  }
-  pcg32 rng(case_seed, 1);
-  h.samples = opt.samples;
-  for (std::uint64_t i = 0; i < opt.samples; ++i) {
-    float ul = next_float(rng);
-    Vec2 u(next_float(rng), next_float(rng));
-    BsdfSample s = b.sample(wo, ul, u);
-    if (!s) {
-      ++h.rejected;
-      continue;
-    }
-    if (!is_finite(s.wi) || !finite_color(s.weight) || !std::isfinite(s.pdf) ||
-        std::fabs(glm::length(DVec3(s.wi)) - 1.0) > 1e-5) {
-      ++r.bad_values;
-      fail("finite");
-      ++h.rejected;
-      continue;
-    }
-    float p = b.pdf(wo, s.wi);
-    if (!(p > 0.f)) {  // a sample where the pdf is 0 fails at once
-      ++r.zero_pdf_samples;
-      fail("zero-pdf");
-    } else {
-      r.pdf_error = std::max(r.pdf_error, rel_diff(s.pdf, p));
-      Color f = b.eval(wo, s.wi);
-      for (int c = 0; c < 3; ++c) {
-        double expect = double(f[c]) * std::fabs(double(s.wi.z)) / double(p);  // f cos / pdf [pbrt-v4, sec. 9.1]
-        r.weight_error = std::max(r.weight_error, rel_diff(s.weight[c], expect));
-      }
-    }
-    double cs, cphi;
-    if (chart.coords(s.wi, cs, cphi)) h.observed[h.cell(cs, cphi)] += 1.0;
-    else ++h.rejected;
-  }
-  if (r.pdf_error > kConsistencyTol || r.weight_error > kConsistencyTol) fail("consistency");
-  ChiSquare cs = chi_square(h);
-  r.chi2 = cs.statistic;
-  r.dof = cs.dof;
-  r.p_value = cs.p_value;
-  const bool chi2_failed = !(cs.p_value >= level);
-  if (chi2_failed) fail("chi2");
-  if ((chi2_failed || opt.all_histograms) && !opt.png_dir.empty()) {
-    char name[64];
-    std::snprintf(name, sizeof name, "-theta%05.1f-seed%016llx.png", theta_deg, (unsigned long long)case_seed);
-    r.png = opt.png_dir + "/brdf-test-" + r.brdf + name;
-    try {
-      write_histogram_png(r.png, h);
-    } catch (const std::exception&) {
-      r.png = "(could not write " + r.png + ")";
-    }
-  }
-  // 2. mass: binomial test of the fraction of returned samples against the pdf's integral
-  r.pdf_mass = h.pdf_mass;
-  r.sampled_mass = double(opt.samples - h.rejected) / double(opt.samples);
-  {
-    double m = std::clamp(h.pdf_mass, 0.0, 1.0);
-    double sigma = std::sqrt(m * (1.0 - m) / double(opt.samples));  // binomial [Press et al., NR, sec. 6.4]
-    r.mass_tolerance = kMassTol + h.quad_error + z2 * sigma;
-    if (!(std::fabs(h.pdf_mass - r.sampled_mass) <= r.mass_tolerance)) fail("mass");
-  }
+ private:
+  const B& b_;
+};
 
-  // 5. energy: directional albedo = E[weight], more samples near grazing. Two looks: if the first
-  // cannot tell the albedo from 1 (mean + z sigma > 1 in a channel) it goes on to
-  // kAlbedoEscalation times the samples. Each look tests at half the per-test level, so the two
-  // together keep the level (Bonferroni over the looks) [Pocock 1977, group sequential designs].
-  {
-    pcg32 arng(case_seed, 2);
-    const double za = normal_upper_quantile(level / 2.0), zr = normal_upper_quantile(level / 4.0);
-    std::uint64_t n = 0;
-    DVec3 sum(0.0), sum2(0.0), mean(0.0), se(0.0);
-    auto draw = [&](std::uint64_t count) {
-      for (std::uint64_t i = 0; i < count; ++i) {
-        float ul = next_float(arng);
-        Vec2 u(next_float(arng), next_float(arng));
-        BsdfSample s = b.sample(wo, ul, u);
-        if (!s) continue;
-        DVec3 w(s.weight);
-        if (!is_finite(s.weight) || w.x < 0.0 || w.y < 0.0 || w.z < 0.0) {
-          ++r.bad_values;
-          fail("finite");
-          continue;
-        }
-        sum += w;
-        sum2 += w * w;
-      }
-      n += count;
-      mean = sum / double(n);
-      // Sample variance and standard error of the mean [Press et al., Numerical Recipes, sec. 14.1].
-      DVec3 var = glm::max(sum2 / double(n) - mean * mean, DVec3(0.0)) * (double(n) / double(std::max<std::uint64_t>(n - 1, 1)));
-      se = glm::sqrt(var / double(n));
-    };
-    // Energy conservation: directional albedo int f cos <= 1 [Veach 1997, sec. 6.3].
-    auto exceeds = [&](double z) {
-      for (int c = 0; c < 3; ++c)
-        if (!(mean[c] - 1.0 <= z * se[c] + kAlbedoTol)) return true;
-      return false;
-    };
-    draw(opt.albedo_samples * (theta_deg >= kGrazingThetaDeg ? kGrazingAlbedoFactor : 1));
-    bool over = exceeds(za);
-    bool undecided = false;
-    for (int c = 0; c < 3; ++c) undecided |= mean[c] + za * se[c] > 1.0 - kAlbedoTol;
-    if (!over && undecided && opt.albedo_escalation > 1) {
-      draw(n * (opt.albedo_escalation - 1));
-      over = exceeds(za);
-    }
-    if (over) fail("energy");
-    r.albedo = Color(mean);
-    r.albedo_sigma = Color(se);
-    r.albedo_samples = n;
-    if (r.reference)
-      for (int c = 0; c < 3; ++c)
-        if (!(std::fabs(mean[c] - (*r.reference)[c]) <= zr * se[c] + kAlbedoTol)) fail("reference");
-  }
+// Every check of one (parameter set, theta_o) case with its own seed.
+CaseResult run_case(const BrdfView& b, const std::string& params_label, double theta_deg, const TestOptions& opt,
+                    std::uint64_t case_seed);
 
-  // 4. reciprocity on pairs (wo, wi): wi uniform on the hemisphere or drawn from sample()
-  {
-    pcg32 rrng(case_seed, 3);
-    for (int i = 0; i < opt.reciprocity_pairs; ++i) {
-      float ul = next_float(rrng);
-      Vec2 u(next_float(rrng), next_float(rrng));
-      Vec3 wi = warp::uniform_sphere(u);
-      wi.z = std::fabs(wi.z);
-      if (i & 1) {
-        BsdfSample s = b.sample(wo, ul, Vec2(next_float(rrng), next_float(rrng)));
-        if (s) wi = s.wi;
-      }
-      Color f1 = b.eval(wo, wi), f2 = b.eval(wi, wo);
-      if (!is_finite(f1) || !is_finite(f2)) {
-        ++r.bad_values;
-        fail("finite");
-        continue;
-      }
-      // Support: where f > 0 the sampler must be able to go (pdf > 0), or the estimator is biased.
-      if (max_component(f1) > 0.f && !(b.pdf(wo, wi) > 0.f)) {
-        ++r.unsampled_support;
-        fail("support");
-      }
-      // Helmholtz reciprocity f(wo, wi) = f(wi, wo) [Veach 1997, sec. 6.2].
-      for (int c = 0; c < 3; ++c) r.reciprocity_error = std::max(r.reciprocity_error, rel_diff(f1[c], f2[c]));
-    }
-    if (r.reciprocity_error > kReciprocityTol) fail("reciprocity");
-  }
-  return finish();
-}
+// Runs every (parameter set, theta_o) case of the instances of one BRDF type (labels[i] names the
+// parameters of instances[i]); results in grid order (parameter-major). Each case has its own seed,
+// so results do not depend on threads, order or which subset runs.
+std::vector<CaseResult> run_grid(const std::vector<const BrdfView*>& instances, const std::vector<std::string>& labels,
+                                 const TestOptions& opt);
 
 // ---------------------------------------------------------------- a BRDF type over a parameter grid
-// Runs every (parameter set, theta_o) case; results in grid order (parameter-major). Each case has
-// its own seed, so results do not depend on threads, order or which subset runs.
+// run_grid over B::from_params of every parameter set of the grid.
 template <class B>
 std::vector<CaseResult> run_bsdf_tests(const std::vector<Params>& grid, const TestOptions& opt) {
-  TestOptions o = opt;
-  if (!o.family_size) o.family_size = suite_test_count();
-  struct Job {
-    std::size_t param, theta;
-  };
-  std::vector<Job> jobs;
-  for (std::size_t p = 0; p < grid.size(); ++p)
-    for (std::size_t t = 0; t < o.thetas_deg.size(); ++t) jobs.push_back({p, t});
   std::vector<B> instances;
-  for (const Params& p : grid) instances.push_back(B::from_params(p));
-  std::vector<CaseResult> out(jobs.size());
-  auto one = [&](std::size_t j) {
-    const Job& job = jobs[j];
-    std::string label = grid[job.param].to_string();
-    // The seed depends on the BRDF, the parameters and theta_o, not on the position in a filtered run.
-    std::uint64_t seed = mix64(o.seed ^ mix64(name_hash(B::kName) ^ mix64(name_hash(label) + name_hash(
-        std::to_string(o.thetas_deg[job.theta])))));
-    out[j] = run_case(instances[job.param], label, o.thetas_deg[job.theta], o, seed);
-  };
-  if (o.parallel)
-    tbb::parallel_for(std::size_t(0), jobs.size(), one);
-  else
-    for (std::size_t j = 0; j < jobs.size(); ++j) one(j);
-  return out;
+  std::vector<BrdfAdapter<B>> adapters;
+  std::vector<std::string> labels;
+  instances.reserve(grid.size());
+  adapters.reserve(grid.size());
+  for (const Params& p : grid) {
+    instances.push_back(B::from_params(p));
+    labels.push_back(p.to_string());
+  }
+  std::vector<const BrdfView*> views;
+  for (const B& b : instances) views.push_back(&adapters.emplace_back(b));
+  return run_grid(views, labels, opt);
 }
 template <class B> std::vector<CaseResult> run_bsdf_tests(const TestOptions& opt) {
   return run_bsdf_tests<B>(B::test_grid(), opt);
