@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include "rendeq/film/metrics.hpp"
+#include "rendeq/io/heatmap.hpp"
 #include "rendeq/io/output.hpp"
 
 using namespace rendeq;

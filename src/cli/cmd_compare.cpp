@@ -5,6 +5,7 @@
 #include "cli/commands.hpp"
 #include "cli/values.hpp"
 #include "rendeq/film/metrics.hpp"
+#include "rendeq/io/heatmap.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/stats.hpp"
 

@@ -10,6 +10,7 @@
 #include "cli/values.hpp"
 #include "rendeq/film/metrics.hpp"
 #include "rendeq/integrators/local.hpp"
+#include "rendeq/io/heatmap.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/loader.hpp"
 

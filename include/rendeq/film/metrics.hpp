@@ -1,5 +1,6 @@
 #pragma once
-// Image error metrics and a false-colour error map (docs/local-models.md, "Comparing images").
+// Image error metrics (docs/local-models.md, "Comparing images"); the false-colour error map is
+// io/heatmap.hpp.
 // One set of definitions for compare, converge and --target-error. With a = the test image,
 // b = the reference, over the N finite values of a channel (or all three channels pooled):
 //   MSE = mean (a-b)^2,  RMSE = sqrt(MSE),  relative RMSE = RMSE / mean(b),
@@ -43,12 +44,5 @@ nlohmann::json metrics_json(const ImageMetrics& m);
 
 // The per-pixel error the heatmap shows: mean over the channels of |a - b|.
 Image abs_error_image(const Image& a, const Image& ref);
-// Viridis colour map, t in [0,1] -> sRGB in [0,1] [van der Walt & Smith 2015, "mpl colormaps";
-// polynomial fit by M. Zucker 2020, shadertoy.com/view/WlfXRN].
-Vec3 viridis(float t);
-// A false-colour map of the per-pixel error (0 .. vmax; vmax <= 0: the 99th percentile of the
-// error, or its maximum if that is 0) with a vertical colour bar labelled with 0 and vmax on the
-// right. Non-finite errors are magenta. Returns the vmax used. Written with write_png_rgb8.
-double write_error_heatmap(const std::string& path, const Image& a, const Image& ref, double vmax = 0.0);
 
 }  // namespace rendeq
