@@ -81,7 +81,7 @@ TEST_CASE("converge --samplers compares both samplers, one series per (estimator
     CHECK_THAT(c, Catch::Contains(e));
   CHECK_THAT(c, !Catch::Contains("local-"));
   for (const char* e : {"| mis/independent | independent | ", "| mis/sobol | sobol | ", "| nee/sobol | sobol | ",
-                        "efficiency sobol / independent", "| relMSE |"})
+                        "efficiency sampler / independent", "| mis | sobol | ", "| relMSE |"})
     CHECK_THAT(m, Catch::Contains(e));
 
   auto j = nlohmann::json::parse(slurp(d / "summary.json"));

@@ -57,29 +57,30 @@ std::string study_markdown(const Study& st) {
     }
     md << " | " << (s.biased ? "biased: misses " + s.misses : "unbiased") << " |\n";
   }
-  // With both st.samplers: how much each estimator gains from the QMC points.
-  const bool both = std::find(st.samplers.begin(), st.samplers.end(), "sobol") != st.samplers.end() &&
-                    std::find(st.samplers.begin(), st.samplers.end(), "independent") != st.samplers.end();
-  if (both) {
-    md << "\nSobol against independent samples, per estimator (ratios of the rows above):\n\n"
-       << "| estimator | efficiency sobol / independent | rel. RMSE independent / sobol at the last common spp |\n"
-       << "| --- | --- | --- |\n";
+  // With independent samples and another sampler (sobol, or a +adaptive variant): how much each
+  // estimator gains from it, against independent samples as the baseline.
+  const bool baseline = std::find(st.samplers.begin(), st.samplers.end(), "independent") != st.samplers.end();
+  if (baseline && st.samplers.size() > 1) {
+    md << "\nEach sampler against independent samples, per estimator (ratios of the rows above):\n\n"
+       << "| estimator | sampler | efficiency sampler / independent | rel. RMSE independent / sampler at the last common spp |\n"
+       << "| --- | --- | --- | --- |\n";
     for (const std::string& e : st.estimators) {
-      const EstimatorSummary *so = nullptr, *in = nullptr;
-      const Series *sso = nullptr, *sin = nullptr;
+      std::size_t in = st.sums.size();
       for (std::size_t i = 0; i < st.sums.size(); ++i)
-        if (st.series[i].estimator == e) {
-          if (st.series[i].sampler == "sobol") so = &st.sums[i], sso = &st.series[i];
-          else in = &st.sums[i], sin = &st.series[i];
-        }
-      md << "| " << e << " | "
-         << (so->fitted > 0 && in->fitted > 0 && in->efficiency > 0 ? fmt(so->efficiency / in->efficiency, 3) : "-") << " | ";
-      std::size_t n = std::min(sso->pts.size(), sin->pts.size());
-      if (n > 0 && sso->pts[n - 1].rel_rmse > 0)
-        md << fmt(sin->pts[n - 1].rel_rmse / sso->pts[n - 1].rel_rmse, 3) << " (" << sso->pts[n - 1].spp << " spp)";
-      else
-        md << "-";
-      md << " |\n";
+        if (st.series[i].estimator == e && st.series[i].sampler == "independent") in = i;
+      for (std::size_t i = 0; i < st.sums.size() && in < st.sums.size(); ++i) {
+        if (st.series[i].estimator != e || i == in) continue;
+        const EstimatorSummary &so = st.sums[i], &si = st.sums[in];
+        const Series &sso = st.series[i], &sin = st.series[in];
+        md << "| " << e << " | " << sso.sampler << " | "
+           << (so.fitted > 0 && si.fitted > 0 && si.efficiency > 0 ? fmt(so.efficiency / si.efficiency, 3) : "-") << " | ";
+        std::size_t n = std::min(sso.pts.size(), sin.pts.size());
+        if (n > 0 && sso.pts[n - 1].rel_rmse > 0)
+          md << fmt(sin.pts[n - 1].rel_rmse / sso.pts[n - 1].rel_rmse, 3) << " (" << sso.pts[n - 1].spp << " spp)";
+        else
+          md << "-";
+        md << " |\n";
+      }
     }
   }
   if (!st.local_pts.empty()) {
