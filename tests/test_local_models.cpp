@@ -214,7 +214,7 @@ TEST_CASE("Gouraud shading equals Phong shading at the vertices", "[local]") {
                                                                           phong.shade_triangle(mi, t, b, wo)))));
       }
     }
-    INFO("lighting " << local_lighting_name(lighting));
+    INFO("lighting " << enum_name(lighting));
     CHECK(lit > 50);
     CHECK(worst <= 1e-6);
     CHECK(centre_diff > 1e-2);  // inside the triangles they differ

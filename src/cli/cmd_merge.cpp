@@ -23,7 +23,7 @@ int run(const MergeArgs& a) {
   check_image_name(a.png, "--png", ".png");
   PartialInfo info;
   Film film = merge_partials(a.parts, info);
-  const SamplerKind sampler = info.sampler == "independent" ? SamplerKind::kIndependent : SamplerKind::kSobol;
+  const SamplerKind sampler = enum_from_name<SamplerKind>(info.sampler).value_or(SamplerKind::kSobol);
   Image mean = film.mean(info.end), var = error_variance(film, info.end, sampler);
   std::vector<ExrLayer> layers{{"", &mean}};
   if (a.variance) layers.push_back({"variance.", &var});

@@ -67,32 +67,34 @@ void check_memory(const Camera& cam, const RenderArgs& a) {
   }
 }
 
-// The local model's settings as the EXR header records them ("" for the path tracer).
-std::string local_description(const RenderArgs& a) {
-  if (a.integrator != "local") return "";
-  return "lighting=" + a.lighting + " shading=" + a.shading + " tessellation=" + std::to_string(a.tessellation) +
-         " ambient=" + a.ambient + " specular=" + (a.classic_specular ? "classic" : "normalized");
+const char* specular_name(const LocalSettings& ls) { return ls.normalized_specular ? "normalized" : "classic"; }
+
+// The local model's settings as the EXR header and the sample key record them ("" for the path tracer).
+std::string local_description(const RenderSettings& st) {
+  if (st.integrator != IntegratorKind::kLocal) return "";
+  const LocalSettings& ls = st.local;
+  return std::string("lighting=") + enum_name(ls.lighting) + " shading=" + enum_name(ls.shading) +
+         " tessellation=" + std::to_string(ls.tessellation) + " ambient=" + enum_name(ls.ambient) +
+         " specular=" + specular_name(ls);
 }
 
 LocalSettings make_local_settings(const RenderArgs& a) {
   LocalSettings ls;
-  ls.lighting = a.lighting == "phong" ? LocalLighting::kPhong
-                : a.lighting == "blinn-phong" ? LocalLighting::kBlinnPhong : LocalLighting::kMaterial;
-  ls.shading = a.shading == "flat" ? LocalShading::kFlat
-               : a.shading == "gouraud" ? LocalShading::kGouraud : LocalShading::kPhong;
-  ls.ambient = a.ambient == "environment" ? LocalAmbient::kEnvironment : LocalAmbient::kScene;
+  ls.lighting = enum_option<LocalLighting>("--lighting", a.lighting);
+  ls.shading = enum_option<LocalShading>("--shading", a.shading);
+  ls.ambient = enum_option<LocalAmbient>("--ambient", a.ambient);
   ls.tessellation = a.tessellation;
   ls.normalized_specular = !a.classic_specular;
   return ls;
 }
 
-RenderSettings make_settings(const RenderArgs& a, bool local) {
+RenderSettings make_settings(const RenderArgs& a) {
   RenderSettings st;
-  st.integrator = local ? IntegratorKind::kLocal : a.integrator == "direct" ? IntegratorKind::kDirect : IntegratorKind::kPath;
-  st.estimator = a.estimator == "nee" ? Estimator::kNee : a.estimator == "bsdf" ? Estimator::kBsdf : Estimator::kMis;
+  st.integrator = enum_option<IntegratorKind>("--integrator", a.integrator);
+  st.estimator = enum_option<Estimator>("--estimator", a.estimator);
   st.spp = a.spp;
   st.seed = a.seed;
-  st.sampler = a.sampler == "independent" ? SamplerKind::kIndependent : SamplerKind::kSobol;
+  st.sampler = enum_option<SamplerKind>("--sampler", a.sampler);
   st.max_depth = a.max_depth;
   st.threads = a.threads;
   st.progress = !a.quiet;
@@ -109,13 +111,13 @@ RenderSettings make_settings(const RenderArgs& a, bool local) {
   }
   if ((a.time > 0 || a.target_error > 0) && !a.spp_given) st.spp = 0;  // open-ended
   st.adaptive = a.adaptive;
-  if (local) st.local = make_local_settings(a);
+  if (st.integrator == IntegratorKind::kLocal) st.local = make_local_settings(a);
   return st;
 }
 
 
 // --samples A:B: st.sample_begin and st.spp; returns B (0 without --samples).
-std::uint64_t parse_sample_range(const RenderArgs& a, bool local, RenderSettings& st) {
+std::uint64_t parse_sample_range(const RenderArgs& a, RenderSettings& st) {
   if (a.samples.empty()) return 0;
   const auto colon = a.samples.find(':');
   std::uint64_t b = 0, e = 0;
@@ -138,9 +140,9 @@ std::uint64_t parse_sample_range(const RenderArgs& a, bool local, RenderSettings
 // The key of the samples (render_id.hpp): every input file and every setting that changes the image.
 std::string sample_key(const Scene& scene, const RenderArgs& a, const RenderSettings& st) {
   return render_key(scene, std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height) + "|" +
-                               a.integrator + "|" + a.estimator + "|" + std::to_string(st.max_depth) + "|" +
-                               a.effects + "|" + a.kernel + "|" + a.sampler + "|" + local_description(a) + "|" +
-                               RENDEQ_VERSION);
+                               enum_name(st.integrator) + "|" + enum_name(st.estimator) + "|" +
+                               std::to_string(st.max_depth) + "|" + a.effects + "|" + a.kernel + "|" +
+                               sampler_name(st.sampler) + "|" + local_description(st) + "|" + RENDEQ_VERSION);
 }
 
 // --resume: reads the checkpoint and refuses one of another render; st.resume points into `film`.
@@ -187,16 +189,16 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
       {"rendeq:stop_reason", res.stats.stop_reason},
       {"rendeq:estimated_relative_rmse", std::to_string(res.stats.estimated_rel_error)},
       {"rendeq:seed", std::to_string(st.seed)},
-      {"rendeq:sampler", a.sampler},
+      {"rendeq:sampler", sampler_name(st.sampler)},
       {"rendeq:render_seconds", std::to_string(res.stats.seconds)},
       {"rendeq:scene", a.scene},
-      {"rendeq:integrator", a.integrator},
+      {"rendeq:integrator", enum_name(st.integrator)},
       {"rendeq:max_depth", std::to_string(st.max_depth)},
       {"rendeq:version", RENDEQ_VERSION},
       {"rendeq:command_line", command_line()}};
   if (res.stats.resumed_spp > 0) attrs["rendeq:resumed_spp"] = std::to_string(res.stats.resumed_spp);
   if (st.adaptive) attrs["rendeq:adaptive"] = "pilot_spp=" + std::to_string(res.stats.pilot_spp);
-  if (local) attrs["rendeq:local"] = local_description(a);
+  if (local) attrs["rendeq:local"] = local_description(st);
   std::vector<ExrLayer> layers{{"", &res.image}};
   if (a.variance) layers.push_back({"variance.", &res.variance});
   write_exr(a.out, layers, attrs);
@@ -212,8 +214,9 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
                  {"reduce_seconds", res.stats.reduce_seconds}};
   }
   if (local)
-    js["local"] = {{"lighting", a.lighting}, {"shading", a.shading}, {"tessellation", a.tessellation},
-                   {"ambient", a.ambient}, {"specular", a.classic_specular ? "classic" : "normalized"}};
+    js["local"] = {{"lighting", enum_name(st.local.lighting)}, {"shading", enum_name(st.local.shading)},
+                   {"tessellation", st.local.tessellation}, {"ambient", enum_name(st.local.ambient)},
+                   {"specular", specular_name(st.local)}};
   if (!a.stats.empty()) write_text(a.stats, js.dump(2) + "\n");
   report(a, res, js);
 }
@@ -258,33 +261,59 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   return scene;
 }
 
+// What identifies these samples, for partials and checkpoints (hashing every input file: only then).
+PartialInfo sample_info(const RenderArgs& a, const Scene& scene, const RenderSettings& st, std::uint64_t range_end) {
+  if (range_end == 0 && a.checkpoint.empty() && a.resume.empty()) return {};
+  return {std::uint64_t(st.sample_begin), 0, sample_key(scene, a, st), st.seed, sampler_name(st.sampler), a.scene,
+          build_id()};
+}
+
+void write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& film, int spp) {
+  PartialInfo ck = info;
+  ck.end = ck.begin + std::uint64_t(spp);
+  write_partial(a.checkpoint, film, ck, {{"rendeq:checkpoint", "1"}, {"rendeq:command_line", command_line()}});
+}
+
+// A black image that the warnings before the render did not foresee (README, "Warnings").
+void warn_if_black(const RenderArgs& a, Scene& scene, const RenderResult& res) {
+  if (res.stats.spp > 0 && is_black_image(res.image) && dark_scene_reason(scene).empty()) {  // else said before
+    scene.warnings.push_back(a.scene + ": the image is black (every pixel is 0), with an estimated error of 0");
+    print_warnings({scene.warnings.back()});
+  }
+}
+
+// --samples A:B: the partial file of the range really rendered, [A, A + spp), which is less than
+// asked if interrupted, and its stats.
+void write_partial_render(const RenderArgs& a, const RenderSettings& st, const Scene& scene, const RenderResult& res,
+                          PartialInfo info, bool interrupted) {
+  info.end = info.begin + std::uint64_t(res.stats.spp);
+  info.build.clear();
+  write_partial(a.out, res.film, info, {{"rendeq:command_line", command_line()}});
+  auto js = stats_json(res.stats, st, scene);
+  if (!a.stats.empty()) write_text(a.stats, js.dump(2) + "\n");
+  if (!a.quiet || interrupted)
+    std::fprintf(stderr, "%s: partial render of samples [%d, %llu) in %.3f s\n", a.out.c_str(), st.sample_begin,
+                 (unsigned long long)info.end, res.stats.seconds);
+}
+
 int run(const RenderArgs& a) {
-  const bool local = a.integrator == "local";
+  const bool local = enum_from_name<IntegratorKind>(a.integrator) == IntegratorKind::kLocal;
   auto scene = prepare(a, local);
   print_warnings(scene->warnings);  // README, "Warnings": also in the stats JSON
-  RenderSettings st = make_settings(a, local);
-  const std::uint64_t range_end = parse_sample_range(a, local, st);
+  RenderSettings st = make_settings(a);
+  const std::uint64_t range_end = parse_sample_range(a, st);
   if (a.explain)
     std::cerr << plan_effects(*scene, st.estimator, st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth,
                               st.effects).explain();
   SampleShare* share = mpi_share();
   if (share && range_end > 0) throw CLI::ValidationError("mpirun", "MPI renders take all samples (no --samples)");
   st.share = share;
-  const bool writer = !share || share->rank() == 0;
 
-  // What identifies these samples, for partials and checkpoints (hashing every input file: only then).
-  PartialInfo info;
-  if (range_end > 0 || !a.checkpoint.empty() || !a.resume.empty())
-    info = {std::uint64_t(st.sample_begin), 0, sample_key(*scene, a, st), st.seed, a.sampler, a.scene, build_id()};
+  const PartialInfo info = sample_info(a, *scene, st, range_end);
   Film resumed;
   if (!a.resume.empty()) load_resume(a, info, range_end, st, resumed);
-  auto write_checkpoint = [&](const Film& film, int spp) {
-    PartialInfo ck = info;
-    ck.end = ck.begin + std::uint64_t(spp);
-    write_partial(a.checkpoint, film, ck, {{"rendeq:checkpoint", "1"}, {"rendeq:command_line", command_line()}});
-  };
   if (!a.checkpoint.empty()) {
-    st.checkpoint = write_checkpoint;
+    st.checkpoint = [&a, &info](const Film& film, int spp) { write_checkpoint(a, info, film, spp); };
     st.checkpoint_every = a.checkpoint_every;
   }
 
@@ -293,30 +322,16 @@ int run(const RenderArgs& a) {
   st.interrupt = &signals.flag();
   RenderResult res = render(*scene, st);  // one render loop; the local models are one of its kernels
 
-  if (!writer) return 0;  // MPI: rank 0 writes
-  if (res.stats.spp > 0 && is_black_image(res.image) && dark_scene_reason(*scene).empty()) {  // else said before
-    scene->warnings.push_back(a.scene + ": the image is black (every pixel is 0), with an estimated error of 0");
-    print_warnings({scene->warnings.back()});
-  }
+  if (share && share->rank() != 0) return 0;  // MPI: rank 0 writes
+  warn_if_black(a, *scene, res);
   if (res.stats.spp == 0) {
     std::fprintf(stderr, "rendeq: interrupted before the first pass finished: nothing written\n");
     return signals.exit_code() ? signals.exit_code() : 1;
   }
   const bool interrupted = res.stats.stop_reason == "interrupted";
-  if (!a.checkpoint.empty() && res.stats.spp > res.stats.resumed_spp) write_checkpoint(res.film, res.stats.spp);
-  if (range_end > 0) {
-    // The range really rendered: [A, A + spp), which is less than asked if interrupted.
-    info.end = info.begin + std::uint64_t(res.stats.spp);
-    info.build.clear();
-    write_partial(a.out, res.film, info, {{"rendeq:command_line", command_line()}});
-    auto js = stats_json(res.stats, st, *scene);
-    if (!a.stats.empty()) write_text(a.stats, js.dump(2) + "\n");
-    if (!a.quiet || interrupted)
-      std::fprintf(stderr, "%s: partial render of samples [%d, %llu) in %.3f s\n", a.out.c_str(), st.sample_begin,
-                   (unsigned long long)info.end, res.stats.seconds);
-  } else {
-    write_image(a, st, *scene, res, local, share);
-  }
+  if (!a.checkpoint.empty() && res.stats.spp > res.stats.resumed_spp) write_checkpoint(a, info, res.film, res.stats.spp);
+  if (range_end > 0) write_partial_render(a, st, *scene, res, info, interrupted);
+  else write_image(a, st, *scene, res, local, share);
   if (interrupted || signals.signal()) {
     std::fprintf(stderr, "interrupted: wrote %s at %d spp%s%s\n", a.out.c_str(), res.stats.spp,
                  a.checkpoint.empty() ? "" : "; continue with --resume ", a.checkpoint.c_str());
@@ -351,26 +366,26 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e9));
   c->add_option("--resume", a->resume, "continue the render saved in a checkpoint (same scene, settings, seed, build)");
   c->add_option("--sampler", a->sampler, "sobol (default: Owen-scrambled Sobol points) or independent (PCG32)")
-      ->check(CLI::IsMember({"sobol", "independent"}));
+      ->check(CLI::IsMember(enum_names<SamplerKind>()));
   c->add_flag("--adaptive", a->adaptive,
               "adaptive sampling: a pilot allocates more samples to the pixels that need them (--spp: the mean)");
   c->add_option("--samples", a->samples, "partial render of sample indices A:B of every pixel, for rendeq merge");
   c->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 4096));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
   c->add_option("--estimator", a->estimator, "mis (default), nee (light sampling only) or bsdf (BSDF sampling only)")
-      ->check(CLI::IsMember({"mis", "nee", "bsdf"}));
+      ->check(CLI::IsMember(enum_names<Estimator>()));
   c->add_option("--integrator", a->integrator, "path (default), direct or local (the classic local models)")
-      ->check(CLI::IsMember({"path", "direct", "local"}));
+      ->check(CLI::IsMember(enum_names<IntegratorKind>()));
   a->local_opts = {
       c->add_option("--lighting", a->lighting, "local: material (each BRDF's own), phong or blinn-phong")
-          ->check(CLI::IsMember({"material", "phong", "blinn-phong"})),
+          ->check(CLI::IsMember(enum_names<LocalLighting>())),
       c->add_option("--shading", a->shading, "local: flat, gouraud or phong (default)")
-          ->check(CLI::IsMember({"flat", "gouraud", "phong"})),
+          ->check(CLI::IsMember(enum_names<LocalShading>())),
       c->add_option("--tessellation", a->tessellation,
                     "local: sphere latitude bands (0: 32 for flat/gouraud, exact spheres for phong)")
           ->check(CLI::Range(0, 1024)),
       c->add_option("--ambient", a->ambient, "local: l_a from the scene's \"local\" block (scene) or the environment")
-          ->check(CLI::IsMember({"scene", "environment"})),
+          ->check(CLI::IsMember(enum_names<LocalAmbient>())),
       c->add_flag("--classic-specular", a->classic_specular, "local: c_s = ks (unnormalized) instead of ks N(sigma)")};
   c->add_option("--max-depth", a->max_depth, "maximum path depth (-1 unlimited, 0 emission, 1 direct)")
       ->check(CLI::Range(-1, 1 << 20));

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include "rendeq/integrators/kinds.hpp"
 
 namespace rendeq::cli {
 
@@ -30,6 +31,13 @@ inline CLI::Validator finite_number() {
         return {};
       },
       "FINITE");
+}
+
+// An option's value through its enum's name table (integrators/kinds.hpp); the option's check
+// CLI::IsMember(enum_names<E>()) has refused other names already.
+template <class E> E enum_option(const std::string& option, const std::string& name) {
+  if (auto e = enum_from_name<E>(name)) return *e;
+  throw CLI::ValidationError(option, "unknown value '" + name + "'");
 }
 
 }  // namespace rendeq::cli

@@ -13,23 +13,6 @@
 
 namespace rendeq {
 
-std::string local_lighting_name(LocalLighting l) {
-  switch (l) {
-    case LocalLighting::kMaterial: return "material";
-    case LocalLighting::kPhong: return "phong";
-    case LocalLighting::kBlinnPhong: return "blinn-phong";
-  }
-  return "?";
-}
-std::string local_shading_name(LocalShading s) {
-  switch (s) {
-    case LocalShading::kFlat: return "flat";
-    case LocalShading::kGouraud: return "gouraud";
-    case LocalShading::kPhong: return "phong";
-  }
-  return "?";
-}
-
 Color LocalLight::intensity(const Vec3& w) const {
   Color I = value;
   // A planar Lambertian emitter of radiance L and area A has intensity L A cos(theta) [Lambert's

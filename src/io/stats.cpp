@@ -3,15 +3,6 @@
 
 namespace rendeq {
 
-std::string integrator_name(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::kPath: return "path";
-    case IntegratorKind::kDirect: return "direct";
-    case IntegratorKind::kLocal: return "local";
-  }
-  return "?";
-}
-
 void make_utf8(nlohmann::json& j) {
   if (j.is_string()) {
     j = utf8_or_escaped(j.get_ref<const std::string&>());
@@ -53,9 +44,9 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   if (st.adaptive)  // README, "Adaptive sampling": spp is the mean per pixel, paths include the pilot
     j["adaptive"] = {{"pilot_spp", s.pilot_spp}, {"pilot_seconds", s.pilot_seconds},
                      {"min_pixel_spp", s.min_pixel_spp}, {"max_pixel_spp", s.max_pixel_spp}};
-  j["integrator"] = integrator_name(st.integrator);
+  j["integrator"] = enum_name(st.integrator);
   j["max_depth"] = st.max_depth;
-  j["estimator"] = st.estimator == Estimator::kMis ? "mis" : st.estimator == Estimator::kNee ? "nee" : "bsdf";
+  j["estimator"] = enum_name(st.estimator);
   j["resolution"] = {scene.camera.width, scene.camera.height};
   j["scene"] = scene.path;
   j["version"] = RENDEQ_VERSION;

@@ -93,7 +93,4 @@ RenderResult render_local(const Scene& scene, RenderSettings st, const LocalSett
 // The kernel of the render loop that shades camera rays with KernelParams::local.
 PathKernel local_kernel();
 
-std::string local_lighting_name(LocalLighting l);
-std::string local_shading_name(LocalShading s);
-
 }  // namespace rendeq

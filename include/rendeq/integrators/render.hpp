@@ -7,20 +7,12 @@
 #include <vector>
 #include "rendeq/film/film.hpp"
 #include "rendeq/integrators/effects.hpp"
+#include "rendeq/integrators/kinds.hpp"
 #include "rendeq/integrators/local_settings.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/scene/scene.hpp"
 
 namespace rendeq {
-
-enum class IntegratorKind { kPath, kDirect, kLocal };  // kLocal: the classic local models (local.hpp)
-
-// How the path tracer finds light (README, "Estimators"):
-//  kMis:  next-event estimation and BSDF sampling, combined by the power heuristic (default);
-//  kNee:  next-event estimation only; emission found by BSDF-sampled rays counts only when seen
-//         directly or through a chain of delta (mirror) bounces;
-//  kBsdf: BSDF sampling only; emission counts when a ray hits it; delta lights are never reached.
-enum class Estimator { kMis, kNee, kBsdf };
 
 // How the samples of a render are shared between processes (MPI, src/dist/). Every process runs the
 // same pass schedule; the decisions are rank 0's, the film sums are added exactly at the end.

@@ -7,7 +7,6 @@
 namespace rendeq {
 
 nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const Scene& scene);
-std::string integrator_name(IntegratorKind k);
 // Makes every string (and key) of j valid UTF-8 with utf8_or_escaped (io/output.hpp), so dump() cannot
 // throw on a file name that is not UTF-8 (paths are bytes; JSON is UTF-8). stats_json does it.
 void make_utf8(nlohmann::json& j);

@@ -36,7 +36,7 @@ inline std::uint64_t mix64(std::uint64_t k) {
 inline float to_unit_float(std::uint32_t bits) { return float(bits >> 8) * 0x1p-24f; }
 
 enum class SamplerKind { kSobol, kIndependent };
-inline const char* sampler_name(SamplerKind k) { return k == SamplerKind::kSobol ? "sobol" : "independent"; }
+// Its name: sampler_name() and the name table in integrators/kinds.hpp.
 // Number of independent randomizations the sobol sampler interleaves (sample index mod kReplicas).
 inline constexpr int kReplicas = 2;
 

@@ -1,0 +1,78 @@
+#pragma once
+// What kind of render: the integrator and the estimator (used by render.hpp and effects.hpp), and
+// one name table per enum of the render settings (sampler, integrator, estimator, the local models'
+// lighting, shading and ambient). The CLI parses its options with these tables and the stats JSON,
+// EXR headers and sample keys print with them, so a name is spelled in one place.
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+#include "rendeq/integrators/local_settings.hpp"
+#include "rendeq/math/rng.hpp"
+
+namespace rendeq {
+
+enum class IntegratorKind { kPath, kDirect, kLocal };  // kLocal: the classic local models (local.hpp)
+
+// How the path tracer finds light (README, "Estimators"):
+//  kMis:  next-event estimation and BSDF sampling, combined by the power heuristic (default);
+//  kNee:  next-event estimation only; emission found by BSDF-sampled rays counts only when seen
+//         directly or through a chain of delta (mirror) bounces;
+//  kBsdf: BSDF sampling only; emission counts when a ray hits it; delta lights are never reached.
+enum class Estimator { kMis, kNee, kBsdf };
+
+template <class E> struct EnumName {
+  E value;
+  const char* name;
+};
+// NameTable<E>::kNames lists every value of E with its name, in the order the CLI shows them.
+template <class E> struct NameTable;
+template <> struct NameTable<SamplerKind> {
+  static constexpr std::array<EnumName<SamplerKind>, 2> kNames{
+      {{SamplerKind::kSobol, "sobol"}, {SamplerKind::kIndependent, "independent"}}};
+};
+template <> struct NameTable<IntegratorKind> {
+  static constexpr std::array<EnumName<IntegratorKind>, 3> kNames{
+      {{IntegratorKind::kPath, "path"}, {IntegratorKind::kDirect, "direct"}, {IntegratorKind::kLocal, "local"}}};
+};
+template <> struct NameTable<Estimator> {
+  static constexpr std::array<EnumName<Estimator>, 3> kNames{
+      {{Estimator::kMis, "mis"}, {Estimator::kNee, "nee"}, {Estimator::kBsdf, "bsdf"}}};
+};
+template <> struct NameTable<LocalLighting> {
+  static constexpr std::array<EnumName<LocalLighting>, 3> kNames{{{LocalLighting::kMaterial, "material"},
+                                                                   {LocalLighting::kPhong, "phong"},
+                                                                   {LocalLighting::kBlinnPhong, "blinn-phong"}}};
+};
+template <> struct NameTable<LocalShading> {
+  static constexpr std::array<EnumName<LocalShading>, 3> kNames{
+      {{LocalShading::kFlat, "flat"}, {LocalShading::kGouraud, "gouraud"}, {LocalShading::kPhong, "phong"}}};
+};
+template <> struct NameTable<LocalAmbient> {
+  static constexpr std::array<EnumName<LocalAmbient>, 2> kNames{
+      {{LocalAmbient::kScene, "scene"}, {LocalAmbient::kEnvironment, "environment"}}};
+};
+
+// The name of a value ("?" for a value outside the table).
+template <class E> const char* enum_name(E e) {
+  for (const auto& n : NameTable<E>::kNames)
+    if (n.value == e) return n.name;
+  return "?";
+}
+// The value of a name, or nothing.
+template <class E> std::optional<E> enum_from_name(std::string_view name) {
+  for (const auto& n : NameTable<E>::kNames)
+    if (name == n.name) return n.value;
+  return std::nullopt;
+}
+// Every name, in the table's order (e.g. for CLI::IsMember).
+template <class E> std::vector<std::string> enum_names() {
+  std::vector<std::string> v;
+  for (const auto& n : NameTable<E>::kNames) v.emplace_back(n.name);
+  return v;
+}
+
+inline const char* sampler_name(SamplerKind k) { return enum_name(k); }
+
+}  // namespace rendeq
