@@ -4,6 +4,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include "cli/commands.hpp"
 #include "cli/values.hpp"
@@ -45,7 +46,8 @@ Params parse_params(const std::vector<std::string>& kvs) {
   return p;
 }
 
-int run(const BrdfTestArgs& a) {
+// The options of the tests, with the outputs checked before any test runs.
+bsdftest::TestOptions test_options(const BrdfTestArgs& a) {
   using namespace bsdftest;
   TestOptions opt;
   opt.samples = a.samples;
@@ -64,31 +66,17 @@ int run(const BrdfTestArgs& a) {
     if (utf8_or_escaped(a.png_dir) != a.png_dir)
       throw CLI::ValidationError("--png-dir", utf8_or_escaped(a.png_dir) + " is not valid UTF-8 (its files are named in the --json output)");
   }
+  return opt;
+}
 
-  Params custom;
-  bool have_custom = !a.params.empty();
-  try {
-    if (have_custom) {
-      if (a.brdf.empty()) throw CLI::ValidationError("--param", "needs --brdf NAME (parameters belong to one BRDF)");
-      custom = parse_params(a.params);
-    }
-    if (!a.brdf.empty()) make_bsdf(a.brdf, custom);  // validates the name and parameters (did-you-mean)
-  } catch (const ParamError& e) {
-    std::cerr << "rendeq brdf-test: " << e.what() << "\n";
-    return 2;
-  }
-
-  if (!a.quiet) {
-    std::printf("rendeq brdf-test: %llu samples per case, seed %llu; alpha = %.2g, Sidak-corrected over T = %zu "
-                "tests -> per-test level %.3g\n",
-                (unsigned long long)opt.samples, (unsigned long long)opt.seed, kAlpha, opt.family_size,
-                sidak_level(kAlpha, opt.family_size));
-    std::printf("%s\n", table_header().c_str());
-  }
+// Every case of the BRDFs asked for (--brdf, --param), printed as it is done.
+std::vector<bsdftest::CaseResult> run_cases(const BrdfTestArgs& a, const bsdftest::TestOptions& opt,
+                                            const std::optional<Params>& custom) {
+  using namespace bsdftest;
   std::vector<CaseResult> all;
   for_each_bsdf_type([&]<class B>() {
     if (!a.brdf.empty() && a.brdf != B::kName) return;
-    std::vector<Params> grid = have_custom ? std::vector<Params>{custom} : B::test_grid();
+    std::vector<Params> grid = custom ? std::vector<Params>{*custom} : B::test_grid();
     auto res = run_bsdf_tests<B>(grid, opt);
     for (const auto& r : res) {
       if (!a.quiet || !r.pass()) std::printf("%s\n", table_row(r).c_str());
@@ -96,8 +84,12 @@ int run(const BrdfTestArgs& a) {
     }
     all.insert(all.end(), res.begin(), res.end());
   });
+  return all;
+}
 
-  // Maximum albedo over theta_o for each BRDF and parameter set.
+// The maximum albedo over theta_o for each BRDF and parameter set (unless quiet) and the verdict;
+// returns the number of failed cases.
+std::size_t print_summary(const BrdfTestArgs& a, const std::vector<bsdftest::CaseResult>& all) {
   struct Max {
     float albedo = -1.f, sigma = 0.f;
     double theta = 0.0;
@@ -125,6 +117,32 @@ int run(const BrdfTestArgs& a) {
   }
   std::printf("%zu of %zu cases passed (%.1f s of test time)%s\n", all.size() - failed, all.size(), seconds,
               failed ? "; FAILED" : "");
+  return failed;
+}
+
+int run(const BrdfTestArgs& a) {
+  using namespace bsdftest;
+  const TestOptions opt = test_options(a);
+  std::optional<Params> custom;
+  try {
+    if (!a.params.empty()) {
+      if (a.brdf.empty()) throw CLI::ValidationError("--param", "needs --brdf NAME (parameters belong to one BRDF)");
+      custom = parse_params(a.params);
+    }
+    if (!a.brdf.empty()) make_bsdf(a.brdf, custom.value_or(Params{}));  // validates the name and parameters (did-you-mean)
+  } catch (const ParamError& e) {
+    std::cerr << "rendeq brdf-test: " << e.what() << "\n";
+    return 2;
+  }
+  if (!a.quiet) {
+    std::printf("rendeq brdf-test: %llu samples per case, seed %llu; alpha = %.2g, Sidak-corrected over T = %zu "
+                "tests -> per-test level %.3g\n",
+                (unsigned long long)opt.samples, (unsigned long long)opt.seed, kAlpha, opt.family_size,
+                sidak_level(kAlpha, opt.family_size));
+    std::printf("%s\n", table_header().c_str());
+  }
+  const std::vector<CaseResult> all = run_cases(a, opt, custom);
+  const std::size_t failed = print_summary(a, all);
   if (!a.json.empty()) write_text(a.json, results_json(all, opt));
   return failed ? 1 : 0;
 }

@@ -32,19 +32,15 @@ struct ConvergeArgs {
 };
 
 Estimator parse_estimator(const std::string& s) {
-  if (s == "mis") return Estimator::kMis;
-  if (s == "nee") return Estimator::kNee;
-  if (s == "bsdf") return Estimator::kBsdf;
+  if (auto e = enum_from_name<Estimator>(s)) return *e;
   throw CLI::ValidationError("--estimators", "unknown estimator '" + s + "' (known: bsdf, nee, mis)");
 }
 
 // A sampler, optionally with adaptive sampling: "sobol", "independent", "sobol+adaptive", ...
 SamplerKind parse_sampler(const std::string& s) {
   const std::string base = s.substr(0, s.find('+')), extra = s.size() > base.size() ? s.substr(base.size()) : "";
-  if (extra.empty() || extra == "+adaptive") {
-    if (base == "sobol") return SamplerKind::kSobol;
-    if (base == "independent") return SamplerKind::kIndependent;
-  }
+  if (extra.empty() || extra == "+adaptive")
+    if (auto k = enum_from_name<SamplerKind>(base)) return *k;
   throw CLI::ValidationError("--samplers", "unknown sampler '" + s +
                                                "' (known: independent, sobol, each optionally +adaptive)");
 }
@@ -182,6 +178,51 @@ void run_series(const ConvergeArgs& a, const Scene& scene, const Image& ref, con
   }
 }
 
+// Series in table order: by estimator, then by sampler as listed. With one sampler a series is
+// named after its estimator alone, as before samplers were compared. The seed index of estimator e
+// with the s-th sampler is s * (number of estimators) + e, so a single-sampler study keeps its seeds.
+std::vector<Series> make_series(const std::vector<std::string>& names, const std::vector<std::string>& samplers) {
+  std::vector<Series> series;
+  for (std::size_t ei = 0; ei < names.size(); ++ei)
+    for (std::size_t si = 0; si < samplers.size(); ++si) {
+      Series s;
+      s.estimator = names[ei];
+      s.sampler = samplers[si];
+      s.name = samplers.size() == 1 ? s.estimator : s.estimator + "/" + s.sampler;
+      s.est = parse_estimator(s.estimator);
+      s.kind = parse_sampler(s.sampler);
+      s.index = si * names.size() + ei;
+      series.push_back(s);
+    }
+  return series;
+}
+
+// The local models join as single points: fast and biased (no shadows, no interreflection). Their
+// pixel positions come from `sampler` (the first listed).
+std::vector<ConvergencePoint> local_points(const ConvergeArgs& a, const Scene& scene, const Image& ref,
+                                           const Image& ref_var, const std::string& sampler) {
+  std::vector<ConvergencePoint> pts;
+  for (auto [name, shading] : {std::pair{"local-flat", LocalShading::kFlat}, std::pair{"local-gouraud", LocalShading::kGouraud},
+                               std::pair{"local-phong", LocalShading::kPhong}}) {
+    RenderSettings st;
+    st.integrator = IntegratorKind::kLocal;
+    st.spp = a.local_spp;
+    st.seed = a.seed;
+    st.sampler = parse_sampler(sampler);
+    st.threads = a.threads;
+    LocalSettings ls;
+    ls.shading = shading;
+    RenderResult r = render_local(scene, st, ls);
+    ConvergencePoint p = measure_error(r.image, ref, ref_var);
+    p.estimator = name;
+    p.sampler = sampler;
+    p.spp = st.spp;
+    p.seconds = r.stats.seconds;
+    pts.push_back(p);
+  }
+  return pts;
+}
+
 int run(const ConvergeArgs& a) {
   LoadOptions lo;
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
@@ -204,22 +245,7 @@ int run(const ConvergeArgs& a) {
   const double ref_err = ref_var.px.empty() ? 0.0 : estimated_relative_rmse(ref, ref_var);
   if (ref_err > 0) std::fprintf(stderr, "converge: reference's estimated relative RMSE %.4g\n", ref_err);
 
-  // Series in table order: by estimator, then by sampler as listed. With one sampler a series is
-  // named after its estimator alone, as before samplers were compared. The seed index of estimator e
-  // with the s-th sampler is s * (number of estimators) + e, so a single-sampler study keeps its seeds.
-  std::vector<Series> series;
-  for (std::size_t ei = 0; ei < names.size(); ++ei)
-    for (std::size_t si = 0; si < samplers.size(); ++si) {
-      Series s;
-      s.estimator = names[ei];
-      s.sampler = samplers[si];
-      s.name = samplers.size() == 1 ? s.estimator : s.estimator + "/" + s.sampler;
-      s.est = parse_estimator(s.estimator);
-      s.kind = parse_sampler(s.sampler);
-      s.index = si * names.size() + ei;
-      series.push_back(s);
-    }
-
+  std::vector<Series> series = make_series(names, samplers);
   run_series(a, *scene, ref, ref_var, ref_err, series);
   std::vector<EstimatorSummary> sums;
   for (const Series& s : series) {
@@ -227,30 +253,8 @@ int run(const ConvergeArgs& a) {
     sum.sampler = s.sampler;
     sums.push_back(sum);
   }
-
-  // The local models join as single points: fast and biased (no shadows, no interreflection). Their
-  // pixel positions come from the first sampler listed.
   std::vector<ConvergencePoint> local_pts;
-  if (a.local) {
-    for (auto [name, shading] : {std::pair{"local-flat", LocalShading::kFlat}, std::pair{"local-gouraud", LocalShading::kGouraud},
-                                 std::pair{"local-phong", LocalShading::kPhong}}) {
-      RenderSettings st;
-      st.integrator = IntegratorKind::kLocal;
-      st.spp = a.local_spp;
-      st.seed = a.seed;
-      st.sampler = parse_sampler(samplers.front());
-      st.threads = a.threads;
-      LocalSettings ls;
-      ls.shading = shading;
-      RenderResult r = render_local(*scene, st, ls);
-      ConvergencePoint p = measure_error(r.image, ref, ref_var);
-      p.estimator = name;
-      p.sampler = samplers.front();
-      p.spp = st.spp;
-      p.seconds = r.stats.seconds;
-      local_pts.push_back(p);
-    }
-  }
+  if (a.local) local_pts = local_points(a, *scene, ref, ref_var, samplers.front());
 
   Study study{a.scene, origin, scene->camera.width, scene->camera.height, ref_err, names, samplers,
               a.max_time, a.max_spp, a.seed, a.local_spp, std::move(series), std::move(sums), std::move(local_pts)};

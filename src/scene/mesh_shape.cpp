@@ -25,69 +25,63 @@ std::string mtl_brdf(const tinyobj::material_t& m) {
   return no_ks ? "lambert" : "phong";
 }
 
-}  // namespace
-
-void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<std::uint32_t>& override_mat,
-                        const std::optional<Emission>& em) {
-  std::string rel = s.require("file").string();
-  fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
-  std::string obj_text;
-  try {
-    obj_text = read_input_file(p.string(), kMaxObjBytes, "an OBJ file");
-  } catch (const InputFileError& e) {
-    s["file"].error("mesh file '" + p.string() + "' " + e.what());
+// The parameters of an MTL material's BRDF `type` (README, "OBJ and MTL"): Kd->kd (or albedo),
+// Ks->ks (or reflectance), Ns->shininess; kd + ks scaled down to 1 with `renormalize`.
+Params mtl_params(const tinyobj::material_t& m, const std::string& type, bool renormalize) {
+  Color kd(m.diffuse[0], m.diffuse[1], m.diffuse[2]), ks(m.specular[0], m.specular[1], m.specular[2]);
+  Params prm;
+  if (type == "mirror") {
+    prm.set("reflectance", {ks.x, ks.y, ks.z});
+  } else if (type == "lambert") {
+    prm.set("albedo", {kd.x, kd.y, kd.z});
+  } else {
+    prm.set("kd", {kd.x, kd.y, kd.z});
+    prm.set("ks", {ks.x, ks.y, ks.z});
+    prm.set("shininess", {m.shininess});
+    if (renormalize && type == "phong") Loader::renormalize_kd_ks(prm, Phong::kParams.data(), Phong::kParams.size());
+    if (renormalize && type == "blinn_phong")
+      Loader::renormalize_kd_ks(prm, BlinnPhong::kParams.data(), BlinnPhong::kParams.size());
   }
-  const detail::ObjData data = detail::parse_obj(p, obj_text, scene.inputs);
-  obj_text = std::string();  // the text is parsed: free it before the mesh is built
-  const bool renormalize = s.has("renormalize") && s["renormalize"].boolean();
-  const std::string obj = p.string();
-  const auto& attrib = data.attrib;
-  const auto& shapes = data.shapes;
-  const auto& mtls = data.materials;
+  return prm;
+}
 
-  // MTL mapping (README, "OBJ and MTL"): Kd->kd, Ks->ks, Ns->shininess, Ke->emission, the BRDF by mtl_brdf.
-  // The MTL's warnings only when its materials are used (a "material" on the shape overrides them).
-  if (!override_mat) scene.warnings.insert(scene.warnings.end(), data.mtl_warnings.begin(), data.mtl_warnings.end());
-  scene.warnings.insert(scene.warnings.end(), data.warnings.begin(), data.warnings.end());
-  std::vector<std::uint32_t> mtl_ids;
-  std::vector<std::optional<Emission>> mtl_em;
+// The MTL materials of an OBJ file as scene materials (ids) and their emission (Ke, one-sided).
+struct MtlMaterials {
+  std::vector<std::uint32_t> ids;
+  std::vector<std::optional<Emission>> emission;
+};
+MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::vector<tinyobj::material_t>& mtls,
+                               bool renormalize) {
+  MtlMaterials out;
   for (const auto& m : mtls) {
-    Color kd(m.diffuse[0], m.diffuse[1], m.diffuse[2]), ks(m.specular[0], m.specular[1], m.specular[2]);
     Color ke(m.emission[0], m.emission[1], m.emission[2]);
-    Params prm;
     const std::string type = mtl_brdf(m);
-    if (type == "mirror") {
-      prm.set("reflectance", {ks.x, ks.y, ks.z});
-    } else if (type == "lambert") {
-      prm.set("albedo", {kd.x, kd.y, kd.z});
-    } else {
-      prm.set("kd", {kd.x, kd.y, kd.z});
-      prm.set("ks", {ks.x, ks.y, ks.z});
-      prm.set("shininess", {m.shininess});
-      if (renormalize && type == "phong") renormalize_kd_ks(prm, Phong::kParams.data(), Phong::kParams.size());
-      if (renormalize && type == "blinn_phong")
-        renormalize_kd_ks(prm, BlinnPhong::kParams.data(), BlinnPhong::kParams.size());
-    }
     try {
-      mtl_ids.push_back(add_material(m.name, make_bsdf(type, prm)));
+      out.ids.push_back(ld.add_material(m.name, make_bsdf(type, mtl_params(m, type, renormalize))));
     } catch (const ParamError& e) {
       std::string what = e.what();
       if (what.find("kd + ks > 1") != std::string::npos)
         what += "; add \"renormalize\": true to the mesh shape to scale both down";
       fail(obj, "material '" + shown(m.name) + "'", what);
     }
-    mtl_em.push_back(is_black(ke) ? std::nullopt : std::optional<Emission>(Emission{ke, false}));
+    out.emission.push_back(is_black(ke) ? std::nullopt : std::optional<Emission>(Emission{ke, false}));
   }
-  std::uint32_t fallback = override_mat ? *override_mat : default_material();
+  return out;
+}
 
+// The faces of every shape of the OBJ file as one mesh: vertices shared by (position, normal) index,
+// per-vertex normals only when every face has them, each face's material (the shape's override, its
+// MTL material or `fallback`) and emission (the shape's, else its MTL material's) in *tri_em.
+Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, const MtlMaterials& mtl,
+              const std::optional<std::uint32_t>& override_mat, std::uint32_t fallback,
+              const std::optional<Emission>& em, std::vector<std::optional<Emission>>& tri_em) {
+  const auto& attrib = data.attrib;
   Mesh mesh;
-  mesh.name = rel;
-  std::vector<std::optional<Emission>> tri_em;
   const std::size_t nv = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3;
   bool all_normals = true;
   std::map<std::pair<int, int>, std::uint32_t> remap;
   std::vector<Vec3> normals;
-  for (const auto& sh : shapes) {
+  for (const auto& sh : data.shapes) {
     for (std::size_t f = 0; f < sh.mesh.num_face_vertices.size(); ++f) {
       for (int k = 0; k < 3; ++k) {
         const auto& id = sh.mesh.indices[3 * f + k];
@@ -115,13 +109,44 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
         mesh.idx.push_back(it->second);
       }
       int mid = sh.mesh.material_ids.empty() ? -1 : sh.mesh.material_ids[f];
-      bool from_mtl = !override_mat && mid >= 0 && std::size_t(mid) < mtl_ids.size();
-      mesh.material.push_back(from_mtl ? mtl_ids[std::size_t(mid)] : fallback);
-      tri_em.push_back(em ? em : (mid >= 0 && std::size_t(mid) < mtl_em.size() ? mtl_em[std::size_t(mid)] : std::nullopt));
+      bool from_mtl = !override_mat && mid >= 0 && std::size_t(mid) < mtl.ids.size();
+      mesh.material.push_back(from_mtl ? mtl.ids[std::size_t(mid)] : fallback);
+      tri_em.push_back(em ? em
+                          : (mid >= 0 && std::size_t(mid) < mtl.emission.size() ? mtl.emission[std::size_t(mid)]
+                                                                                 : std::nullopt));
     }
   }
-  if (mesh.idx.empty()) s["file"].error("mesh file '" + obj + "' has no faces");
   if (all_normals) mesh.n = std::move(normals);
+  return mesh;
+}
+
+}  // namespace
+
+void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<std::uint32_t>& override_mat,
+                        const std::optional<Emission>& em) {
+  std::string rel = s.require("file").string();
+  fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+  std::string obj_text;
+  try {
+    obj_text = read_input_file(p.string(), kMaxObjBytes, "an OBJ file");
+  } catch (const InputFileError& e) {
+    s["file"].error("mesh file '" + p.string() + "' " + e.what());
+  }
+  const detail::ObjData data = detail::parse_obj(p, obj_text, scene.inputs);
+  obj_text = std::string();  // the text is parsed: free it before the mesh is built
+  const bool renormalize = s.has("renormalize") && s["renormalize"].boolean();
+  const std::string obj = p.string();
+
+  // The MTL's warnings only when its materials are used (a "material" on the shape overrides them).
+  if (!override_mat) scene.warnings.insert(scene.warnings.end(), data.mtl_warnings.begin(), data.mtl_warnings.end());
+  scene.warnings.insert(scene.warnings.end(), data.warnings.begin(), data.warnings.end());
+  const MtlMaterials mtl = add_mtl_materials(*this, obj, data.materials, renormalize);
+  const std::uint32_t fallback = override_mat ? *override_mat : default_material();
+
+  std::vector<std::optional<Emission>> tri_em;
+  Mesh mesh = obj_mesh(obj, data, tr, mtl, override_mat, fallback, em, tri_em);
+  mesh.name = rel;
+  if (mesh.idx.empty()) s["file"].error("mesh file '" + obj + "' has no faces");
   if (tri_em.empty()) tri_em.push_back(std::nullopt);
   add_mesh(std::move(mesh), tri_em, s);
 }

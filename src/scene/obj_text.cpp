@@ -86,91 +86,120 @@ struct ObjCheck {
   std::vector<std::pair<int, std::string>> usemtl;  // (line, material name) of each usemtl
 };
 
+// The checks of an OBJ file's lines, in order: what each statement takes, finite numbers, indices in
+// range (negative ones against the counts so far, positive ones against the final counts).
 // Positions and texture coordinates must be finite numbers. A normal may have a "nan" component: it
 // is treated like a zero normal (the face normal is used), the rule for degenerate normals.
-ObjCheck check_obj_text(const std::string& file, const std::string& text) {
-  ObjCheck out;
-  long nv = 0, nvt = 0, nvn = 0;
+class ObjChecker {
+ public:
+  explicit ObjChecker(const std::string& file) : file_(file) {}
+
+  void line(int ln, const std::vector<std::string>& t) {
+    if (t.empty()) return;
+    const std::string& k = t[0];
+    if (k == "v") numbers(ln, t, 3, 7, "vertex"), ++nv_;  // x y z [w] or x y z r g b
+    else if (k == "vn") numbers(ln, t, 3, 3, "normal", true), ++nvn_;
+    else if (k == "vt") numbers(ln, t, 1, 3, "texture coordinate"), ++nvt_;
+    else if (k == "f" || k == "l" || k == "p") element(ln, t);
+    else if (k == "usemtl") {
+      if (t.size() < 2) err(ln, "usemtl without a material name");
+      out_.usemtl.push_back({ln, t[1]});
+    } else if (k == "mtllib") {
+      for (std::size_t i = 1; i < t.size(); ++i) out_.mtls.push_back(fs::path(file_).parent_path() / t[i]);
+    }
+  }
+
+  // The positive indices against the final counts.
+  ObjCheck finish() {
+    for (const Ref& r : forward_) {
+      long n = r.kind == 'v' ? nv_ : r.kind == 't' ? nvt_ : nvn_;
+      const char* name = r.kind == 'v' ? "vertex" : r.kind == 't' ? "texture coordinate" : "normal";
+      if (r.index > n)
+        err(r.line, std::string(name) + " index " + std::to_string(r.index) + " out of range (the file has " +
+                        std::to_string(n) + ")");
+    }
+    return std::move(out_);
+  }
+
+ private:
   struct Ref {
     int line;
     long index;
     char kind;
   };
-  std::vector<Ref> forward;  // positive indices, checked against the final counts
-  std::vector<fs::path>& mtls = out.mtls;
-  auto err = [&](int line, const std::string& what) { fail_plain(file + ":" + std::to_string(line), what); };
-  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
-    if (t.empty()) return;
-    const std::string& k = t[0];
-    auto numbers = [&](std::size_t lo, std::size_t hi, const char* what, bool allow_nan = false) {
-      if (t.size() - 1 < lo || t.size() - 1 > hi)
-        err(ln, std::string(what) + " takes " + std::to_string(lo) + (lo == hi ? "" : " to " + std::to_string(hi)) +
-                    " numbers, found " + std::to_string(t.size() - 1));
-      for (std::size_t i = 1; i < t.size(); ++i) {
-        double v;
-        if (parse_real(t[i], v)) continue;
-        std::string low = t[i];
-        for (char& c : low) c = char(std::tolower((unsigned char)c));
-        if (allow_nan && (low == "nan" || low == "-nan" || low == "+nan")) {
-          out.nan_normals.insert(nvn);
-          continue;
-        }
-        err(ln, std::string(what) + " component '" + shown(t[i]) + "' is not a finite number");
-      }
-    };
-    if (k == "v") numbers(3, 7, "vertex"), ++nv;  // x y z [w] or x y z r g b
-    else if (k == "vn") numbers(3, 3, "normal", true), ++nvn;
-    else if (k == "vt") numbers(1, 3, "texture coordinate"), ++nvt;
-    else if (k == "f" || k == "l" || k == "p") {
-      std::size_t need = k == "f" ? 3 : k == "l" ? 2 : 1;
-      if (t.size() - 1 < need)
-        err(ln, "'" + k + "' needs at least " + std::to_string(need) + " vertices, found " + std::to_string(t.size() - 1));
-      for (std::size_t i = 1; i < t.size(); ++i) {
-        // v, v/vt, v//vn or v/vt/vn
-        std::string parts[3];
-        int np = 0;
-        std::size_t start = 0;
-        const std::string& tok = t[i];
-        for (std::size_t c = 0; c <= tok.size() && np < 4; ++c) {
-          if (c == tok.size() || tok[c] == '/') {
-            if (np < 3) parts[np] = tok.substr(start, c - start);
-            ++np;
-            start = c + 1;
-          }
-        }
-        if (np > 3) err(ln, "face vertex '" + shown(tok) + "' has more than three indices");
-        const char kinds[3] = {'v', 't', 'n'};
-        const long counts[3] = {nv, nvt, nvn};
-        const char* names[3] = {"vertex", "texture coordinate", "normal"};
-        for (int q = 0; q < np; ++q) {
-          if (parts[q].empty()) {
-            if (q == 0 || (q == 1 && np == 2)) err(ln, "face vertex '" + shown(tok) + "' has an empty index");
-            continue;
-          }
-          long v;
-          if (!parse_int(parts[q], v)) err(ln, std::string(names[q]) + " index '" + shown(parts[q]) + "' is not an integer");
-          if (v == 0) err(ln, std::string(names[q]) + " index 0 (OBJ indices start at 1)");
-          if (v < 0 && -v > counts[q])
-            err(ln, std::string(names[q]) + " index " + std::to_string(v) + " out of range (only " +
-                        std::to_string(counts[q]) + " defined so far)");
-          if (v > 0) forward.push_back({ln, v, kinds[q]});
-        }
-      }
-    } else if (k == "usemtl") {
-      if (t.size() < 2) err(ln, "usemtl without a material name");
-      out.usemtl.push_back({ln, t[1]});
-    } else if (k == "mtllib") {
-      for (std::size_t i = 1; i < t.size(); ++i) mtls.push_back(fs::path(file).parent_path() / t[i]);
-    }
-  });
-  for (const Ref& r : forward) {
-    long n = r.kind == 'v' ? nv : r.kind == 't' ? nvt : nvn;
-    const char* name = r.kind == 'v' ? "vertex" : r.kind == 't' ? "texture coordinate" : "normal";
-    if (r.index > n)
-      err(r.line, std::string(name) + " index " + std::to_string(r.index) + " out of range (the file has " +
-                      std::to_string(n) + ")");
+
+  [[noreturn]] void err(int line, const std::string& what) const {
+    fail_plain(file_ + ":" + std::to_string(line), what);
   }
-  return out;
+
+  // lo to hi finite numbers after the keyword (with allow_nan, "nan" marks a normal to replace).
+  void numbers(int ln, const std::vector<std::string>& t, std::size_t lo, std::size_t hi, const char* what,
+               bool allow_nan = false) {
+    if (t.size() - 1 < lo || t.size() - 1 > hi)
+      err(ln, std::string(what) + " takes " + std::to_string(lo) + (lo == hi ? "" : " to " + std::to_string(hi)) +
+                  " numbers, found " + std::to_string(t.size() - 1));
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      double v;
+      if (parse_real(t[i], v)) continue;
+      std::string low = t[i];
+      for (char& c : low) c = char(std::tolower((unsigned char)c));
+      if (allow_nan && (low == "nan" || low == "-nan" || low == "+nan")) {
+        out_.nan_normals.insert(nvn_);
+        continue;
+      }
+      err(ln, std::string(what) + " component '" + shown(t[i]) + "' is not a finite number");
+    }
+  }
+
+  // A face, line or point: enough vertices, each v, v/vt, v//vn or v/vt/vn.
+  void element(int ln, const std::vector<std::string>& t) {
+    const std::string& k = t[0];
+    std::size_t need = k == "f" ? 3 : k == "l" ? 2 : 1;
+    if (t.size() - 1 < need)
+      err(ln, "'" + k + "' needs at least " + std::to_string(need) + " vertices, found " + std::to_string(t.size() - 1));
+    for (std::size_t i = 1; i < t.size(); ++i) element_vertex(ln, t[i]);
+  }
+
+  void element_vertex(int ln, const std::string& tok) {
+    std::string parts[3];
+    int np = 0;
+    std::size_t start = 0;
+    for (std::size_t c = 0; c <= tok.size() && np < 4; ++c) {
+      if (c == tok.size() || tok[c] == '/') {
+        if (np < 3) parts[np] = tok.substr(start, c - start);
+        ++np;
+        start = c + 1;
+      }
+    }
+    if (np > 3) err(ln, "face vertex '" + shown(tok) + "' has more than three indices");
+    const char kinds[3] = {'v', 't', 'n'};
+    const long counts[3] = {nv_, nvt_, nvn_};
+    const char* names[3] = {"vertex", "texture coordinate", "normal"};
+    for (int q = 0; q < np; ++q) {
+      if (parts[q].empty()) {
+        if (q == 0 || (q == 1 && np == 2)) err(ln, "face vertex '" + shown(tok) + "' has an empty index");
+        continue;
+      }
+      long v;
+      if (!parse_int(parts[q], v)) err(ln, std::string(names[q]) + " index '" + shown(parts[q]) + "' is not an integer");
+      if (v == 0) err(ln, std::string(names[q]) + " index 0 (OBJ indices start at 1)");
+      if (v < 0 && -v > counts[q])
+        err(ln, std::string(names[q]) + " index " + std::to_string(v) + " out of range (only " +
+                    std::to_string(counts[q]) + " defined so far)");
+      if (v > 0) forward_.push_back({ln, v, kinds[q]});
+    }
+  }
+
+  const std::string& file_;
+  ObjCheck out_;
+  long nv_ = 0, nvt_ = 0, nvn_ = 0;
+  std::vector<Ref> forward_;  // positive indices, checked against the final counts
+};
+
+ObjCheck check_obj_text(const std::string& file, const std::string& text) {
+  ObjChecker check(file);
+  for_each_line(text, [&](int ln, const std::vector<std::string>& t) { check.line(ln, t); });
+  return check.finish();
 }
 
 // The MTL keys rendeq reads (README, "OBJ and MTL"), those that mean nothing lost at their default
