@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "cli/values.hpp"
 #include "rendeq/film/metrics.hpp"
+#include "rendeq/integrators/ladder.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/heatmap.hpp"
 #include "rendeq/io/output.hpp"
@@ -27,27 +28,8 @@ struct LadderArgs {
   float exposure = 0.f;
 };
 
-struct Rung {
-  std::string id, description;
-  bool local = false;
-  LocalShading shading = LocalShading::kPhong;
-  std::string effects;  // for the path rungs
-};
-
-const std::vector<Rung>& rungs() {
-  static const std::vector<Rung> r = {
-      {"local-flat", "local model, flat shading", true, LocalShading::kFlat, ""},
-      {"local-gouraud", "local model, Gouraud shading", true, LocalShading::kGouraud, ""},
-      {"local-phong", "local model, Phong shading", true, LocalShading::kPhong, ""},
-      {"direct-unshadowed", "direct lighting, no shadows (path tracer, max depth 1)", false, LocalShading::kPhong,
-       "max-depth=1,no-shadows"},
-      {"direct", "+ shadows (max depth 1)", false, LocalShading::kPhong, "max-depth=1"},
-      {"one-bounce", "+ one diffuse indirect bounce (max depth 2, diffuse continuation only)", false,
-       LocalShading::kPhong, "max-depth=2,no-glossy-chains,no-specular-chains"},
-      {"full", "full path tracing (+ mirror and glossy chains, unlimited depth)", false, LocalShading::kPhong, ""},
-  };
-  return r;
-}
+using Rung = LadderRung;
+const std::vector<Rung>& rungs() { return ladder_rungs(); }
 
 // Every file the ladder writes into dir (checked against the inputs before the renders).
 std::vector<std::string> ladder_outputs(const fs::path& dir, bool have_ref) {
