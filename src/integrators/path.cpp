@@ -47,13 +47,29 @@ inline Color eval_cos(const B& b, const ShadingPoint& sp, const Vec3& wi_world, 
   return b.eval(sp.wo_local, wi_local) * wi_local.z;
 }
 
+// The throughput factor of the path after a BSDF sample, counting only the lobes that continue
+// (README, "Effect plan"): f_c cos / p, with f_c the continuing lobes' terms of f and p the mixture
+// pdf that drew the direction, the one-sample estimate of the integral of f_c L_i cos [pbrt-v4, sec.
+// 2.1.3]. Every lobe continuing, that is the sample's weight; none, zero.
+template <class B>
+inline Color continuation_weight(const B& b, unsigned flags, const Vec3& wo, const BsdfSample& bs, unsigned lobes) {
+  if ((flags & ~lobes) == 0u) return bs.weight;
+  if ((flags & lobes) == 0u) return Color(0.f);
+  if constexpr (requires { b.eval_lobes(wo, bs.wi, lobes); })
+    return b.eval_lobes(wo, bs.wi, lobes) * (bs.wi.z / bs.pdf);
+  else
+    return Color(0.f);  // not reached: a BSDF without eval_lobes has one lobe (tests/test_ladder_nesting.cpp)
+}
+
 // kNee: next-event estimation. kMis: weight NEE and BSDF-found emission by the power heuristic
 // (without it, BSDF-found emission counts fully when !kNee and not at all when kNee).
 // kShadows: trace shadow rays (otherwise every light is visible).
 template <bool kNee, bool kMis, bool kShadows>
 Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std::uint64_t sample,
             const Ray& camera_ray, PathCounters& counters) {
-  Color L(0.f), beta(1.f);
+  // beta: the throughput to the current vertex (its NEE and its continuation); beta_le: that of the
+  // emission the current ray finds, more than beta when only some lobes continue (README, "Effect plan").
+  Color L(0.f), beta(1.f), beta_le(1.f);
   Ray ray = camera_ray;
   bool specular_bounce = false;
   float prev_bsdf_pdf = 0.f;
@@ -73,7 +89,7 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
         float w = 1.f;
         if (depth > 0 && !specular_bounce)
           w = hit_weight([&] { return scene.light_pmf(scene.environment) * warp::uniform_sphere_pdf(); });
-        L += beta * env.value * w;
+        L += beta_le * env.value * w;
       }
       break;
     }
@@ -87,11 +103,12 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
           w = hit_weight([&] {
             return scene.light_pmf(hit.light) * light_pdf(scene, hit.light, prev_p, ray.d, hit.t, hit.ng);
           });
-        L += beta * Le * w;
+        L += beta_le * Le * w;
       }
     }
     if (kp.debug_nan && counters.nan_vertex < 0 && !is_finite(L)) counters.nan_vertex = depth;
     if (depth == kp.max_depth) break;
+    if (is_black(beta)) break;  // sampled by a lobe that does not continue: traced for its emission only
 
     ShadingPoint sp;
     if (!make_shading_point(hit, wo, sp)) break;
@@ -136,10 +153,11 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
           }
           // BSDF sampling continues the path.
           BsdfSample bs = b.sample(sp.wo_local, rng.get(kDimLobe), rng.get2(kDimBsdfU));
-          if (!bs || !(bs.lobe & kp.continue_lobes)) return true;
+          if (!bs) return true;
           Vec3 wi = sp.frame.to_world(bs.wi);
           if (glm::dot(wi, sp.ng) <= 0.f) return true;  // would leave through the geometric surface
-          beta *= bs.weight;
+          beta_le = beta * bs.weight;
+          beta *= continuation_weight(b, flags, sp.wo_local, bs, kp.continue_lobes);
           specular_bounce = bs.is_delta();
           prev_bsdf_pdf = bs.pdf;
           prev_p = hit.p;
@@ -147,13 +165,16 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
           return false;
         },
         bsdf);
-    if (kp.debug_nan && counters.nan_vertex < 0 && (!is_finite(L) || !is_finite(beta))) counters.nan_vertex = depth;
-    if (done || is_black(beta)) break;
+    if (kp.debug_nan && counters.nan_vertex < 0 && (!is_finite(L) || !is_finite(beta) || !is_finite(beta_le)))
+      counters.nan_vertex = depth;
+    if (done || is_black(beta_le)) break;
 
     if (depth >= kRouletteStartVertex) {
-      float q = std::min(max_component(beta), kMaxSurvival);
+      // From beta_le, not beta: a ray traced only for its emission (beta 0) must survive too.
+      float q = std::min(max_component(beta_le), kMaxSurvival);
       if (!(rng.get(kDimRoulette) < q)) break;
       beta /= q;
+      beta_le /= q;
     }
     ++counters.extension_rays;
   }

@@ -43,12 +43,23 @@ struct BlinnPhong {
     omc = 0.5 * (hd.x * hd.x + hd.y * hd.y + (hd.z - 1.0) * (hd.z - 1.0));
     return true;
   }
-  Color eval(const Vec3& wo, const Vec3& wi) const {
-    if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
+  // The specular lobe without ks: c(n) cos^n theta_h.
+  float lobe(const Vec3& wo, const Vec3& wi) const {
     Vec3 h;
     double omc;
-    float spec = half(wo, wi, h, omc) ? norm * warp::pow_cos_from_one_minus(omc, n) : 0.f;
-    return kd * kInvPi + ks * spec;
+    return half(wo, wi, h, omc) ? norm * warp::pow_cos_from_one_minus(omc, n) : 0.f;
+  }
+  Color eval(const Vec3& wo, const Vec3& wi) const {
+    if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
+    return kd * kInvPi + ks * lobe(wo, wi);
+  }
+  // The terms of eval in `lobes` (kDiffuse: kd/pi, kGlossy: the ks term), for the path continuation.
+  Color eval_lobes(const Vec3& wo, const Vec3& wi, unsigned lobes) const {
+    if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
+    Color f(0.f);
+    if (lobes & kDiffuse) f += kd * kInvPi;
+    if (lobes & kGlossy) f += ks * lobe(wo, wi);
+    return f;
   }
   float pdf(const Vec3& wo, const Vec3& wi) const {
     if (wo.z <= 0.f || wi.z <= 0.f) return 0.f;

@@ -1,6 +1,7 @@
 #pragma once
 // THE list of BRDFs. Adding a BRDF: write include/rendeq/bsdf/<name>.hpp (a value type with kName,
-// kParams, from_params, test_grid, params, flags, eval, pdf, sample, local) and add it to BsdfTypes.
+// kParams, from_params, test_grid, params, flags, eval, pdf, sample, local, and eval_lobes if it can
+// have more than one lobe) and add it to BsdfTypes.
 // The scene loader, the CLI (brdf-test) and the test suite all iterate this list.
 #include <tuple>
 #include <variant>

@@ -41,10 +41,21 @@ struct Phong {
     }
     return omc;
   }
+  // The specular lobe without ks: (n+2)/(2pi) cos^n alpha.
+  float lobe(const Vec3& wo, const Vec3& wi) const {
+    return float((double(n) + 2.0) * (0.5 / M_PI)) * warp::pow_cos_from_one_minus(one_minus_cos_alpha(wo, wi), n);
+  }
   Color eval(const Vec3& wo, const Vec3& wi) const {
     if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
-    float lobe = float((double(n) + 2.0) * (0.5 / M_PI)) * warp::pow_cos_from_one_minus(one_minus_cos_alpha(wo, wi), n);
-    return kd * kInvPi + ks * lobe;
+    return kd * kInvPi + ks * lobe(wo, wi);
+  }
+  // The terms of eval in `lobes` (kDiffuse: kd/pi, kGlossy: the ks term), for the path continuation.
+  Color eval_lobes(const Vec3& wo, const Vec3& wi, unsigned lobes) const {
+    if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
+    Color f(0.f);
+    if (lobes & kDiffuse) f += kd * kInvPi;
+    if (lobes & kGlossy) f += ks * lobe(wo, wi);
+    return f;
   }
   float pdf(const Vec3& wo, const Vec3& wi) const {
     if (wo.z <= 0.f || wi.z <= 0.f) return 0.f;
