@@ -94,6 +94,21 @@ TEST_CASE("wrong types are refused", "[badinput][sanitize]") {
   expect_error(scene_with(R"("materials": {"m": {"type": "phong", "renormalize": "yes"}})"),
                {": /materials/m/renormalize: expected true or false, found string"});
   expect_error(R"([1, 2])", {": /: a scene is a JSON object"});
+  expect_error(scene_with(R"("shapes": [{"type": "box", "name": 7}])"), {": /shapes/0/name: expected a string, found number"});
+}
+
+TEST_CASE("a shape's name stays with its mesh or sphere", "[badinput][sanitize]") {
+  LoadOptions lo;
+  lo.commit = false;
+  auto s = load_scene_from_string(scene_with(R"("shapes": [{"type": "box", "name": "crate"}, {"type": "sphere"},
+      {"type": "sphere", "name": "ball"}, {"type": "quad", "vertices": [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]}])"),
+                                  kDataDir + "/case.json", lo);
+  REQUIRE(s->meshes.size() == 2);
+  REQUIRE(s->spheres.size() == 2);
+  CHECK(s->meshes[0].name == "crate");
+  CHECK(s->meshes[1].name.empty());
+  CHECK(s->spheres[0].name.empty());
+  CHECK(s->spheres[1].name == "ball");
 }
 
 TEST_CASE("negative or out-of-range or non-finite numbers are refused", "[badinput][sanitize]") {

@@ -151,7 +151,6 @@ void Scene::commit() {
   }
   rtcCommitScene(rtc_scene_);
   if (bounds_min.x > bounds_max.x) bounds_min = bounds_max = Vec3(0.f);
-  bsphere_center = 0.5f * (bounds_min + bounds_max);
   bsphere_radius = std::max(0.5f * glm::length(bounds_max - bounds_min), 1e-30f);
 
   light_cdf.assign(lights.size() + 1, 0.f);

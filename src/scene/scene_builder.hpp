@@ -292,6 +292,7 @@ struct Loader {
       std::optional<std::uint32_t> mat;
       if (s.has("material")) mat = material_ref(s);
       shape_mesh(s, tr, mat, em);
+      if (s.has("name")) scene.meshes.back().name = s["name"].string();
       return;
     }
     std::uint32_t mat = material_ref(s);
@@ -299,6 +300,8 @@ struct Loader {
     else if (type == "triangles") shape_triangles(s, tr, mat, em);
     else if (type == "box") shape_box(s, tr, mat, em);
     else shape_sphere(s, tr, mat, em);
+    // The shape's label (README, "Scene format") stays with the one mesh or sphere it made.
+    if (s.has("name")) (type == "sphere" ? scene.spheres.back().name : scene.meshes.back().name) = s["name"].string();
   }
 
   void parse_light(const Node& l) {

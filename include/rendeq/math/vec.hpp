@@ -25,7 +25,6 @@ inline float max_component(const Color& c) {
 }
 inline bool is_black(const Color& c) { return c.x == 0.f && c.y == 0.f && c.z == 0.f; }
 inline bool is_finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-inline float sqr(float x) { return x * x; }
 inline float safe_sqrt(float x) { return std::sqrt(std::fmax(0.f, x)); }
 
 // Mirror reflection of w about the unit normal n: 2(n.w)n - w [pbrt-v4, sec. 9.4].

@@ -30,7 +30,7 @@ struct Mesh {
   std::vector<Vec3> ng;            // unit geometric normal per triangle (0 for a degenerate one)
   std::vector<std::uint32_t> material;  // per triangle
   std::vector<std::int32_t> light;      // per triangle: index into Scene::lights, or -1
-  std::string name;
+  std::string name;  // the shape's "name" (a mesh shape without one: its OBJ file as written)
   bool convex = false;  // a closed convex solid (a box shape under an affine transform)
 };
 
@@ -40,7 +40,7 @@ struct Sphere {
   double radius;
   std::uint32_t material;
   std::int32_t light = -1;
-  std::string name;
+  std::string name;  // the shape's "name"
 };
 
 struct Light {
@@ -83,7 +83,6 @@ class Scene {
   int environment = -1;          // index of the environment light, or -1
   Color local_ambient{0.f};      // l_a * c_a of the classic local models ("local": {"ambient": ...})
   Vec3 bounds_min{kInf}, bounds_max{-kInf};
-  Vec3 bsphere_center{0.f};
   float bsphere_radius = 0.f;
 
   // Builds the Embree scene and the light distribution; call after the arrays are filled.
