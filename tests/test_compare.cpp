@@ -1,11 +1,14 @@
 // Tests of the image metrics (film/metrics.hpp) and `rendeq compare`.
 #include <catch2/catch.hpp>
 #include <png.h>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <vector>
 #include "rendeq/film/metrics.hpp"
 #include "rendeq/io/heatmap.hpp"
 #include "rendeq/io/output.hpp"
@@ -18,6 +21,28 @@ Image constant(int w, int h, Color c) {
   Image im(w, h);
   for (auto& p : im.px) p = c;
   return im;
+}
+
+struct Rgb8 {
+  int w = 0, h = 0;
+  std::vector<unsigned char> px;
+  Vec3 at(int x, int y) const {
+    const std::size_t i = 3 * (std::size_t(y) * std::size_t(w) + std::size_t(x));
+    return Vec3(px[i], px[i + 1], px[i + 2]) / 255.f;
+  }
+};
+
+Rgb8 read_png_rgb(const fs::path& path) {
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  REQUIRE(png_image_begin_read_from_file(&img, path.string().c_str()));
+  img.format = PNG_FORMAT_RGB;
+  Rgb8 out;
+  out.w = int(img.width);
+  out.h = int(img.height);
+  out.px.resize(PNG_IMAGE_SIZE(img));
+  REQUIRE(png_image_finish_read(&img, nullptr, out.px.data(), 0, nullptr));
+  return out;
 }
 }  // namespace
 
@@ -92,27 +117,71 @@ TEST_CASE("the error heatmap has the map, a colour bar and labels", "[compare]")
   fs::path out = fs::temp_directory_path() / "rendeq_test_heatmap.png";
   double vmax = write_error_heatmap(out.string(), a, ref, 0.4);
   CHECK(vmax == 0.4);
-  png_image img{};
-  img.version = PNG_IMAGE_VERSION;
-  REQUIRE(png_image_begin_read_from_file(&img, out.string().c_str()));
-  img.format = PNG_FORMAT_RGB;
-  std::vector<unsigned char> px(PNG_IMAGE_SIZE(img));
-  REQUIRE(png_image_finish_read(&img, nullptr, px.data(), 0, nullptr));
-  const int W = int(img.width), H = int(img.height);
+  Rgb8 img = read_png_rgb(out);
+  const int W = img.w, H = img.h;
   CHECK(W > 40 + 10);
-  CHECK(H == 30);
-  auto at = [&](int x, int y) { return Vec3(px[3 * (y * W + x)], px[3 * (y * W + x) + 1], px[3 * (y * W + x) + 2]) / 255.f; };
-  CHECK(glm::length(at(0, 0) - viridis(0.f)) < 0.01f);           // no error
-  CHECK(glm::length(at(5, 5) - viridis(1.f)) < 0.01f);           // clipped at vmax
-  CHECK(glm::length(at(3, 20) - viridis(0.2f / 0.4f)) < 0.01f);  // error 0.2 of 0.4
-  CHECK(glm::length(at(40 + 3 + 2, 0) - viridis(1.f)) < 0.01f);  // top of the bar
-  CHECK(glm::length(at(40 + 3 + 2, H - 1) - viridis(0.f)) < 0.01f);
+  CHECK(H >= 30);  // a canvas taller than a small map, so that the bar's label fits
+  CHECK(glm::length(img.at(0, 0) - viridis(0.f)) < 0.01f);           // no error
+  CHECK(glm::length(img.at(5, 5) - viridis(1.f)) < 0.01f);           // clipped at vmax
+  CHECK(glm::length(img.at(3, 20) - viridis(0.2f / 0.4f)) < 0.01f);  // error 0.2 of 0.4
+  CHECK(glm::length(img.at(40 + 3 + 2, 0) - viridis(1.f)) < 0.01f);  // top of the bar
+  CHECK(glm::length(img.at(40 + 3 + 2, H - 1) - viridis(0.f)) < 0.01f);
   int white = 0;  // label pixels
   for (int y = 0; y < H; ++y)
-    for (int x = 40 + 3 + 8 + 3; x < W; ++x) white += at(x, y) == Vec3(1.f);
+    for (int x = 40 + 3 + 8 + 3; x < W; ++x) white += img.at(x, y) == Vec3(1.f);
   CHECK(white > 10);
   // Default scale: the 99th percentile of the per-pixel error.
   CHECK(write_error_heatmap(out.string(), a, ref) == Approx((0.7f - 0.5f)).epsilon(1e-5));
+}
+
+TEST_CASE("the colour bar's ticks: 1, 2 or 5 times a power of ten, from 0 to at most vmax", "[compare]") {
+  auto near = [](const std::vector<double>& got, const std::vector<double>& want) {
+    if (got.size() != want.size()) return false;
+    for (std::size_t i = 0; i < got.size(); ++i)
+      if (std::fabs(got[i] - want[i]) > 1e-12 * std::max(1.0, want[i])) return false;
+    return true;
+  };
+  CHECK(near(colour_bar_ticks(0.182, 6), {0, 0.05, 0.1, 0.15}));
+  CHECK(near(colour_bar_ticks(0.4, 2), {0, 0.2, 0.4}));  // vmax itself when it is a tick
+  CHECK(near(colour_bar_ticks(1.0, 6), {0, 0.2, 0.4, 0.6, 0.8, 1.0}));
+  CHECK(near(colour_bar_ticks(0.0777, 6), {0, 0.02, 0.04, 0.06}));
+  CHECK(near(colour_bar_ticks(12345, 6), {0, 5000, 10000}));
+  CHECK(near(colour_bar_ticks(3e-5, 6), {0, 5e-6, 1e-5, 1.5e-5, 2e-5, 2.5e-5, 3e-5}));
+  CHECK(near(colour_bar_ticks(0.4, 0), {0}));  // no room: 0 only (the map then labels 0 and vmax)
+  CHECK(near(colour_bar_ticks(0.0, 6), {0}));
+}
+
+TEST_CASE("the heatmap's colour bar has a tick with a label at each tick value and names its quantity",
+          "[compare]") {
+  const int N = 128;
+  Image ref = constant(N, N, Color(0.5f)), a = ref;
+  for (int y = 0; y < N; ++y)
+    for (int x = 0; x < N; ++x) a.at(x, y) = Color(0.5f + 0.16f * float(x) / float(N - 1));
+  fs::path out = fs::temp_directory_path() / "rendeq_test_heatmap_ticks.png";
+  REQUIRE(write_error_heatmap(out.string(), a, ref, 0.16) == 0.16);
+  Rgb8 img = read_png_rgb(out);
+  REQUIRE(img.h == N);  // the label fits beside a 128-pixel map
+  // The bar at x = N + 3 .. N + 10; its ticks, grey, right of it; below 0.16: 0, 0.05, 0.10, 0.15.
+  const int tick_x = N + 3 + 8;
+  std::vector<int> rows;
+  for (int y = 0; y < N; ++y)
+    if (glm::length(img.at(tick_x, y) - Vec3(0.7f)) < 0.01f) rows.push_back(y);
+  std::vector<int> want;
+  for (double t : {0.15, 0.10, 0.05, 0.0}) want.push_back(int(std::lround((N - 1) * (1.0 - t / 0.16))));
+  CHECK(rows == want);
+  // Each tick's label: white text just right of its tick, at its height.
+  for (int y : want) {
+    int white = 0;
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int x = tick_x + 2; x < tick_x + 2 + 4 * 6; ++x) white += img.at(x, std::clamp(y + dy, 0, N - 1)) == Vec3(1.f);
+    CHECK(white > 10);
+  }
+  // The quantity, written upwards to the right of the labels: a column of text over most of the height.
+  int first = N, last = -1;
+  for (int y = 0; y < N; ++y)
+    for (int x = img.w - 10; x < img.w; ++x)
+      if (img.at(x, y) == Vec3(1.f)) first = std::min(first, y), last = std::max(last, y);
+  CHECK(last - first > N / 2);
 }
 
 TEST_CASE("rendeq compare on the command line", "[compare]") {

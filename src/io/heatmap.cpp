@@ -12,21 +12,40 @@ namespace rendeq {
 
 namespace {
 
-// A 3x5 pixel font for the colour bar's numbers: one row per 3 bits, top row first.
+// A 5x7 pixel font for the colour bar's numbers and its label: one row per 5 bits (bit 4 the left
+// column), top row first. The characters the bar writes; any other is blank.
 const std::uint8_t* glyph(char c) {
-  static const std::uint8_t digits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7},
-                                             {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1},
-                                             {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
-  static const std::uint8_t dot[5] = {0, 0, 0, 0, 2}, minus[5] = {0, 0, 7, 0, 0}, plus[5] = {0, 2, 7, 2, 0},
-                            e[5] = {0, 3, 7, 4, 3}, blank[5] = {0, 0, 0, 0, 0};
-  if (c >= '0' && c <= '9') return digits[c - '0'];
-  switch (c) {
-    case '.': return dot;
-    case '-': return minus;
-    case '+': return plus;
-    case 'e': return e;
-    default: return blank;
-  }
+  struct G {
+    char c;
+    std::uint8_t rows[7];
+  };
+  static const G font[] = {
+      {'0', {14, 17, 19, 21, 25, 17, 14}}, {'1', {4, 12, 4, 4, 4, 4, 14}},     {'2', {14, 17, 1, 2, 4, 8, 31}},
+      {'3', {31, 2, 4, 2, 1, 17, 14}},     {'4', {2, 6, 10, 18, 31, 2, 2}},    {'5', {31, 16, 30, 1, 1, 17, 14}},
+      {'6', {6, 8, 16, 30, 17, 17, 14}},   {'7', {31, 1, 2, 4, 8, 8, 8}},      {'8', {14, 17, 17, 14, 17, 17, 14}},
+      {'9', {14, 17, 17, 15, 1, 2, 12}},   {'.', {0, 0, 0, 0, 0, 12, 12}},     {',', {0, 0, 0, 0, 12, 4, 8}},
+      {'-', {0, 0, 0, 31, 0, 0, 0}},       {'+', {0, 4, 4, 31, 4, 4, 0}},      {'e', {0, 0, 14, 17, 31, 16, 14}},
+      {'|', {4, 4, 4, 4, 4, 4, 4}},        {'A', {14, 17, 17, 31, 17, 17, 17}}, {'B', {30, 17, 17, 30, 17, 17, 30}},
+      {'E', {31, 16, 16, 30, 16, 16, 31}}, {'G', {14, 17, 16, 23, 17, 17, 15}}, {'M', {17, 27, 21, 21, 17, 17, 17}},
+      {'N', {17, 17, 25, 21, 19, 17, 17}}, {'O', {14, 17, 17, 17, 17, 17, 14}}, {'R', {30, 17, 17, 30, 20, 18, 17}},
+      {'V', {17, 17, 17, 17, 17, 10, 4}},
+  };
+  static const std::uint8_t blank[7] = {0, 0, 0, 0, 0, 0, 0};
+  for (const G& g : font)
+    if (g.c == c) return g.rows;
+  return blank;
+}
+
+constexpr int kGlyphW = 5, kGlyphH = 7, kAdvance = 6;  // in font pixels
+
+// A tick's label with the step's decimals (0.05, 0.10, 0.15), %g outside [1e-4, 1e6).
+std::string tick_label(double v, double step) {
+  char buf[32];
+  if (step < 1e-4 || step >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.2g", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.*f", std::max(0, -int(std::floor(std::log10(step) + 1e-9))), v);
+  return buf;
 }
 
 }  // namespace
@@ -45,6 +64,21 @@ Vec3 viridis(float t) {
   return glm::clamp(v, Vec3(0.f), Vec3(1.f));
 }
 
+std::vector<double> colour_bar_ticks(double vmax, int max_intervals) {
+  if (!(vmax > 0.0) || !std::isfinite(vmax) || max_intervals < 1) return {0.0};
+  // The smallest step of 1, 2 or 5 times a power of ten with at most max_intervals steps up to vmax.
+  const double raw = vmax / max_intervals, p = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * p;
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * p >= raw * (1.0 - 1e-9)) {
+      step = m * p;
+      break;
+    }
+  std::vector<double> t;
+  for (int k = 0; k * step <= vmax * (1.0 + 1e-9); ++k) t.push_back(k * step);
+  return t;
+}
+
 double write_error_heatmap(const std::string& path, const Image& a, const Image& ref, double vmax) {
   Image e = abs_error_image(a, ref);
   const int W = e.width, H = e.height;
@@ -61,39 +95,71 @@ double write_error_heatmap(const std::string& path, const Image& a, const Image&
     }
     if (!(vmax > 0.0)) vmax = 1.0;  // identical images: an all-zero map
   }
-  char top[32];
-  std::snprintf(top, sizeof top, "%.3g", vmax);
-  const std::string labels[2] = {top, "0"};
-  // Layout: the map, a gap, the colour bar (top = vmax, bottom = 0), a gap, the labels.
-  const int sc = std::max(1, H / 96), gap = 3 * sc, bar = 8 * sc, chw = 4 * sc;
-  const int lw = int(std::max(labels[0].size(), labels[1].size())) * chw;
-  const int CW = W + gap + bar + gap + lw + gap, CH = std::max(H, 12 * sc);
+  // Layout, left to right: the map, a gap, the colour bar (top = vmax, bottom = 0, as tall as the
+  // canvas) with tick marks on its right, the tick labels, a gap, the quantity written upwards. The
+  // map stays at the top left (plot_ladder.py cuts it out by the image's size).
+  const int sc = std::max(1, int(std::lround(H / 128.0)));  // font pixel size: 7 px text up to 191 rows
+  const int gap = 3 * sc, bar = 8 * sc, tick = 2 * sc, text_h = kGlyphH * sc;
+  auto text_w = [&](const std::string& s) { return s.empty() ? 0 : (int(s.size()) * kAdvance - 1) * sc; };
+  // The quantity: the longest wording that fits beside the map, else the shortest (the canvas grows).
+  std::string quantity;
+  for (const char* q : {"MEAN |A-B| OVER RGB", "MEAN |A-B|", "|A-B|"}) {
+    quantity = q;
+    if (text_w(quantity) <= H - 2 * gap) break;
+  }
+  const int CH = std::max({H, text_w(quantity) + 2 * gap, 3 * text_h});
+  // Ticks at least 1.7 label heights apart, at most 6 steps; a bar too short for two ticks labels 0 and vmax.
+  std::vector<double> ticks = colour_bar_ticks(vmax, std::min(6, (CH - 1) * 10 / (17 * text_h)));
+  std::vector<std::string> labels;
+  if (ticks.size() < 2) {
+    char top[32];
+    std::snprintf(top, sizeof top, "%.3g", vmax);
+    ticks = {0.0, vmax};
+    labels = {"0", top};
+  } else {
+    for (double t : ticks) labels.push_back(tick_label(t, ticks[1]));
+  }
+  int lw = 0;
+  for (const std::string& l : labels) lw = std::max(lw, text_w(l));
+  const int bx = W + gap, lx = bx + bar + tick + 2 * sc, qx = lx + lw + gap;  // a tick, a space, its label
+  const int CW = qx + text_h + gap;
   std::vector<unsigned char> rgb(std::size_t(CW) * CH * 3, 40);
   auto put = [&](int x, int y, Vec3 c) {
     if (x < 0 || y < 0 || x >= CW || y >= CH) return;
     for (int k = 0; k < 3; ++k) rgb[(std::size_t(y) * CW + x) * 3 + k] = (unsigned char)std::lround(255.f * c[k]);
+  };
+  auto block = [&](int x0, int y0, int w, int h, Vec3 c) {
+    for (int y = y0; y < y0 + h; ++y)
+      for (int x = x0; x < x0 + w; ++x) put(x, y, c);
   };
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       float v = e.at(x, y).x;
       put(x, y, std::isfinite(v) ? viridis(float(v / vmax)) : Vec3(1.f, 0.f, 1.f));
     }
-  const int bx = W + gap;
-  for (int y = 0; y < CH; ++y)
-    for (int x = 0; x < bar; ++x) put(bx + x, y, viridis(CH > 1 ? 1.f - float(y) / float(CH - 1) : 1.f));
-  auto text = [&](const std::string& s, int x0, int y0) {
+  for (int y = 0; y < CH; ++y) block(bx, y, bar, 1, viridis(CH > 1 ? 1.f - float(y) / float(CH - 1) : 1.f));
+  // upright: left to right from (x0, y0) at the top left; else upwards from (x0, y0) at the bottom left,
+  // the glyphs' tops to the left.
+  auto text = [&](const std::string& s, int x0, int y0, bool upright) {
     for (std::size_t i = 0; i < s.size(); ++i) {
       const std::uint8_t* g = glyph(s[i]);
-      for (int r = 0; r < 5; ++r)
-        for (int col = 0; col < 3; ++col)
-          if (g[r] & (4 >> col))
-            for (int dy = 0; dy < sc; ++dy)
-              for (int dx = 0; dx < sc; ++dx) put(x0 + int(i) * chw + col * sc + dx, y0 + r * sc + dy, Vec3(1.f));
+      for (int r = 0; r < kGlyphH; ++r)
+        for (int col = 0; col < kGlyphW; ++col) {
+          if (!(g[r] & (16 >> col))) continue;
+          const int along = (int(i) * kAdvance + col) * sc, across = r * sc;
+          if (upright)
+            block(x0 + along, y0 + across, sc, sc, Vec3(1.f));
+          else
+            block(x0 + across, y0 - along - sc + 1, sc, sc, Vec3(1.f));
+        }
     }
   };
-  const int lx = bx + bar + gap;
-  text(labels[0], lx, 0);
-  text(labels[1], lx, CH - 5 * sc);
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    const int y = int(std::lround((CH - 1) * (1.0 - ticks[i] / vmax)));
+    block(bx + bar, std::clamp(y - sc / 2, 0, CH - sc), tick, sc, Vec3(0.7f));  // grey: not a minus sign
+    text(labels[i], lx, std::clamp(y - text_h / 2, 0, CH - text_h), true);
+  }
+  text(quantity, qx, CH / 2 + text_w(quantity) / 2, false);
   write_png_rgb8(path, CW, CH, rgb);
   return vmax;
 }
