@@ -1,84 +1,23 @@
-// OBJ and MTL text checks, then tinyobjloader on the text already read (src/scene/obj_text.hpp).
+// OBJ text checks, then tinyobjloader on the OBJ and MTL texts already read (src/scene/obj_text.hpp;
+// the MTL checks are mtl_text.cpp).
 #define TINYOBJLOADER_USE_MAPBOX_EARCUT_DISABLED
 #include "obj_text.hpp"
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <functional>
 #include <map>
 #include <sstream>
-#include <streambuf>
 #include "fail.hpp"
+#include "mtl_text.hpp"
 #include "rendeq/scene/input.hpp"
 #include "rendeq/scene/loader.hpp"
+#include "text_lines.hpp"
 
 namespace rendeq::detail {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// An istream over a string without copying it (an OBJ may be hundreds of MB).
-struct TextBuf : std::streambuf {
-  explicit TextBuf(const std::string& s) {
-    char* p = const_cast<char*>(s.data());  // read only: the get area is never written
-    setg(p, p, p + s.size());
-  }
-};
-
-// What tinyobjloader lets through is checked on the text first: it reads "nan" (and any other
-// non-number) as 0, skips faces with out-of-range indices with only a warning, and warns about a
-// missing MTL file. Errors read "FILE:LINE: problem".
-std::vector<std::string> split_ws(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream is(line);
-  for (std::string t; is >> t;) out.push_back(t);
-  return out;
-}
-
-// A finite number that fits single precision, the whole token consumed (strtod would take "1x").
-bool parse_real(const std::string& tok, double& v) {
-  if (tok.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  v = std::strtod(tok.c_str(), &end);
-  return end == tok.c_str() + tok.size() && errno != ERANGE && std::isfinite(v) && std::fabs(v) <= 3.0e38;
-}
-
-bool parse_int(const std::string& tok, long& v) {
-  if (tok.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  v = std::strtol(tok.c_str(), &end, 10);
-  return end == tok.c_str() + tok.size() && errno != ERANGE && v > -(1L << 30) && v < (1L << 30);
-}
-
-// Logical lines (a trailing backslash continues a line, as tinyobjloader reads them) with their
-// 1-based number.
-template <class F> void for_each_line(const std::string& text, F&& f) {
-  TextBuf buf(text);
-  std::istream in(&buf);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    int first = n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    while (!line.empty() && line.back() == '\\') {
-      line.pop_back();
-      std::string more;
-      if (!std::getline(in, more)) break;
-      ++n;
-      if (!more.empty() && more.back() == '\r') more.pop_back();
-      line += more;
-    }
-    auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    f(first, split_ws(line));
-  }
-}
 
 struct ObjCheck {
   std::vector<fs::path> mtls;  // the MTL files the OBJ names (mtllib), resolved against its directory
@@ -200,123 +139,6 @@ ObjCheck check_obj_text(const std::string& file, const std::string& text) {
   ObjChecker check(file);
   for_each_line(text, [&](int ln, const std::vector<std::string>& t) { check.line(ln, t); });
   return check.finish();
-}
-
-// The MTL keys rendeq reads (README, "OBJ and MTL"), those that mean nothing lost at their default
-// value, and those it does not read: a line of the last two kinds that changes the material warns
-// (once per key and file, with the first line and the count of the others).
-const std::set<std::string> kMtlColours{"Ka", "Kd", "Ks", "Ke", "Kt", "Tf"};
-const std::set<std::string> kMtlScalars{"Ns", "Ni", "d", "Tr", "illum", "Pr", "Pm", "Ps", "Pc", "Pcr", "aniso",
-                                        "anisor", "sharpness"};
-const std::set<std::string> kMtlTextures{"map_Ka", "map_Kd", "map_Ks", "map_Ke", "map_Ns", "map_d", "map_bump",
-                                         "map_Bump", "bump", "disp", "map_disp", "decal", "refl", "norm",
-                                         "map_Pr", "map_Pm", "map_Ps", "map_Pc", "map_Pcr", "map_aniso"};
-
-// Why an MTL line is not rendered as written ("" if it is), from its key and numbers.
-std::string mtl_ignored(const std::string& k, const std::vector<double>& v) {
-  auto nonzero = [&] { return std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; }); };
-  if (kMtlTextures.count(k)) {
-    const bool constant = k.size() == 6 && k.rfind("map_K", 0) == 0;
-    return "'" + k + "' is ignored: rendeq has no textures yet" + (constant ? " (the constant " + k.substr(4) + " is used)" : "");
-  }
-  if (k == "Ka" && nonzero())
-    return "'Ka' is ignored: a path tracer has no ambient term (the local models take theirs from the scene's "
-           "\"local\": {\"ambient\"})";
-  if ((k == "d" && v[0] < 1.0) || (k == "Tr" && v[0] > 0.0))
-    return "'" + k + " " + (std::ostringstream() << v[0]).str() +
-           "' is ignored: no transparency (the material is rendered opaque)";
-  if ((k == "Tf" || k == "Kt") && nonzero()) return "'" + k + "' is ignored: no transmission (the material is rendered opaque)";
-  if ((k == "Pr" || k == "Pm" || k == "Ps" || k == "Pc" || k == "Pcr" || k == "aniso" || k == "anisor") && nonzero())
-    return "'" + k + "' is ignored: the PBR extension of MTL is not supported";
-  if (k == "illum") {
-    const int n = int(v[0]);
-    static const char* what[11] = {"", "", "", "", "transparency", "Fresnel reflection", "refraction",
-                                   "refraction and Fresnel reflection", "reflection without ray tracing",
-                                   "transparency without ray tracing", "shadows on invisible surfaces"};
-    if (n == 5 || n == 7)
-      return "illum " + std::to_string(n) + " (" + what[n] + ") is rendered as a mirror of reflectance Ks (" +
-             (n == 5 ? "no Fresnel term)" : "no refraction, no Fresnel term)");
-    if (n == 4 || n == 6 || (n >= 8 && n <= 10))
-      return "illum " + std::to_string(n) + " (" + what[n] + ") is rendered as illum 2 (opaque, Kd and Ks)";
-    if (n > 10) return "illum " + std::to_string(n) + " is not an MTL illumination model (0 to 10): rendered as illum 2";
-  }
-  return "";
-}
-
-// One warning per (file, reason): the first line, and how many more lines have it.
-struct MtlWarnings {
-  std::vector<std::pair<std::string, std::pair<int, int>>> seen;  // reason -> (first line, count)
-  void add(int line, const std::string& why) {
-    for (auto& [w, lc] : seen)
-      if (w == why) return void(++lc.second);
-    seen.push_back({why, {line, 1}});
-  }
-  void flush(const std::string& file, std::vector<std::string>& out) const {
-    for (const auto& [w, lc] : seen)
-      out.push_back(printable(file + ":" + std::to_string(lc.first) + ": " + w +
-                              (lc.second == 2 ? " (and on 1 more line)"
-                               : lc.second > 2 ? " (and on " + std::to_string(lc.second - 1) + " more lines)" : "")));
-  }
-};
-
-void check_mtl_brdf(const std::function<void(const std::string&)>& err, const std::vector<std::string>& t) {
-  const std::vector<std::string> types{"lambert", "phong", "blinn_phong", "mirror"};
-  if (t.size() != 2) err("'rendeq_brdf' takes one name: lambert, phong, blinn_phong or mirror");
-  if (std::find(types.begin(), types.end(), t[1]) == types.end()) {
-    const std::string hint = suggest_name(t[1], types);
-    err("'rendeq_brdf' must be lambert, phong, blinn_phong or mirror, got '" + shown(t[1]) + "'" +
-        (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-  }
-}
-
-void check_mtl_text(const std::string& file, const std::string& text, std::vector<std::string>& warnings) {
-  MtlWarnings warn;
-  // An illum that is not rendered as written warns unless the material's rendeq_brdf overrides it.
-  std::pair<int, std::string> illum;
-  bool brdf = false;
-  auto end_material = [&] {
-    if (!illum.second.empty() && !brdf) warn.add(illum.first, illum.second);
-    illum = {}, brdf = false;
-  };
-  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
-    auto err = [&](const std::string& what) { fail_plain(file + ":" + std::to_string(ln), what); };
-    if (t.empty()) return;
-    const std::string& k = t[0];
-    if (k == "newmtl") {
-      if (t.size() < 2) err("newmtl without a name");
-      return end_material();
-    }
-    if (k == "rendeq_brdf") {
-      check_mtl_brdf(err, t);
-      brdf = true;
-      return;
-    }
-    if (kMtlTextures.count(k)) return warn.add(ln, mtl_ignored(k, {}));
-    const bool col = kMtlColours.count(k) != 0, sca = kMtlScalars.count(k) != 0;
-    if (!col && !sca) {
-      std::vector<std::string> known{"newmtl", "rendeq_brdf"};
-      for (const auto* set : {&kMtlColours, &kMtlScalars, &kMtlTextures}) known.insert(known.end(), set->begin(), set->end());
-      const std::string hint = suggest_name(k, known);
-      return warn.add(ln, "unknown MTL key '" + shown(k) + "' is ignored" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-    }
-    if (t.size() != 2 && !(col && t.size() == 4)) err("'" + k + "' takes " + (col ? "one or three numbers" : "one number"));
-    std::vector<double> values;
-    for (std::size_t i = 1; i < t.size(); ++i) {
-      double v;
-      if (!parse_real(t[i], v)) err("'" + k + "' value '" + shown(t[i]) + "' is not a finite number");
-      if (v < 0.0) err("'" + k + "' value " + t[i] + " is negative");
-      if (k == "illum" && v != std::floor(v)) err("'illum' must be an integer, got " + t[i]);
-      if (k == "Ke" && v > kMaxEmission)
-        err("'Ke' value " + t[i] + " is above the limit of 1e30 for emitted radiance (every sample would overflow)");
-      values.push_back(v);
-    }
-    const std::string why = mtl_ignored(k, values);
-    if (why.empty()) return;
-    if (k == "illum") illum = {ln, why};
-    else warn.add(ln, why);
-  });
-  end_material();
-  warn.flush(file, warnings);
 }
 
 // tinyobjloader asks for each `mtllib` name; it gets the text read (and checked) before, or, for a

@@ -270,38 +270,45 @@ struct Loader {
     if (!(glm::length(glm::cross(glm::normalize(f), cam.up)) > 1e-6f)) c.error("up must not be parallel to the view direction");
   }
 
+  // The shape types: their keys and the function that makes one (README, "Scene format"); a mesh
+  // (no function here) takes its materials from its MTL unless the shape names one.
+  using ShapeFn = void (Loader::*)(const Node&, const Transform&, std::uint32_t, const std::optional<Emission>&);
+  struct ShapeType {
+    std::vector<std::string> keys;
+    ShapeFn make;
+  };
+  static const std::map<std::string, ShapeType>& shape_types() {
+    static const std::map<std::string, ShapeType> types = {
+        {"quad", {{"type", "name", "vertices", "material", "emission", "transform"}, &Loader::shape_quad}},
+        {"triangles", {{"type", "name", "vertices", "indices", "material", "emission", "transform"}, &Loader::shape_triangles}},
+        {"box", {{"type", "name", "material", "emission", "transform"}, &Loader::shape_box}},
+        {"sphere", {{"type", "name", "center", "radius", "material", "emission", "transform"}, &Loader::shape_sphere}},
+        {"mesh", {{"type", "name", "file", "material", "emission", "transform", "renormalize"}, nullptr}}};
+    return types;
+  }
+
   void parse_shape(const Node& s) {
     if (!s.j.is_object()) s.error("a shape is an object with a 'type'");
     std::string type = s.require("type").string();
-    static const std::map<std::string, std::vector<std::string>> keys = {
-        {"quad", {"type", "name", "vertices", "material", "emission", "transform"}},
-        {"triangles", {"type", "name", "vertices", "indices", "material", "emission", "transform"}},
-        {"box", {"type", "name", "material", "emission", "transform"}},
-        {"sphere", {"type", "name", "center", "radius", "material", "emission", "transform"}},
-        {"mesh", {"type", "name", "file", "material", "emission", "transform", "renormalize"}}};
-    auto k = keys.find(type);
-    if (k == keys.end()) {
+    auto k = shape_types().find(type);
+    if (k == shape_types().end()) {
       std::vector<std::string> names;
-      for (auto& [n, v] : keys) names.push_back(n);
+      for (auto& [n, v] : shape_types()) names.push_back(n);
       s["type"].error(unknown_type("shape type", type, names));
     }
-    s.expect_object(k->second);
+    s.expect_object(k->second.keys);
     Transform tr = s.has("transform") ? parse_transform(s["transform"]) : Transform{};
     auto em = parse_emission(s);
-    if (type == "mesh") {
+    if (k->second.make) {
+      (this->*k->second.make)(s, tr, material_ref(s), em);
+    } else {
       std::optional<std::uint32_t> mat;
       if (s.has("material")) mat = material_ref(s);
       shape_mesh(s, tr, mat, em);
-      if (s.has("name")) scene.meshes.back().name = s["name"].string();
-      return;
     }
-    std::uint32_t mat = material_ref(s);
-    if (type == "quad") shape_quad(s, tr, mat, em);
-    else if (type == "triangles") shape_triangles(s, tr, mat, em);
-    else if (type == "box") shape_box(s, tr, mat, em);
-    else shape_sphere(s, tr, mat, em);
     // The shape's label (README, "Scene format") stays with the one mesh or sphere it made.
-    if (s.has("name")) (type == "sphere" ? scene.spheres.back().name : scene.meshes.back().name) = s["name"].string();
+    if (s.has("name"))
+      (k->second.make == &Loader::shape_sphere ? scene.spheres.back().name : scene.meshes.back().name) = s["name"].string();
   }
 
   void parse_light(const Node& l) {
