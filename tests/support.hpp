@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the integrator tests: render a scene given as JSON text, and compare images
 // with tolerances derived from their own per-pixel variance.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include "rendeq/bsdf/test_stats.hpp"
@@ -71,6 +72,48 @@ inline RegionStat region(const RenderResult& r, int x0, int y0, int x1, int y1, 
       ++n;
     }
   return {s / n, std::sqrt(v) / n};
+}
+
+// Two renders of the same image compared block by block (block x block pixels; the last row and
+// column of blocks may be smaller), from their per-pixel variances of the mean: per block and
+// channel z = (mean_a - mean_b) / sqrt(se_a^2 + se_b^2), the two-sample z statistic of independent
+// means, with se^2 = sum var_i / k^2 over the block's k pixels. A block with se = 0 counts as z = 0
+// if the means agree, else 1e30.
+struct BlockZ {
+  double z = 0;               // the largest |z|
+  int bx = 0, by = 0, c = 0;  // its block and channel
+  double chi2_per_dof = 0;    // mean z^2 over the blocks with se > 0
+};
+inline BlockZ block_z(const Image& a, const Image& var_a, const Image& b, const Image& var_b, int block) {
+  BlockZ w;
+  double chi2 = 0;
+  int n = 0;
+  for (int by = 0; by * block < a.height; ++by)
+    for (int bx = 0; bx * block < a.width; ++bx)
+      for (int c = 0; c < 3; ++c) {
+        double sa = 0, va = 0, sb = 0, vb = 0;
+        int k = 0;
+        for (int y = by * block; y < std::min(a.height, (by + 1) * block); ++y)
+          for (int x = bx * block; x < std::min(a.width, (bx + 1) * block); ++x, ++k) {
+            sa += a.at(x, y)[c], va += var_a.at(x, y)[c];
+            sb += b.at(x, y)[c], vb += var_b.at(x, y)[c];
+          }
+        const double se = std::sqrt(va + vb) / k, d = std::fabs(sa - sb) / k;
+        double z = 0;
+        if (se > 0) {
+          z = d / se;
+          chi2 += z * z;
+          ++n;
+        } else if (d > 0) {
+          z = 1e30;
+        }
+        if (z > w.z) w = {z, bx, by, c, 0};
+      }
+  w.chi2_per_dof = n ? chi2 / n : 0.0;
+  return w;
+}
+inline BlockZ block_z(const RenderResult& a, const RenderResult& b, int block) {
+  return block_z(a.image, a.variance, b.image, b.variance, block);
 }
 
 // Two-sided normal quantile for a per-test level: |z| below it passes (the statistics of the BRDF

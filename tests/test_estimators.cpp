@@ -8,23 +8,11 @@ using namespace rendeq;
 using namespace rendeq::test;
 
 namespace {
-// Compares two renders block by block: z = (a - b) / sqrt(se_a^2 + se_b^2) per block and
-// channel, at level 0.01 with a Sidak correction over all blocks and channels. Returns the
-// largest |z| and the threshold.
-std::pair<double, double> block_z(const RenderResult& a, const RenderResult& b, int block) {
+// Compares two renders block by block (support.hpp, block_z) at level 0.01 with a Sidak correction
+// over all blocks and channels. Returns the largest |z| and the threshold.
+std::pair<double, double> estimator_z(const RenderResult& a, const RenderResult& b, int block) {
   const int bx = a.image.width / block, by = a.image.height / block;
-  const double thr = z_threshold(sidak(0.01, double(bx) * by * 3));
-  double worst = 0;
-  for (int j = 0; j < by; ++j)
-    for (int i = 0; i < bx; ++i)
-      for (int c = 0; c < 3; ++c) {
-        RegionStat p = region(a, i * block, j * block, (i + 1) * block, (j + 1) * block, c);
-        RegionStat q = region(b, i * block, j * block, (i + 1) * block, (j + 1) * block, c);
-        double se = std::sqrt(p.se * p.se + q.se * q.se);
-        if (se > 0) worst = std::max(worst, std::fabs(p.mean - q.mean) / se);
-        else if (p.mean != q.mean) worst = 1e30;
-      }
-  return {worst, thr};
+  return {block_z(a, b, block).z, z_threshold(sidak(0.01, double(bx) * by * 3))};
 }
 }  // namespace
 
@@ -46,8 +34,8 @@ TEST_CASE("MIS, NEE-only and BSDF-only estimators converge to the same image", "
   st.seed = 3;
   st.estimator = Estimator::kBsdf;
   RenderResult bsdf = render_randomized(*scene, st, 4);
-  auto [z1, t1] = block_z(mis, nee, 8);
-  auto [z2, t2] = block_z(mis, bsdf, 8);
+  auto [z1, t1] = estimator_z(mis, nee, 8);
+  auto [z2, t2] = estimator_z(mis, bsdf, 8);
   INFO("max |z| MIS vs NEE " << z1 << ", MIS vs BSDF " << z2 << ", threshold " << t1);
   CHECK(z1 < t1);
   CHECK(z2 < t2);
@@ -58,7 +46,7 @@ TEST_CASE("MIS, NEE-only and BSDF-only estimators converge to the same image", "
   st.seed = 4;
   st.estimator = Estimator::kMis;
   RenderResult wrong = render_randomized(*bright, st, 4);
-  CHECK(block_z(wrong, nee, 8).first > t1);
+  CHECK(estimator_z(wrong, nee, 8).first > t1);
 }
 
 TEST_CASE("each estimator's error falls as spp^-1/2 (fitted slope in [-0.6, -0.4])", "[estimators][converge]") {

@@ -5,8 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
-#include "rendeq/integrators/render.hpp"
-#include "rendeq/scene/loader.hpp"
+#include "hard_support.hpp"
 
 namespace rendeq::testing {
 
@@ -17,8 +16,6 @@ std::string read_text(const std::string& path) {
   ss << in.rdbuf();
   return ss.str();
 }
-
-std::string source_path(const std::string& rel) { return std::string(RENDEQ_SOURCE_DIR) + "/" + rel; }
 
 // Scales every length of a scene by s: positions, sizes and the camera; point-light intensities by
 // s^2 (E = I/d^2 stays the same); radiances are left unchanged.
@@ -63,38 +60,6 @@ void check_sane(const RenderResult& r, double max_seconds) {
   CHECK(bad == 0);
   CHECK(r.stats.nan_samples == 0);
   CHECK(r.stats.seconds < max_seconds);
-}
-
-// Compares two independent renders of the same image region by region (blocks of b x b pixels):
-// z = (mean_a - mean_b) / sqrt(se_a^2 + se_b^2) (two-sample z statistic of independent means; the
-// block's variance of the mean is sum(var_i) / k^2) from the per-pixel variances. Returns the
-// largest |z| over all blocks and channels.
-double max_block_z(const RenderResult& a, const RenderResult& b, int block, double* chi2_per_dof) {
-  const int W = a.image.width, H = a.image.height;
-  double zmax = 0.0, chi2 = 0.0;
-  int n = 0;
-  for (int by = 0; by < H; by += block)
-    for (int bx = 0; bx < W; bx += block)
-      for (int c = 0; c < 3; ++c) {
-        double ma = 0, mb = 0, va = 0, vb = 0;
-        int k = 0;
-        for (int y = by; y < std::min(H, by + block); ++y)
-          for (int x = bx; x < std::min(W, bx + block); ++x, ++k) {
-            ma += a.image.at(x, y)[c], mb += b.image.at(x, y)[c];
-            va += a.variance.at(x, y)[c], vb += b.variance.at(x, y)[c];
-          }
-        ma /= k, mb /= k, va /= double(k) * k, vb /= double(k) * k;
-        if (va + vb <= 0.0) {
-          if (ma != mb) zmax = std::max(zmax, 1e30);
-          continue;
-        }
-        double z = (ma - mb) / std::sqrt(va + vb);
-        zmax = std::max(zmax, std::fabs(z));
-        chi2 += z * z;
-        ++n;
-      }
-  if (chi2_per_dof) *chi2_per_dof = n ? chi2 / n : 0.0;
-  return zmax;
 }
 
 // Runs a shell command; returns its exit code (or -1).

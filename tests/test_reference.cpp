@@ -18,29 +18,9 @@ constexpr int kBlock = 32;
 // Blocks x channels over all four shipped references: (8x8 + 8x8 + 16x8 + 4x4) x 3.
 constexpr double kTests = (64 + 64 + 128 + 16) * 3;
 
-struct Worst {
-  double z = 0;
-  int bx = 0, by = 0, c = 0;
-};
-
-Worst compare_blocks(const RenderResult& q, const Image& ref, const Image& ref_var) {
-  Worst w;
-  for (int by = 0; by * kBlock < ref.height; ++by)
-    for (int bx = 0; bx * kBlock < ref.width; ++bx)
-      for (int c = 0; c < 3; ++c) {
-        double sq = 0, vq = 0, sr = 0, vr = 0;
-        int n = 0;
-        for (int y = by * kBlock; y < std::min(ref.height, (by + 1) * kBlock); ++y)
-          for (int x = bx * kBlock; x < std::min(ref.width, (bx + 1) * kBlock); ++x) {
-            sq += q.image.at(x, y)[c], vq += q.variance.at(x, y)[c];
-            sr += ref.at(x, y)[c], vr += ref_var.at(x, y)[c];
-            ++n;
-          }
-        double se = std::sqrt(vq + vr) / n, d = std::fabs(sq - sr) / n;
-        double z = se > 0 ? d / se : (d > 0 ? 1e30 : 0.0);
-        if (z > w.z) w = {z, bx, by, c};
-      }
-  return w;
+// The quick render against the reference, block by block (support.hpp).
+BlockZ compare_blocks(const RenderResult& q, const Image& ref, const Image& ref_var) {
+  return block_z(q.image, q.variance, ref, ref_var, kBlock);
 }
 
 RenderResult quick(const std::string& scene_file, int spp, std::uint64_t seed, float light_scale = 1.f,
@@ -95,7 +75,7 @@ TEST_CASE("quick renders agree with the references in reference/, block by block
       if (sampler == SamplerKind::kSobol && std::string(name) == "shininess-sweep") continue;
       RenderResult q = quick(meta["scene"].get<std::string>(), spp, 4242, 1.f, sampler, 1, 4);
       REQUIRE(q.image.width == ref.width);
-      Worst w = compare_blocks(q, ref, var);
+      BlockZ w = compare_blocks(q, ref, var);
       INFO(name << " (" << sampler_name(sampler) << "): worst |z| " << w.z << " at block (" << w.bx << "," << w.by
                 << ") channel " << w.c << ", threshold " << thr);
       CHECK(w.z < thr);
@@ -108,7 +88,7 @@ TEST_CASE("quick renders agree with the references in reference/, block by block
     // 1.4x the estimated standard error (uniform sampling: 1.17x). Issue 16 (bidirectional) removes the tail.
     if (std::string(name) != "shininess-sweep" && std::string(name) != "cornell-box-spheres") {
       RenderResult q = quick(meta["scene"].get<std::string>(), spp, 4343, 1.f, SamplerKind::kSobol, 1, 4, true);
-      Worst w = compare_blocks(q, ref, var);
+      BlockZ w = compare_blocks(q, ref, var);
       INFO(name << " (sobol, adaptive): worst |z| " << w.z << " at block (" << w.bx << "," << w.by << ") channel "
                 << w.c << ", threshold " << thr);
       CHECK(w.z < thr);
