@@ -5,7 +5,7 @@
 #include <iostream>
 #include <memory>
 #include "cli/commands.hpp"
-#include "cli/render_id.hpp"
+#include "cli/render_args.hpp"
 #include "cli/signals.hpp"
 #include "cli/values.hpp"
 #include "rendeq/integrators/local.hpp"
@@ -21,29 +21,6 @@ namespace rendeq::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RenderArgs {
-  std::string scene, out = "out.exr", png, stats;
-  int spp = 16, threads = 0, max_depth = -1;
-  std::uint64_t seed = 0;
-  std::string resolution, integrator = "path", estimator = "mis", sampler = "sobol";
-  float exposure = 0.f;
-  bool quiet = false;
-  bool variance = false;
-  bool spp_given = false;
-  bool adaptive = false;  // README, "Adaptive sampling"
-  double time = 0, target_error = 0;
-  std::string samples;  // "A:B": a partial render of sample indices [A, B)
-  std::string effects, kernel = "planned";
-  bool explain = false, debug_nan = false;
-  std::string checkpoint, resume;  // README, "Checkpoints and resume"
-  double checkpoint_every = 300;
-  // --integrator local (docs/local-models.md)
-  std::string lighting = "material", shading = "phong", ambient = "scene";
-  int tessellation = 0;
-  bool classic_specular = false;
-  std::vector<CLI::Option*> local_opts;
-};
 
 // Largest image rendeq allocates: 2^28 pixels (about 16k x 16k), refused before any allocation.
 constexpr std::uint64_t kMaxPixels = 1ull << 28;
@@ -65,17 +42,6 @@ void check_memory(const Camera& cam, const RenderArgs& a) {
                   cam.width, cam.height, need / 1073741824.0, have / 1073741824.0);
     throw CLI::ValidationError("film", msg);
   }
-}
-
-const char* specular_name(const LocalSettings& ls) { return ls.normalized_specular ? "normalized" : "classic"; }
-
-// The local model's settings as the EXR header and the sample key record them ("" for the path tracer).
-std::string local_description(const RenderSettings& st) {
-  if (st.integrator != IntegratorKind::kLocal) return "";
-  const LocalSettings& ls = st.local;
-  return std::string("lighting=") + enum_name(ls.lighting) + " shading=" + enum_name(ls.shading) +
-         " tessellation=" + std::to_string(ls.tessellation) + " ambient=" + enum_name(ls.ambient) +
-         " specular=" + specular_name(ls);
 }
 
 LocalSettings make_local_settings(const RenderArgs& a) {
@@ -115,61 +81,6 @@ RenderSettings make_settings(const RenderArgs& a) {
   return st;
 }
 
-
-// --samples A:B: st.sample_begin and st.spp; returns B (0 without --samples).
-std::uint64_t parse_sample_range(const RenderArgs& a, RenderSettings& st) {
-  if (a.samples.empty()) return 0;
-  const auto colon = a.samples.find(':');
-  std::uint64_t b = 0, e = 0;
-  try {
-    if (colon == std::string::npos) throw CLI::ValidationError("--samples", "");
-    b = parse_u64("--samples", a.samples.substr(0, colon));
-    e = parse_u64("--samples", a.samples.substr(colon + 1));
-  } catch (const CLI::ValidationError&) {
-    e = 0;
-  }
-  if (e <= b || e > (1ull << 24))
-    throw CLI::ValidationError("--samples", "expected A:B with 0 <= A < B <= 2^24, got '" + a.samples + "'");
-  if (a.time > 0 || a.target_error > 0)
-    throw CLI::ValidationError("--samples", "a partial render takes a fixed sample range (no --time, --target-error)");
-  st.sample_begin = int(b);
-  st.spp = int(e - b);
-  return e;
-}
-
-// The key of the samples (render_id.hpp): every input file and every setting that changes the image.
-std::string sample_key(const Scene& scene, const RenderArgs& a, const RenderSettings& st) {
-  return render_key(scene, std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height) + "|" +
-                               enum_name(st.integrator) + "|" + enum_name(st.estimator) + "|" +
-                               std::to_string(st.max_depth) + "|" + a.effects + "|" + a.kernel + "|" +
-                               sampler_name(st.sampler) + "|" + local_description(st) + "|" + RENDEQ_VERSION);
-}
-
-// --resume: reads the checkpoint and refuses one of another render; st.resume points into `film`.
-void load_resume(const RenderArgs& a, const PartialInfo& want, std::uint64_t range_end, RenderSettings& st,
-                 Film& film) {
-  PartialInfo ck;
-  film = read_partial(a.resume, ck);
-  const std::string& f = a.resume;
-  if (ck.seed != want.seed)
-    throw IoError(f + ": a checkpoint of seed " + std::to_string(ck.seed) + ", this render has seed " + std::to_string(want.seed));
-  if (ck.sampler != want.sampler)
-    throw IoError(f + ": a checkpoint of the " + ck.sampler + " sampler, this render uses " + want.sampler);
-  if (ck.key != want.key)
-    throw IoError(f + ": a checkpoint of another render (the scene's files or an option that changes the image differ)");
-  if (ck.build != want.build)
-    throw IoError(f + ": written by another build of rendeq (" + (ck.build.empty() ? "none recorded" : ck.build) +
-                  ", this one is " + want.build + "): its samples could differ");
-  if (ck.begin != want.begin)
-    throw IoError(f + ": holds samples from " + std::to_string(ck.begin) + ", this render starts at sample " +
-                  std::to_string(want.begin));
-  const std::uint64_t target = range_end > 0 ? range_end : std::uint64_t(st.spp);
-  if (st.spp > 0 && ck.end > target)
-    throw IoError(f + ": holds " + std::to_string(ck.end - ck.begin) + " samples per pixel, more than the " +
-                  std::to_string(target - want.begin) + " asked for");
-  st.resume = &film;
-  st.resume_spp = int(ck.end - ck.begin);
-}
 
 void report(const RenderArgs& a, const RenderResult& res, const nlohmann::json& js) {
   if (!a.quiet)
@@ -261,39 +172,12 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   return scene;
 }
 
-// What identifies these samples, for partials and checkpoints (hashing every input file: only then).
-PartialInfo sample_info(const RenderArgs& a, const Scene& scene, const RenderSettings& st, std::uint64_t range_end) {
-  if (range_end == 0 && a.checkpoint.empty() && a.resume.empty()) return {};
-  return {std::uint64_t(st.sample_begin), 0, sample_key(scene, a, st), st.seed, sampler_name(st.sampler), a.scene,
-          build_id()};
-}
-
-void write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& film, int spp) {
-  PartialInfo ck = info;
-  ck.end = ck.begin + std::uint64_t(spp);
-  write_partial(a.checkpoint, film, ck, {{"rendeq:checkpoint", "1"}, {"rendeq:command_line", command_line()}});
-}
-
 // A black image that the warnings before the render did not foresee (README, "Warnings").
 void warn_if_black(const RenderArgs& a, Scene& scene, const RenderResult& res) {
   if (res.stats.spp > 0 && is_black_image(res.image) && dark_scene_reason(scene).empty()) {  // else said before
     scene.warnings.push_back(a.scene + ": the image is black (every pixel is 0), with an estimated error of 0");
     print_warnings({scene.warnings.back()});
   }
-}
-
-// --samples A:B: the partial file of the range really rendered, [A, A + spp), which is less than
-// asked if interrupted, and its stats.
-void write_partial_render(const RenderArgs& a, const RenderSettings& st, const Scene& scene, const RenderResult& res,
-                          PartialInfo info, bool interrupted) {
-  info.end = info.begin + std::uint64_t(res.stats.spp);
-  info.build.clear();
-  write_partial(a.out, res.film, info, {{"rendeq:command_line", command_line()}});
-  auto js = stats_json(res.stats, st, scene);
-  if (!a.stats.empty()) write_text(a.stats, js.dump(2) + "\n");
-  if (!a.quiet || interrupted)
-    std::fprintf(stderr, "%s: partial render of samples [%d, %llu) in %.3f s\n", a.out.c_str(), st.sample_begin,
-                 (unsigned long long)info.end, res.stats.seconds);
 }
 
 int run(const RenderArgs& a) {

@@ -1,0 +1,55 @@
+#pragma once
+// The options of `rendeq render` and what src/cli/render_samples.cpp does with them: the sample range
+// of a partial render, the key of the samples, checkpoints, resume and partial files (README,
+// "Rendering on many machines", "Checkpoints and resume").
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+#include "rendeq/integrators/render.hpp"
+#include "rendeq/io/partial.hpp"
+
+namespace rendeq::cli {
+
+// The options of `rendeq render` as given (add_render_command in cmd_render.cpp).
+struct RenderArgs {
+  std::string scene, out = "out.exr", png, stats;
+  int spp = 16, threads = 0, max_depth = -1;
+  std::uint64_t seed = 0;
+  std::string resolution, integrator = "path", estimator = "mis", sampler = "sobol";
+  float exposure = 0.f;
+  bool quiet = false;
+  bool variance = false;
+  bool spp_given = false;
+  bool adaptive = false;  // README, "Adaptive sampling"
+  double time = 0, target_error = 0;
+  std::string samples;  // "A:B": a partial render of sample indices [A, B)
+  std::string effects, kernel = "planned";
+  bool explain = false, debug_nan = false;
+  std::string checkpoint, resume;  // README, "Checkpoints and resume"
+  double checkpoint_every = 300;
+  // --integrator local (docs/local-models.md)
+  std::string lighting = "material", shading = "phong", ambient = "scene";
+  int tessellation = 0;
+  bool classic_specular = false;
+  std::vector<CLI::Option*> local_opts;
+};
+
+const char* specular_name(const LocalSettings& ls);
+// The local model's settings as the EXR header and the sample key record them ("" for the path tracer).
+std::string local_description(const RenderSettings& st);
+
+// --samples A:B: st.sample_begin and st.spp; returns B (0 without --samples).
+std::uint64_t parse_sample_range(const RenderArgs& a, RenderSettings& st);
+// What identifies these samples, for partials and checkpoints (hashing every input file: only then).
+PartialInfo sample_info(const RenderArgs& a, const Scene& scene, const RenderSettings& st, std::uint64_t range_end);
+// --resume: reads the checkpoint and refuses one of another render; st.resume points into `film`.
+void load_resume(const RenderArgs& a, const PartialInfo& want, std::uint64_t range_end, RenderSettings& st,
+                 Film& film);
+void write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& film, int spp);
+// --samples A:B: the partial file of the range really rendered, [A, A + spp), which is less than
+// asked if interrupted, and its stats.
+void write_partial_render(const RenderArgs& a, const RenderSettings& st, const Scene& scene, const RenderResult& res,
+                          PartialInfo info, bool interrupted);
+
+}  // namespace rendeq::cli
