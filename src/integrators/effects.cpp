@@ -3,7 +3,6 @@
 #include "rendeq/integrators/effects.hpp"
 #include <sstream>
 #include <stdexcept>
-#include "rendeq/integrators/render.hpp"
 
 namespace rendeq {
 

@@ -3,6 +3,7 @@
 // kernel specialised for it (README, "Effect plan").
 #include <string>
 #include <vector>
+#include "rendeq/integrators/kinds.hpp"
 #include "rendeq/scene/scene.hpp"
 
 namespace rendeq {
@@ -38,7 +39,6 @@ struct EffectPlan {
   std::string explain() const;
 };
 
-enum class Estimator;
 EffectPlan plan_effects(const Scene& scene, Estimator estimator, int max_depth, const EffectLimits& limits);
 
 }  // namespace rendeq
