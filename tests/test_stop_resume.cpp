@@ -40,6 +40,13 @@ struct Proc {
   Proc(const std::vector<std::string>& args, const std::string& err, bool ignore_int = false) : err_file(err) {
     std::vector<std::string> all{kBin};
     all.insert(all.end(), args.begin(), args.end());
+    // The child runs in the directory of its stderr file (the test's own temporary directory), so what
+    // a command writes beside it (converge's .cache/references) stays there. Made before fork: the
+    // child only calls async-signal-safe functions.
+    const std::string cwd = std::filesystem::path(err).parent_path().string();
+    std::vector<char*> argv;
+    for (auto& s : all) argv.push_back(const_cast<char*>(s.c_str()));
+    argv.push_back(nullptr);
     pid = fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
@@ -47,9 +54,7 @@ struct Proc {
       int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       dup2(fd, 2);
       dup2(fd, 1);
-      std::vector<char*> argv;
-      for (auto& s : all) argv.push_back(const_cast<char*>(s.c_str()));
-      argv.push_back(nullptr);
+      if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
       execv(kBin.c_str(), argv.data());
       _exit(127);
     }
@@ -198,10 +203,12 @@ TEST_CASE("the first pass of a big image is cut promptly, by one signal or two; 
 
 TEST_CASE("a signal to any other command leaves no temporary behind", "[stop][cli]") {
   // converge writes files all along (cached renders, tables): SIGTERM at a few times, none left over.
+  // The Cornell box with a reference of 2048 spp (about 1 s) and series that run for seconds after it
+  // (the furnace converged within 1.3 s once its reference was cached).
   for (double when : {0.7, 1.3, 2.1}) {
     Dir d("converge" + std::to_string(int(when * 10)));
-    Proc p({"converge", std::string(RENDEQ_SOURCE_DIR) + "/scenes/furnace.json", "--resolution", "32x32",
-            "--max-time", "30", "--max-spp", "4096", "--threads", "2", "-o", d / "out"},
+    Proc p({"converge", kBox, "--resolution", "32x32", "--ref-spp", "2048", "--ref-error", "0.001",
+            "--max-time", "30", "--max-spp", "65536", "--threads", "2", "-o", d / "out"},
            d / "err.txt");
     sleep_s(when);
     kill(p.pid, SIGTERM);
