@@ -62,7 +62,7 @@ double lit_fraction(const Image& a) {
 void check_matches_direct_unshadowed(const Scene& scene) {
   RenderSettings st;
   st.integrator = IntegratorKind::kDirect;
-  st.shadows = false;
+  st.effects.shadows = false;
   st.spp = 2;
   st.seed = 11;
   RenderResult pt = render(scene, st);
@@ -76,7 +76,7 @@ void check_matches_direct_unshadowed(const Scene& scene) {
   CHECK(d <= 1e-6);
   // The comparison has teeth: the same scene with shadows differs.
   st.integrator = IntegratorKind::kDirect;
-  st.shadows = true;
+  st.effects.shadows = true;
   RenderResult shadowed = render(scene, st);
   CHECK(max_rel_diff(lo.image, shadowed.image) > 0.1);
 }
@@ -123,7 +123,7 @@ TEST_CASE("local diffuse equals the unshadowed direct path tracer with interpola
   REQUIRE(!s->meshes[0].n.empty());
   RenderSettings st;
   st.integrator = IntegratorKind::kDirect;
-  st.shadows = false;
+  st.effects.shadows = false;
   st.spp = 2;
   RenderResult pt = render(*s, st);
   RenderResult lo = render_local(*s, st, LocalSettings{});

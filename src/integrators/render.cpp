@@ -160,8 +160,7 @@ Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel*
     return su;
   }
   const int max_depth = st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth;
-  EffectLimits limits = st.effects;
-  limits.shadows = limits.shadows && st.shadows;
+  const EffectLimits& limits = st.effects;
   Setup su{plan_effects(scene, st.estimator, max_depth, limits), nullptr, {}};
   su.kp.seed = st.seed;
   su.kp.sampler = st.sampler;

@@ -41,7 +41,6 @@ struct RenderSettings {
   int max_depth = -1;         // -1: unlimited. 0: emission seen directly, 1: direct lighting, 2: one bounce...
   LocalSettings local;        // IntegratorKind::kLocal: the lighting model, shading, ...
   EffectLimits effects;       // restrictions of the effect plan (--effects)
-  bool shadows = true;        // false: lights are never occluded (same as effects.shadows = false)
   bool general_kernel = false;  // true: ignore the plan's specialisation (everything-on kernel)
   double time_budget = 0;     // seconds; > 0: stop after the pass that reaches it (at least one pass)
   double target_error = 0;    // > 0: stop when the estimated relative RMSE falls below it
