@@ -187,8 +187,7 @@ int run(const RenderArgs& a) {
   RenderSettings st = make_settings(a);
   const std::uint64_t range_end = parse_sample_range(a, st);
   if (a.explain)
-    std::cerr << plan_effects(*scene, st.estimator, st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth,
-                              st.effects).explain();
+    std::cerr << render_plan(*scene, st).explain();
   SampleShare* share = mpi_share();
   if (share && range_end > 0) throw CLI::ValidationError("mpirun", "MPI renders take all samples (no --samples)");
   st.share = share;

@@ -120,6 +120,12 @@ class SoloShare final : public SampleShare {
 
 }  // namespace
 
+int depth_limit(const RenderSettings& st) { return st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth; }
+
+EffectPlan render_plan(const Scene& scene, const RenderSettings& st) {
+  return plan_effects(scene, st.estimator, depth_limit(st), st.effects);
+}
+
 Image error_variance(const Film& film, std::uint64_t n, SamplerKind sampler) {
   return sampler == SamplerKind::kSobol ? film.replica_variance(n) : film.variance(n);
 }
@@ -159,9 +165,9 @@ Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel*
     su.kp.local = local;
     return su;
   }
-  const int max_depth = st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth;
+  const int max_depth = depth_limit(st);
   const EffectLimits& limits = st.effects;
-  Setup su{plan_effects(scene, st.estimator, max_depth, limits), nullptr, {}};
+  Setup su{render_plan(scene, st), nullptr, {}};
   su.kp.seed = st.seed;
   su.kp.sampler = st.sampler;
   su.kp.continue_lobes = su.plan.continue_lobes;

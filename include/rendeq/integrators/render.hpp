@@ -100,6 +100,11 @@ struct RenderResult {
 
 RenderResult render(const Scene& scene, const RenderSettings& settings);
 
+// The depth limit of the settings ("direct" means depth 1) and the effect plan render() uses for
+// them (the CLI's --explain prints this same plan).
+int depth_limit(const RenderSettings& st);
+EffectPlan render_plan(const Scene& scene, const RenderSettings& st);
+
 // The per-pixel variance of the mean that measures the error of a film of n samples (indices
 // [0, n)) made with `sampler`: the per-sample variance for independent samples, the replica
 // variance for QMC (film.hpp).
