@@ -31,6 +31,17 @@ struct BsdfSample {
   explicit operator bool() const { return pdf > 0.f; }
 };
 
+// The terms of a kd/ks mixture f = kd/pi + ks lobe (Phong, Blinn-Phong [Lewis 1994, "Making Shaders More
+// Physically Plausible"]) selected by `lobes` (kDiffuse: kd/pi, kGlossy: the ks term); `lobe()` is only
+// evaluated when its term is asked for. eval is all of them, the path continuation some (path.cpp).
+template <class Lobe>
+inline Color kd_ks_terms(const Color& kd, const Color& ks, unsigned lobes, Lobe&& lobe) {
+  Color f(0.f);
+  if (lobes & kDiffuse) f += kd * kInvPi;
+  if (lobes & kGlossy) f += ks * lobe();
+  return f;
+}
+
 // The coefficients of the classic local lighting model a BRDF maps to (see README, "Local models").
 struct LocalCoefficients {
   Color kd{0.f};          // c_d: diffuse colour (times 1/pi gives the BRDF)

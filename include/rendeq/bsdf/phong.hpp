@@ -45,17 +45,11 @@ struct Phong {
   float lobe(const Vec3& wo, const Vec3& wi) const {
     return float((double(n) + 2.0) * (0.5 / M_PI)) * warp::pow_cos_from_one_minus(one_minus_cos_alpha(wo, wi), n);
   }
-  Color eval(const Vec3& wo, const Vec3& wi) const {
-    if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
-    return kd * kInvPi + ks * lobe(wo, wi);
-  }
+  Color eval(const Vec3& wo, const Vec3& wi) const { return eval_lobes(wo, wi, kDiffuse | kGlossy); }
   // The terms of eval in `lobes` (kDiffuse: kd/pi, kGlossy: the ks term), for the path continuation.
   Color eval_lobes(const Vec3& wo, const Vec3& wi, unsigned lobes) const {
     if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
-    Color f(0.f);
-    if (lobes & kDiffuse) f += kd * kInvPi;
-    if (lobes & kGlossy) f += ks * lobe(wo, wi);
-    return f;
+    return kd_ks_terms(kd, ks, lobes, [&] { return lobe(wo, wi); });
   }
   float pdf(const Vec3& wo, const Vec3& wi) const {
     if (wo.z <= 0.f || wi.z <= 0.f) return 0.f;
