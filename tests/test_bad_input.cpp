@@ -169,7 +169,7 @@ TEST_CASE("kd + ks > 1 is refused unless the material asks to renormalize", "[ba
   }
   // A malformed colour is reported as such, renormalize or not (it is never read out of bounds).
   expect_error(scene_with(R"("materials": {"m": {"type": "phong", "kd": [0.5, 0.5], "renormalize": true}})"),
-               {": /materials/m: phong: parameter 'kd' takes an RGB triple or one number"});
+               {": /materials/m: phong: parameter 'kd' (diffuse reflectance) takes an RGB triple or one number"});
   // Lambert has no kd/ks, so no renormalize either.
   expect_error(scene_with(R"("materials": {"m": {"type": "lambert", "renormalize": true}})"),
                {": /materials/m/renormalize: unknown key 'renormalize' for a lambert material"});

@@ -63,13 +63,15 @@ void validate_params(std::string_view bsdf, const ParamSpec* specs, std::size_t 
     auto it = std::find(names.begin(), names.end(), key);
     if (it == names.end()) {
       std::string hint = closest_name(key, names);
+      std::string known;
+      for (std::size_t i = 0; i < n; ++i) known += std::string(i ? ", " : "") + specs[i].name + " (" + specs[i].doc + ")";
       throw ParamError(std::string(bsdf) + ": unknown parameter '" + key + "'" +
-                       (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+                       (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; its parameters: " + known);
     }
     const ParamSpec& s = specs[it - names.begin()];
     std::size_t want = s.kind == ParamKind::kColor ? 3 : 1;
     if (v.size() != 1 && v.size() != want)
-      throw ParamError(std::string(bsdf) + ": parameter '" + key + "' takes " +
+      throw ParamError(std::string(bsdf) + ": parameter '" + key + "' (" + s.doc + ") takes " +
                        (want == 3 ? "an RGB triple or one number" : "one number"));
     for (double x : v) {
       if (!std::isfinite(x)) throw ParamError(std::string(bsdf) + ": parameter '" + key + "' is not finite");

@@ -55,7 +55,7 @@ struct ParamSpec {
   const char* name;
   ParamKind kind;
   float default_value;
-  const char* doc;
+  const char* doc;  // what it means, shown in the loader's messages about it
 };
 
 // Named parameter values of one BRDF instance, from a scene file or the command line. A colour
