@@ -47,103 +47,131 @@ bool inside_convex(const Scene& s, const Vec3& p) {
   return true;
 }
 
-}  // namespace
+void add_rule(EffectPlan& p, std::string name, std::string decision, std::string reason) {
+  decision.erase(decision.find_last_not_of(' ') + 1);  // "area " from the lists below: no trailing space
+  p.rules.push_back({std::move(name), std::move(decision), std::move(reason)});
+}
 
-EffectPlan plan_effects(const Scene& scene, Estimator estimator, int max_depth, const EffectLimits& limits) {
-  EffectPlan p;
-  auto rule = [&](std::string name, std::string decision, std::string reason) {
-    decision.erase(decision.find_last_not_of(' ') + 1);  // "area " from the lists below: no trailing space
-    p.rules.push_back({std::move(name), std::move(decision), std::move(reason)});
-  };
+// What the scene has: its light types and the lobes of the materials that shapes use.
+void plan_scene_contents(const Scene& scene, EffectPlan& p) {
   for (const Light& l : scene.lights) {
     if (l.is_delta()) p.delta_lights = true;
     else if (l.type == Light::Type::kEnvironment) p.environment = true;
     else p.area_lights = true;
   }
-  {
-    std::vector<bool> used(scene.materials.size(), false);
-    for (const Mesh& m : scene.meshes)
-      for (auto id : m.material) used[id] = true;
-    for (const Sphere& s : scene.spheres) used[s.material] = true;
-    for (std::size_t i = 0; i < used.size(); ++i)
-      if (used[i]) p.lobes |= std::visit([](const auto& b) { return unsigned(b.flags()); }, scene.materials[i].bsdf);
-  }
+  std::vector<bool> used(scene.materials.size(), false);
+  for (const Mesh& m : scene.meshes)
+    for (auto id : m.material) used[id] = true;
+  for (const Sphere& s : scene.spheres) used[s.material] = true;
+  for (std::size_t i = 0; i < used.size(); ++i)
+    if (used[i]) p.lobes |= std::visit([](const auto& b) { return unsigned(b.flags()); }, scene.materials[i].bsdf);
   p.reflects = p.lobes != 0;
   std::ostringstream lights;
   lights << (p.delta_lights ? "delta " : "") << (p.area_lights ? "area " : "") << (p.environment ? "environment" : "");
-  rule("lights", lights.str().empty() ? "none" : lights.str(), "light types in the scene");
+  add_rule(p, "lights", lights.str().empty() ? "none" : lights.str(), "light types in the scene");
   std::ostringstream lobes;
   lobes << (p.lobes & kDiffuse ? "diffuse " : "") << (p.lobes & kGlossy ? "glossy " : "")
         << (p.lobes & kSpecular ? "specular" : "");
-  rule("lobes", lobes.str().empty() ? "none" : lobes.str(), "lobes of the materials that shapes use");
+  add_rule(p, "lobes", lobes.str().empty() ? "none" : lobes.str(), "lobes of the materials that shapes use");
+}
 
-  // Depth.
+// Depth: the tighter of the render's and --effects' limits; 0 when nothing reflects.
+void plan_depth(int max_depth, const EffectLimits& limits, EffectPlan& p) {
   p.max_depth = min_depth(max_depth, limits.max_depth);
   if (!p.reflects) {
     p.max_depth = 0;
-    rule("max depth", "0", "no surface reflects light: only emission seen directly contributes");
+    add_rule(p, "max depth", "0", "no surface reflects light: only emission seen directly contributes");
   }
+}
 
-  // Next-event estimation.
+// Next-event estimation: asked for, and something it can apply to.
+void plan_nee(const Scene& scene, Estimator estimator, EffectPlan& p) {
+  const char* rule = "next-event estimation";
   p.nee = estimator != Estimator::kBsdf;
-  if (!p.nee) rule("next-event estimation", "off", "the BSDF-sampling estimator was asked for");
-  else if (scene.lights.empty()) p.nee = false, rule("next-event estimation", "off", "the scene has no lights");
+  if (!p.nee) add_rule(p, rule, "off", "the BSDF-sampling estimator was asked for");
+  else if (scene.lights.empty()) p.nee = false, add_rule(p, rule, "off", "the scene has no lights");
   else if (!(p.lobes & (kDiffuse | kGlossy)))
-    p.nee = false, rule("next-event estimation", "off", "no diffuse or glossy lobe: light sampling never applies");
-  else if (p.max_depth == 0) p.nee = false, rule("next-event estimation", "off", "max depth 0");
-  else rule("next-event estimation", "on", "lights and non-delta lobes exist");
+    p.nee = false, add_rule(p, rule, "off", "no diffuse or glossy lobe: light sampling never applies");
+  else if (p.max_depth == 0) p.nee = false, add_rule(p, rule, "off", "max depth 0");
+  else add_rule(p, rule, "on", "lights and non-delta lobes exist");
+}
 
-  // MIS.
+// MIS: only where BSDF sampling can find a light that NEE also samples.
+void plan_mis(Estimator estimator, EffectPlan& p) {
   p.mis = p.nee && estimator == Estimator::kMis;
   if (p.mis && !p.area_lights && !p.environment) {
     p.mis = false;
-    rule("MIS", "off", "only point/directional lights: BSDF sampling can never hit a light, NEE alone is exact");
+    add_rule(p, "MIS", "off", "only point/directional lights: BSDF sampling can never hit a light, NEE alone is exact");
   } else if (p.mis) {
-    rule("MIS", "on", "area or environment lights can be reached by both NEE and BSDF sampling");
+    add_rule(p, "MIS", "on", "area or environment lights can be reached by both NEE and BSDF sampling");
   } else if (p.nee) {
-    rule("MIS", "off", "the NEE-only estimator was asked for");
+    add_rule(p, "MIS", "off", "the NEE-only estimator was asked for");
   }
+}
 
-  // Shadows.
+// Shadows of one convex solid: off when the camera and every light are on the same side of its
+// surface, and then depth 1 when seen from outside without area lights.
+void plan_convex_shadows(const Scene& scene, EffectPlan& p) {
+  // A convex solid cannot block a segment from a point on it unless the segment runs through the
+  // solid, i.e. the viewer and the light are on different sides, where the light cannot reach the
+  // viewer through the surface anyway. So: camera and lights all outside (or all inside).
+  bool cam_in = inside_convex(scene, scene.camera.position);
+  bool same_side = true;
+  for (const Light& l : scene.lights) {
+    if (l.type == Light::Type::kPoint) same_side &= inside_convex(scene, l.p) == cam_in;
+    else if (l.type == Light::Type::kDirectional || l.type == Light::Type::kEnvironment) same_side &= !cam_in;
+    // area lights: the solid itself emits; points on it see each other through its inside only
+  }
+  if (!same_side) {
+    add_rule(p, "shadow rays", "on", "one convex solid, but the camera and some light are on different sides");
+    return;
+  }
+  p.shadows = false;
+  p.shadows_possible = false;
+  add_rule(p, "shadow rays", "off", "one convex solid with the camera and every light on the same side: nothing can occlude");
+  if (!cam_in && !p.area_lights) {
+    p.max_depth = min_depth(p.max_depth, 1);
+    add_rule(p, "max depth", "1", "light leaving a convex solid seen from outside never returns to it");
+  }
+}
+
+// Shadow rays: off when --effects says so, without NEE, or where nothing can occlude.
+void plan_shadows(const Scene& scene, const EffectLimits& limits, EffectPlan& p) {
   const bool single_convex = (scene.meshes.empty() && scene.spheres.size() == 1) ||
                              (scene.spheres.empty() && scene.meshes.size() == 1 && scene.meshes[0].convex);
   p.shadows = limits.shadows;
   if (!limits.shadows) {
     p.shadows_possible = true;
-    rule("shadow rays", "off", "restricted by --effects no-shadows (lights are never occluded)");
+    add_rule(p, "shadow rays", "off", "restricted by --effects no-shadows (lights are never occluded)");
   } else if (!p.nee) {
     p.shadows = false;
-    rule("shadow rays", "off", "no next-event estimation");
+    add_rule(p, "shadow rays", "off", "no next-event estimation");
   } else if (single_convex) {
-    // A convex solid cannot block a segment from a point on it unless the segment runs through the
-    // solid, i.e. the viewer and the light are on different sides, where the light cannot reach the
-    // viewer through the surface anyway. So: camera and lights all outside (or all inside).
-    bool cam_in = inside_convex(scene, scene.camera.position);
-    bool same_side = true;
-    for (const Light& l : scene.lights) {
-      if (l.type == Light::Type::kPoint) same_side &= inside_convex(scene, l.p) == cam_in;
-      else if (l.type == Light::Type::kDirectional || l.type == Light::Type::kEnvironment) same_side &= !cam_in;
-      // area lights: the solid itself emits; points on it see each other through its inside only
-    }
-    if (same_side) {
-      p.shadows = false;
-      p.shadows_possible = false;
-      rule("shadow rays", "off", "one convex solid with the camera and every light on the same side: nothing can occlude");
-      if (!cam_in && !p.area_lights) {
-        p.max_depth = min_depth(p.max_depth, 1);
-        rule("max depth", "1", "light leaving a convex solid seen from outside never returns to it");
-      }
-    } else {
-      rule("shadow rays", "on", "one convex solid, but the camera and some light are on different sides");
-    }
+    plan_convex_shadows(scene, p);
   } else {
-    rule("shadow rays", "on", "more than one shape, or a shape that is not known to be convex");
+    add_rule(p, "shadow rays", "on", "more than one shape, or a shape that is not known to be convex");
   }
+}
 
+// Which lobes a path continues through (--effects no-*-chains).
+void plan_continuation(const EffectLimits& limits, EffectPlan& p) {
   p.continue_lobes = limits.continue_lobes;
-  if (p.continue_lobes != (kDiffuse | kGlossy | kSpecular)) rule("path continuation", "restricted", "--effects");
-  if (!(p.lobes & kSpecular)) rule("specular chains", "none", "no mirror in the scene");
-  rule("kernel", p.kernel_name(), "dispatched once per render");
+  if (p.continue_lobes != (kDiffuse | kGlossy | kSpecular)) add_rule(p, "path continuation", "restricted", "--effects");
+  if (!(p.lobes & kSpecular)) add_rule(p, "specular chains", "none", "no mirror in the scene");
+}
+
+}  // namespace
+
+// The steps in order: each may use what the ones before decided (README, "Effect plan").
+EffectPlan plan_effects(const Scene& scene, Estimator estimator, int max_depth, const EffectLimits& limits) {
+  EffectPlan p;
+  plan_scene_contents(scene, p);
+  plan_depth(max_depth, limits, p);
+  plan_nee(scene, estimator, p);
+  plan_mis(estimator, p);
+  plan_shadows(scene, limits, p);
+  plan_continuation(limits, p);
+  add_rule(p, "kernel", p.kernel_name(), "dispatched once per render");
   return p;
 }
 
