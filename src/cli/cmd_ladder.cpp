@@ -1,5 +1,6 @@
 // rendeq ladder: the same scene from the cheapest local model up to full global illumination, each
 // rung's time and error against the full reference (README, "The effect ladder").
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
@@ -43,45 +44,58 @@ std::vector<std::string> ladder_outputs(const fs::path& dir, bool have_ref) {
   return out;
 }
 
-int run(const LadderArgs& a) {
+// The scene, after checking that no output would overwrite an input (the scene's own files too).
+std::unique_ptr<Scene> load_ladder_scene(const LadderArgs& a, const fs::path& dir) {
   LoadOptions lo;
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
-  fs::create_directories(a.out_dir);
-  const fs::path dir(a.out_dir);
+  fs::create_directories(dir);
   const std::vector<std::string> outputs = ladder_outputs(dir, !a.ref.empty());
   check_outputs(outputs, {a.scene, a.ref});
   auto scene = load_scene(a.scene, lo);
   std::vector<std::string> inputs = scene->inputs;
   inputs.push_back(a.ref);
   check_outputs(outputs, inputs);
+  return scene;
+}
 
-  Image ref;
-  std::string origin;
+struct Reference {
+  Image image;
+  std::string origin;  // where it comes from, for the report
+};
+
+// The reference: --ref, or a path-traced render at --ref-spp written to reference.exr/png.
+Reference ladder_reference(const LadderArgs& a, const Scene& scene, const fs::path& dir) {
+  Reference ref;
   if (!a.ref.empty()) {
-    ref = read_exr(a.ref);
-    origin = a.ref;
+    ref.image = read_exr(a.ref);
+    ref.origin = a.ref;
   } else {
     RenderSettings st;
     st.spp = a.ref_spp;
     st.seed = a.seed + 0x9e3779b9ull;  // independent of the rungs' samples
     st.threads = a.threads;
     std::fprintf(stderr, "ladder: rendering the reference at %d spp\n", st.spp);
-    RenderResult r = render(*scene, st);
-    ref = r.image;
+    RenderResult r = render(scene, st);
+    ref.image = r.image;
     write_exr((dir / "reference.exr").string(), {{"", &r.image}, {"variance.", &r.variance}},
               {{"rendeq:spp", std::to_string(st.spp)}, {"rendeq:seed", std::to_string(st.seed)}});
     write_png((dir / "reference.png").string(), r.image, a.exposure);
-    origin = "a path-traced reference at " + std::to_string(st.spp) + " spp (reference.exr)";
+    ref.origin = "a path-traced reference at " + std::to_string(st.spp) + " spp (reference.exr)";
   }
-  if (ref.width != scene->camera.width || ref.height != scene->camera.height)
+  if (ref.image.width != scene.camera.width || ref.image.height != scene.camera.height)
     throw CLI::ValidationError("--ref", "reference size differs from the scene's resolution");
+  return ref;
+}
 
-  struct Row {
-    const Rung* rung;
-    double seconds;
-    ImageMetrics m;
-    Image img;
-  };
+struct Row {
+  const Rung* rung;
+  double seconds;
+  ImageMetrics m;
+  Image img;
+};
+
+// Every rung rendered at --spp with --seed and compared with the reference.
+std::vector<Row> render_rungs(const LadderArgs& a, const Scene& scene, const Image& ref) {
   std::vector<Row> rows;
   for (const Rung& rung : rungs()) {
     RenderSettings st;
@@ -93,16 +107,20 @@ int run(const LadderArgs& a) {
       LocalSettings ls;
       ls.shading = rung.shading;
       st.integrator = IntegratorKind::kLocal;
-      r = render_local(*scene, st, ls);
+      r = render_local(scene, st, ls);
     } else {
       st.effects = parse_effects(rung.effects);
-      r = render(*scene, st);
+      r = render(scene, st);
     }
     rows.push_back({&rung, r.stats.seconds, compare_images(r.image, ref), r.image});
     std::fprintf(stderr, "ladder: %-18s %8.3f s  rel RMSE %.4g\n", rung.id.c_str(), r.stats.seconds,
                  rows.back().m.overall.rel_rmse);
   }
-  // One error scale for every map: the 99th percentile of the worst rung's error.
+  return rows;
+}
+
+// One error scale for every map: the 99th percentile of the worst rung's error.
+double error_scale(const std::vector<Row>& rows, const Image& ref) {
   double vmax = 0;
   for (const Row& r : rows) {
     Image e = abs_error_image(r.img, ref);
@@ -112,11 +130,16 @@ int run(const LadderArgs& a) {
     vmax = std::max(vmax, double(v[std::size_t(0.99 * double(v.size() - 1))]));
   }
   if (!(vmax > 0)) vmax = 1e-6;
+  return vmax;
+}
 
+// ladder.md and ladder.csv (the table also goes to stdout), and each rung's EXR, PNG and error map.
+void write_ladder(const LadderArgs& a, const fs::path& dir, const std::vector<Row>& rows, const Reference& ref,
+                  double vmax) {
   const double full = rows.back().seconds;
   std::ostringstream md, csv;
-  md << "Effect ladder of `" << a.scene << "` (" << ref.width << "x" << ref.height << ", " << a.spp
-     << " spp per rung), errors against " << origin << "; error maps from 0 to " << vmax
+  md << "Effect ladder of `" << a.scene << "` (" << ref.image.width << "x" << ref.image.height << ", " << a.spp
+     << " spp per rung), errors against " << ref.origin << "; error maps from 0 to " << vmax
      << " (mean over RGB of |error|).\n\n"
      << "| rung | what it simulates | time (s) | time / full | rel. RMSE | relMSE | PSNR (dB) |\n"
      << "| --- | --- | --- | --- | --- | --- | --- |\n";
@@ -132,11 +155,20 @@ int run(const LadderArgs& a) {
     std::string stem = std::to_string(i + 1) + "-" + r.rung->id;
     write_exr((dir / (stem + ".exr")).string(), {{"", &r.img}});
     write_png((dir / (stem + ".png")).string(), r.img, a.exposure);
-    write_error_heatmap((dir / (stem + "-error.png")).string(), r.img, ref, vmax);
+    write_error_heatmap((dir / (stem + "-error.png")).string(), r.img, ref.image, vmax);
   }
   write_text((dir / "ladder.md").string(), md.str());
   write_text((dir / "ladder.csv").string(), csv.str());
   std::cout << md.str();
+}
+
+int run(const LadderArgs& a) {
+  const fs::path dir(a.out_dir);
+  auto scene = load_ladder_scene(a, dir);
+  const Reference ref = ladder_reference(a, *scene, dir);
+  const std::vector<Row> rows = render_rungs(a, *scene, ref.image);
+  const double vmax = error_scale(rows, ref.image);
+  write_ladder(a, dir, rows, ref, vmax);
   std::ostringstream v;
   v << vmax;
   run_plot_script("plot_ladder.py", {dir.string(), v.str()});
