@@ -122,7 +122,7 @@ TEST_CASE("effect plan: a scene that needs everything gets the full kernel", "[e
   CHECK(plan.shadows);
   CHECK(plan.max_depth == -1);
   CHECK(plan.kernel_name() == "path<nee,mis,shadows>");
-  CHECK(plan.lobes == (kDiffuse | kGlossy | kSpecular));
+  CHECK((plan.lobes & kAllLobes) == (kDiffuse | kGlossy | kSpecular));
 }
 
 TEST_CASE("the --effects option restricts the plan and rejects unknown effects", "[effects]") {
@@ -132,4 +132,29 @@ TEST_CASE("the --effects option restricts the plan and rejects unknown effects",
   CHECK((l.continue_lobes & kSpecular) == 0);
   CHECK_THROWS_WITH(parse_effects("no-shadow"), Catch::Contains("unknown effect 'no-shadow'"));
   CHECK_THROWS(parse_effects("max-depth=x"));
+}
+
+TEST_CASE("effect plan: a restricted continuation names the lobes that continue and why", "[effects]") {
+  auto rule = [](const EffectPlan& p) {
+    for (const auto& r : p.rules)
+      if (r.name == "path continuation") return r.decision + "  (" + r.reason + ")";
+    return std::string("(absent)");
+  };
+  auto cornell = load_scene(source_path("scenes/cornell-box-spheres.json"));  // diffuse, glossy, specular
+  EffectPlan p = plan_effects(*cornell, Estimator::kMis, -1, parse_effects("no-specular-chains"));
+  CHECK(rule(p) == "diffuse and glossy  (specular chains cut by --effects no-specular-chains)");
+  CHECK(p.explain().find("  path continuation: diffuse and glossy  (specular chains cut by --effects "
+                         "no-specular-chains)\n") != std::string::npos);
+  p = plan_effects(*cornell, Estimator::kMis, -1, parse_effects("no-glossy-chains,no-specular-chains"));
+  CHECK(rule(p) == "diffuse  (glossy and specular chains cut by --effects no-glossy-chains,no-specular-chains)");
+  p = plan_effects(*cornell, Estimator::kMis, -1, parse_effects("no-diffuse-chains,no-glossy-chains,no-specular-chains"));
+  CHECK(rule(p) == "none  (diffuse, glossy and specular chains cut by --effects "
+                   "no-diffuse-chains,no-glossy-chains,no-specular-chains)");
+  // A cut that changes nothing says so: a lobe the scene lacks, and paths that end after one bounce.
+  auto diffuse_only = load_scene(source_path("scenes/cornell-box.json"));
+  p = plan_effects(*diffuse_only, Estimator::kMis, 1, parse_effects("no-glossy-chains"));
+  CHECK(rule(p) == "diffuse and specular  (glossy chains cut by --effects no-glossy-chains; the scene has no "
+                   "glossy lobe, cutting it changes nothing; max depth 1: a path ends with what its first bounce "
+                   "finds, the cut changes nothing)");
+  CHECK(rule(plan_effects(*cornell, Estimator::kMis, -1, {})) == "(absent)");  // nothing restricted, no rule
 }

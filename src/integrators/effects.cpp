@@ -153,10 +153,48 @@ void plan_shadows(const Scene& scene, const EffectLimits& limits, EffectPlan& p)
   }
 }
 
-// Which lobes a path continues through (--effects no-*-chains).
+struct LobeName {
+  unsigned bit;
+  const char *name, *cut_token;  // the --effects token that cuts its chains
+};
+constexpr LobeName kLobeNames[] = {{kDiffuse, "diffuse", "no-diffuse-chains"},
+                                   {kGlossy, "glossy", "no-glossy-chains"},
+                                   {kSpecular, "specular", "no-specular-chains"}};
+
+// The names of the lobes in `lobes` joined by `conj` ("diffuse and glossy"), or "none".
+std::string lobe_names(unsigned lobes, const char* conj) {
+  std::vector<std::string> names;
+  for (const LobeName& l : kLobeNames)
+    if (lobes & l.bit) names.emplace_back(l.name);
+  std::string s = names.empty() ? "none" : names[0];
+  for (std::size_t i = 1; i < names.size(); ++i) s += (i + 1 == names.size() ? conj : ", ") + names[i];
+  return s;
+}
+
+// Why only some lobes continue: the chains cut and the --effects tokens that cut them, and when the
+// cut changes nothing in this scene (no such lobe, or paths end before they could continue).
+std::string continuation_reason(const EffectPlan& p) {
+  const unsigned cut = (kDiffuse | kGlossy | kSpecular) & ~p.continue_lobes;
+  std::string tokens;
+  for (const LobeName& l : kLobeNames)
+    if (cut & l.bit) {
+      if (!tokens.empty()) tokens += ',';
+      tokens += l.cut_token;
+    }
+  std::string r = lobe_names(cut, " and ") + " chains cut by --effects " + tokens;
+  if (const unsigned absent = cut & ~p.lobes)
+    r += "; the scene has no " + lobe_names(absent, " or ") + " lobe, cutting " +
+         ((absent & (absent - 1)) ? "them" : "it") + " changes nothing";
+  if (p.max_depth == 0) r += "; max depth 0: no path reaches a bounce, the cut changes nothing";
+  if (p.max_depth == 1) r += "; max depth 1: a path ends with what its first bounce finds, the cut changes nothing";
+  return r;
+}
+
+// Which lobes a path continues through (--effects no-*-chains), and why.
 void plan_continuation(const EffectLimits& limits, EffectPlan& p) {
   p.continue_lobes = limits.continue_lobes;
-  if (p.continue_lobes != (kDiffuse | kGlossy | kSpecular)) add_rule(p, "path continuation", "restricted", "--effects");
+  if (p.continue_lobes != (kDiffuse | kGlossy | kSpecular))
+    add_rule(p, "path continuation", lobe_names(p.continue_lobes, " and "), continuation_reason(p));
   if (!(p.lobes & kSpecular)) add_rule(p, "specular chains", "none", "no mirror in the scene");
 }
 
