@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include "rendeq/bsdf/testing.hpp"
 
 namespace rendeq::bsdftest {
@@ -157,6 +158,13 @@ void write_case_histogram(Case& c, const Histogram& h) {
 // 1. Chi-square goodness of fit of the samples against the pdf's cells.
 void check_chi_square(Case& c, const Histogram& h) {
   ChiSquare cs = chi_square(h);
+  if (cs.dof < 1) {  // one pooled bin: a statistic with no degree of freedom is no evidence either way
+    char what[160];
+    std::snprintf(what, sizeof what, "too few samples for chi-square: %llu samples of %s at theta_o = %.1f "
+                  "fill only one bin expecting >= 5 (need more samples)", (unsigned long long)c.opt.samples,
+                  c.r.brdf.c_str(), c.theta_deg);
+    throw std::invalid_argument(what);
+  }
   c.r.chi2 = cs.statistic;
   c.r.dof = cs.dof;
   c.r.p_value = cs.p_value;

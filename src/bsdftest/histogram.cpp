@@ -261,24 +261,36 @@ ChiSquare chi_square(const Histogram& h) {
   for (std::size_t i = 0; i < h.expected.size(); ++i) bins.push_back({n * h.expected[i], h.observed[i]});
   bins.push_back({n * std::max(0.0, 1.0 - h.pdf_mass), double(h.rejected)});  // the "no sample" bin
   std::sort(bins.begin(), bins.end(), [](const Bin& a, const Bin& b) { return a.e < b.e; });
-  // Pool every bin expecting fewer than 5 samples, and more until the pool expects 5 [pbrt-v4 and
-  // Mitsuba 3 chi-square tests; Cochran 1954, "Some methods for strengthening the common chi^2 tests"].
+  // In order of increasing expected count, bins expecting fewer than 5 samples go into successive
+  // pools, each closed once it expects 5 [Mitsuba 3, include/mitsuba/core/math.h, chi2(); Cochran 1954,
+  // "Some methods for strengthening the common chi^2 tests"], so the bins follow the sample count
+  // (about n / 5 when every cell expects fewer than 5) instead of one pool with no degree of freedom.
+  // A pool still open at the first bin expecting 5 takes that bin in; one open at the end joins the
+  // last bin (Mitsuba drops it), so every sample counts. Empty cells expecting nothing are skipped.
   ChiSquare c;
+  std::vector<Bin> used;
   Bin pool{0.0, 0.0};
-  std::size_t i = 0;
-  while (i < bins.size() && (bins[i].e < 5.0 || (pool.e < 5.0 && (pool.e > 0.0 || pool.o > 0.0)))) {
-    pool.e += bins[i].e;
-    pool.o += bins[i].o;
-    ++i, ++c.pooled_cells;
+  for (const Bin& b : bins) {
+    if (b.e == 0.0 && b.o == 0.0) continue;
+    const bool open = pool.e > 0.0 || pool.o > 0.0;
+    if (b.e >= 5.0 && !open) {
+      used.push_back(b);
+      continue;
+    }
+    pool.e += b.e;
+    pool.o += b.o;
+    ++c.pooled_cells;
+    if (pool.e >= 5.0) used.push_back(pool), pool = Bin{0.0, 0.0};
   }
-  int nbins = 0;
-  auto add = [&](const Bin& b) {
+  if (pool.e > 0.0 || pool.o > 0.0) {
+    if (used.empty()) used.push_back(pool);
+    else used.back().e += pool.e, used.back().o += pool.o;
+  }
+  for (const Bin& b : used) {
     if (b.e > 0.0) c.statistic += (b.o - b.e) * (b.o - b.e) / b.e;
     else if (b.o > 0.0) c.statistic = INFINITY;
-    ++nbins;
-  };
-  if (pool.e > 0.0 || pool.o > 0.0) add(pool);
-  for (; i < bins.size(); ++i) add(bins[i]);
+  }
+  const int nbins = int(used.size());
   // Pearson's statistic is asymptotically chi-square with bins - 1 dof [Pearson 1900].
   c.dof = std::max(nbins - 1, 0);
   c.p_value = std::isinf(c.statistic) ? 0.0 : (c.dof > 0 ? chi2_sf(c.statistic, c.dof) : (c.statistic > 0 ? 0.0 : 1.0));

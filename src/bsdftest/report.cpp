@@ -35,6 +35,7 @@ std::string results_json(const std::vector<CaseResult>& results, const TestOptio
   j["family_size"] = family;
   j["per_test_level"] = sidak_level(kAlpha, family);
   j["samples"] = opt.samples;
+  j["chart"] = {{"rings", opt.rings}, {"sectors", opt.sectors}};  // the chi-square cells
   j["seed"] = opt.seed;
   j["thetas_deg"] = opt.thetas_deg;
   j["tolerances"] = {{"reciprocity", kReciprocityTol}, {"consistency", kConsistencyTol},

@@ -1,5 +1,7 @@
 // rendeq brdf-test: the statistical BRDF tests of include/rendeq/bsdf/testing.hpp on the command line
 // (docs/brdf-tests.md). Exit codes: 0 every test passed, 1 a test failed, 2 bad usage.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -46,6 +48,18 @@ Params parse_params(const std::vector<std::string>& kvs) {
   return p;
 }
 
+// The chi-square chart for `samples`: the default rings x sectors, both scaled by one factor to at
+// most samples / 5 cells, so that each cell of an even spread expects >= 5 samples [Cochran 1954,
+// "Some methods for strengthening the common chi^2 tests"]; cells still expecting fewer are pooled
+// (src/bsdftest/histogram.cpp, chi_square).
+void fit_chart(std::uint64_t samples, bsdftest::TestOptions& opt) {
+  const double cells = double(opt.rings) * opt.sectors, fit = double(samples) / 5.0;
+  if (fit >= cells) return;
+  const double k = std::sqrt(fit / cells);
+  opt.rings = std::max(1, int(opt.rings * k));
+  opt.sectors = std::max(1, int(opt.sectors * k));
+}
+
 // The options of the tests, with the outputs checked before any test runs.
 bsdftest::TestOptions test_options(const BrdfTestArgs& a) {
   using namespace bsdftest;
@@ -53,6 +67,7 @@ bsdftest::TestOptions test_options(const BrdfTestArgs& a) {
   opt.samples = a.samples;
   opt.albedo_samples = a.samples;
   opt.seed = a.seed;
+  fit_chart(a.samples, opt);
   opt.thetas_deg = a.sweep ? sweep_thetas() : default_thetas();
   // The Sidak family is the whole fixed grid (default or sweep), whatever subset runs.
   opt.family_size = suite_test_count(opt.thetas_deg);
@@ -139,6 +154,11 @@ int run(const BrdfTestArgs& a) {
                 "tests -> per-test level %.3g\n",
                 (unsigned long long)opt.samples, (unsigned long long)opt.seed, kAlpha, opt.family_size,
                 sidak_level(kAlpha, opt.family_size));
+    const TestOptions full;
+    if (opt.rings != full.rings || opt.sectors != full.sectors)
+      std::printf("chi-square on %d x %d cells, not %d x %d, so that a cell expects >= 5 samples (the full chart "
+                  "needs >= %d samples)\n", opt.rings, opt.sectors, full.rings, full.sectors,
+                  5 * full.rings * full.sectors);
     std::printf("%s\n", table_header().c_str());
   }
   const std::vector<CaseResult> all = run_cases(a, opt, custom);
