@@ -156,7 +156,28 @@ TEST_CASE("inputs: every file read is recorded in Scene::inputs, each once", "[i
   CHECK(std::any_of(s->materials.begin(), s->materials.end(), [](const Material& m) { return m.name == "a"; }));
 }
 
-TEST_CASE("inputs: the suggester agrees with closest_name on short names and is bounded on long ones", "[inputs][sanitize]") {
+namespace {
+// The reference the bounded suggester must agree with: the full Levenshtein table [Wagner & Fischer
+// 1974] for every candidate, the first closest within max(3, |name|/2).
+std::string closest_name(std::string_view name, const std::vector<std::string>& candidates) {
+  auto lev = [](std::string_view a, std::string_view b) {
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i)
+      for (std::size_t j = 1; j <= b.size(); ++j)
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    return d[a.size()][b.size()];
+  };
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(3, name.size() / 2) + 1;
+  for (auto& c : candidates)
+    if (std::size_t d = lev(name, c); d < best_d) best_d = d, best = c;
+  return best;
+}
+}  // namespace
+
+TEST_CASE("inputs: the suggester agrees with a full Levenshtein table on short names and is bounded on long ones", "[inputs][sanitize]") {
   std::mt19937 rng(12);
   auto word = [&](int max_len) {
     std::string w(std::size_t(rng() % std::uint32_t(max_len + 1)), 'a');

@@ -157,34 +157,5 @@ TEST_CASE("ladder: at max depth 1 a restricted continuation renders the unrestri
   }
 }
 
-// The path kernel splits f into the continuing lobes' terms with eval_lobes (path.cpp,
-// continuation_weight); a BSDF that can have two lobes must have it, and its terms must add up to f.
-TEST_CASE("ladder: every BSDF with more than one lobe splits f into its lobes' terms", "[ladder][bsdf]") {
-  for_each_bsdf_type([]<class B>() {
-    for (const Params& p : B::test_grid()) {
-      const B b = B::from_params(p);
-      const unsigned flags = b.flags();
-      INFO(B::kName << " " << p.to_string());
-      if (std::popcount(flags) < 2) continue;
-      constexpr bool splits = requires(const B& x, Vec3 w) { x.eval_lobes(w, w, 0u); };
-      REQUIRE(splits);
-      if constexpr (splits) {
-        pcg32 rng(7);
-        auto u = [&] { return to_unit_float(rng()); };
-        for (int i = 0; i < 1000; ++i) {
-          const Vec3 wo = warp::cosine_hemisphere(Vec2(u(), u()));
-          const Vec3 wi = warp::cosine_hemisphere(Vec2(u(), u()));
-          const Color f = b.eval(wo, wi);
-          Color sum(0.f);
-          for (unsigned lobe = 1; lobe <= flags; lobe <<= 1)
-            if (flags & lobe) sum += b.eval_lobes(wo, wi, lobe);
-          for (int c = 0; c < 3; ++c) {
-            CHECK(b.eval_lobes(wo, wi, flags)[c] == Approx(f[c]).epsilon(1e-6));  // float rounding only
-            CHECK(sum[c] == Approx(f[c]).epsilon(1e-6));
-          }
-          CHECK(is_black(b.eval_lobes(wo, wi, 0u)));
-        }
-      }
-    }
-  });
-}
+// That eval with a lobe mask splits f into the lobes' terms (what the continuation counts) is
+// tested for every BRDF in tests/test_bsdf_context.cpp.

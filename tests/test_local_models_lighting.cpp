@@ -129,7 +129,7 @@ TEST_CASE("physical lights and materials map to the local coefficients", "[local
   CHECK_FALSE(mat("ph").blinn);
   CHECK(mat("bp").blinn);
   CHECK(mat("ph").cs.x == Approx(0.5f * 22.f / (2.f * kPi)));
-  CHECK(mat("bp").cs.x == Approx(0.5f * BlinnPhong::giesen_norm(20.0)));
+  CHECK(mat("bp").cs.x == Approx(0.5f * BlinnPhong::normalization(20.0)));
   LocalSettings classic;
   classic.normalized_specular = false;
   classic.lighting = LocalLighting::kPhong;

@@ -217,7 +217,7 @@ TEST_CASE("silent: an MTL selects its BRDF with rendeq_brdf; illum maps to mirro
   CHECK(bsdf_of("newmtl red\nKs 0.9\nillum 7\n").second.find(":3: illum 7 (refraction and Fresnel reflection) is "
                                                              "rendered as a mirror") != std::string::npos);
   write_mesh(t, "newmtl red\nrendeq_brdf blin_phong\n");
-  CHECK(load_error(t) == t.path("m.mtl") + ":2: 'rendeq_brdf' must be lambert, phong, blinn_phong or mirror, got "
+  CHECK(load_error(t) == t.path("m.mtl") + ":2: 'rendeq_brdf' must be one of lambert, phong, blinn_phong, mirror, got "
                                            "'blin_phong' (did you mean 'blinn_phong'?)");
 }
 

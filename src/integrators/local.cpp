@@ -86,10 +86,10 @@ std::vector<LocalLight> make_local_lights(const Scene& scene) {
   return res;
 }
 
-// Phong lobe normalization (n+2)/(2pi) [Lafortune & Willems 1994, sec. 3]; Blinn-Phong's
-// (n+2)(n+4)/(8pi(2^(-n/2)+n)) [Giesen 2009] (see bsdf/phong.hpp, bsdf/blinn_phong.hpp).
+// The normalized specular of the two lighting models is their BRDF's lobe factor: Phong's
+// (n+2)/(2pi), Blinn-Phong's Giesen c(n) (bsdf/phong.hpp, bsdf/blinn_phong.hpp own the formulas).
 float lobe_norm(float sigma, bool blinn) {
-  return blinn ? float(BlinnPhong::giesen_norm(sigma)) : float((double(sigma) + 2.0) * (0.5 / M_PI));
+  return float(blinn ? BlinnPhong::normalization(sigma) : Phong::normalization(sigma));
 }
 
 LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {

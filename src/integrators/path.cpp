@@ -2,7 +2,7 @@
 // next-event estimation, BSDF sampling and multiple importance sampling (power heuristic)
 // [Veach 1997, ch. 9], Russian roulette on the path throughput [Arvo & Kirk 1990], organised as
 // pbrt-v4's PathIntegrator::Li (sec. 13.4). Template parameters switch whole features off at
-// compile time for the effect plan (README, "Effect plan").
+// compile time for the effect plan (docs/effects.md, "Effect plan").
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/math/warp.hpp"
@@ -36,29 +36,33 @@ inline bool make_shading_point(const SurfaceHit& hit, const Vec3& wo, ShadingPoi
   return sp.wo_local.z > 0.f;  // view direction below the shading horizon: no reflection
 }
 
-// The BRDF times cos in the shading frame, for a world direction wi. Directions on the other side
-// of the geometric surface than wo are rejected, so no light leaks through a surface whose shading
-// normal is tilted (README, "Shading normals").
-template <class B>
-inline Color eval_cos(const B& b, const ShadingPoint& sp, const Vec3& wi_world, Vec3& wi_local) {
-  if (glm::dot(wi_world, sp.ng) <= 0.f) return Color(0.f);
-  wi_local = sp.frame.to_local(wi_world);
-  if (wi_local.z <= 0.f) return Color(0.f);
-  return b.eval(sp.wo_local, wi_local) * wi_local.z;
+// The BRDF times cos in the shading frame for a world direction wi, and with kPdf its pdf (for MIS),
+// from one query (eval_pdf). Directions on the other side of the geometric surface than wo are
+// rejected, so no light leaks through a surface whose shading normal is tilted (docs/robustness.md,
+// "Shading normals").
+template <bool kPdf, class B>
+inline BsdfEval eval_cos(const B& b, const ShadingPoint& sp, const Vec3& wi_world) {
+  if (glm::dot(wi_world, sp.ng) <= 0.f) return {};
+  const Vec3 wi = sp.frame.to_local(wi_world);
+  if (wi.z <= 0.f) return {};
+  BsdfEval e = kPdf ? b.eval_pdf(sp.wo_local, wi) : BsdfEval{b.eval(sp.wo_local, wi), 0.f};
+  e.f *= wi.z;
+  return e;
 }
 
 // The throughput factor of the path after a BSDF sample, counting only the lobes that continue
-// (README, "Effect plan"): f_c cos / p, with f_c the continuing lobes' terms of f and p the mixture
-// pdf that drew the direction, the one-sample estimate of the integral of f_c L_i cos [pbrt-v4, sec.
-// 2.1.3]. Every lobe continuing, that is the sample's weight; none, zero.
+// (docs/effects.md, "Effect plan"): f_c cos / p, with f_c the continuing lobes' terms of f (eval with
+// the continuation's lobe mask) and p the mixture pdf that drew the direction, the one-sample
+// estimate of the integral of f_c L_i cos [pbrt-v4, sec. 2.1.3]. Every lobe continuing, that is the
+// sample's weight; none, zero; a delta lobe's weight is all or nothing.
 template <class B>
-inline Color continuation_weight(const B& b, unsigned flags, const Vec3& wo, const BsdfSample& bs, unsigned lobes) {
-  if ((flags & ~lobes) == 0u) return bs.weight;
-  if ((flags & lobes) == 0u) return Color(0.f);
-  if constexpr (requires { b.eval_lobes(wo, bs.wi, lobes); })
-    return b.eval_lobes(wo, bs.wi, lobes) * (bs.wi.z / bs.pdf);
-  else
-    return Color(0.f);  // not reached: a BSDF without eval_lobes has one lobe (tests/test_ladder_nesting.cpp)
+inline Color continuation_weight(const B& b, unsigned flags, const Vec3& wo, const BsdfSample& bs,
+                                 const BsdfContext& cont) {
+  const unsigned kinds = flags & kAllLobes;
+  if ((kinds & ~cont.lobes) == 0u) return bs.weight;
+  if ((kinds & cont.lobes) == 0u) return Color(0.f);
+  if (bs.is_delta()) return (cont.lobes & kSpecular) ? bs.weight : Color(0.f);
+  return b.eval(wo, bs.wi, cont) * (bs.wi.z / bs.pdf);
 }
 
 // kNee: next-event estimation. kMis: weight NEE and BSDF-found emission by the power heuristic
@@ -68,7 +72,7 @@ template <bool kNee, bool kMis, bool kShadows>
 Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std::uint64_t sample,
             const Ray& camera_ray, PathCounters& counters) {
   // beta: the throughput to the current vertex (its NEE and its continuation); beta_le: that of the
-  // emission the current ray finds, more than beta when only some lobes continue (README, "Effect plan").
+  // emission the current ray finds, more than beta when only some lobes continue (docs/effects.md, "Effect plan").
   Color L(0.f), beta(1.f), beta_le(1.f);
   Ray ray = camera_ray;
   bool specular_bounce = false;
@@ -80,6 +84,9 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
     else if constexpr (!kMis) return 0.f;
     else return warp::power_heuristic(prev_bsdf_pdf, light_pdf_fn());
   };
+
+  // The lobes the path continues by (and both sides): the mask of the continuation's eval.
+  const BsdfContext cont{kp.continue_lobes | kReflection | kTransmission};
 
   for (int depth = 0;; ++depth) {
     SurfaceHit hit;
@@ -126,9 +133,8 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
               int li = scene.lights.size() == 1 ? 0 : scene.pick_light(rng.get(kDimLightPick));
               LightSample ls;
               if (sample_light(scene, li, hit.p, rng.get2(kDimLightU), ls)) {
-                Vec3 wi_local;
-                Color f = eval_cos(b, sp, ls.wi, wi_local);
-                if (!is_black(f)) {
+                const BsdfEval fe = eval_cos<kMis>(b, sp, ls.wi);
+                if (!is_black(fe.f)) {
                   bool visible = true;
                   if constexpr (kShadows) {
                     ++counters.shadow_rays;
@@ -144,8 +150,8 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
                     float pmf = scene.light_pmf(li);
                     float w = 1.f;
                     if constexpr (kMis)
-                      if (!ls.delta) w = warp::power_heuristic(pmf * ls.pdf, b.pdf(sp.wo_local, wi_local));
-                    L += beta * f * ls.Li * (w / (pmf * ls.pdf));
+                      if (!ls.delta) w = warp::power_heuristic(pmf * ls.pdf, fe.pdf);
+                    L += beta * fe.f * ls.Li * (w / (pmf * ls.pdf));
                   }
                 }
               }
@@ -157,7 +163,7 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
           Vec3 wi = sp.frame.to_world(bs.wi);
           if (glm::dot(wi, sp.ng) <= 0.f) return true;  // would leave through the geometric surface
           beta_le = beta * bs.weight;
-          beta *= continuation_weight(b, flags, sp.wo_local, bs, kp.continue_lobes);
+          beta *= continuation_weight(b, flags, sp.wo_local, bs, cont);
           specular_bounce = bs.is_delta();
           prev_bsdf_pdf = bs.pdf;
           prev_p = hit.p;

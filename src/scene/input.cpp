@@ -123,7 +123,7 @@ std::string shown(std::string_view s, std::size_t max) {
 
 std::string suggest_name(std::string_view name, const std::vector<std::string>& candidates) {
   if (name.size() > kMaxSuggestLength) return "";
-  // Accept a distance up to max(3, |name|/2), as bsdf.cpp's closest_name.
+  // Accept a distance up to max(3, |name|/2).
   std::size_t best_d = std::max<std::size_t>(3, name.size() / 2) + 1;
   std::string best;
   std::size_t row[kMaxSuggestLength + 1];

@@ -10,8 +10,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The BRDF of an MTL material: the `rendeq_brdf` line if there is one (checked by obj_text: lambert,
-// phong, blinn_phong or mirror), else illum 3, 5 or 7 -> mirror, Ks = 0 -> lambert, else phong.
+// The BRDF of an MTL material: the `rendeq_brdf` line if there is one (checked by mtl_text against
+// mtl_bsdf_names()), else the MTL format's own meaning: illum 3, 5 or 7 (ray-traced reflection) ->
+// mirror, Ks = 0 -> lambert, else phong [Wavefront MTL specification, "illum"].
 std::string mtl_brdf(const tinyobj::material_t& m) {
   auto it = m.unknown_parameter.find("rendeq_brdf");
   if (it != m.unknown_parameter.end()) {
@@ -25,24 +26,15 @@ std::string mtl_brdf(const tinyobj::material_t& m) {
   return no_ks ? "lambert" : "phong";
 }
 
-// The parameters of an MTL material's BRDF `type` (README, "OBJ and MTL"): Kd->kd (or albedo),
-// Ks->ks (or reflectance), Ns->shininess; kd + ks scaled down to 1 with `renormalize`.
+// The parameters of an MTL material's BRDF `type`: the BRDF's own MTL mapping (its from_mtl, e.g.
+// Kd->kd, Ks->ks, Ns->shininess; docs/scene-format.md, "OBJ and MTL"), renormalized on request.
 Params mtl_params(const tinyobj::material_t& m, const std::string& type, bool renormalize) {
-  Color kd(m.diffuse[0], m.diffuse[1], m.diffuse[2]), ks(m.specular[0], m.specular[1], m.specular[2]);
-  Params prm;
-  if (type == "mirror") {
-    prm.set("reflectance", {ks.x, ks.y, ks.z});
-  } else if (type == "lambert") {
-    prm.set("albedo", {kd.x, kd.y, kd.z});
-  } else {
-    prm.set("kd", {kd.x, kd.y, kd.z});
-    prm.set("ks", {ks.x, ks.y, ks.z});
-    prm.set("shininess", {m.shininess});
-    if (renormalize && type == "phong") Loader::renormalize_kd_ks(prm, Phong::kParams.data(), Phong::kParams.size());
-    if (renormalize && type == "blinn_phong")
-      Loader::renormalize_kd_ks(prm, BlinnPhong::kParams.data(), BlinnPhong::kParams.size());
-  }
-  return prm;
+  MtlValues v{Color(m.diffuse[0], m.diffuse[1], m.diffuse[2]), Color(m.specular[0], m.specular[1], m.specular[2]),
+              m.shininess};
+  std::optional<Params> prm = bsdf_params_from_mtl(type, v);
+  if (!prm) throw ParamError("BRDF '" + type + "' has no MTL mapping");  // not reached: obj_text checks the name
+  if (renormalize) renormalize_bsdf_params(type, *prm);
+  return *prm;
 }
 
 // The MTL materials of an OBJ file as scene materials (ids) and their emission (Ke, one-sided).

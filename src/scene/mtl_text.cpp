@@ -71,11 +71,13 @@ struct MtlWarnings {
 };
 
 void check_mtl_brdf(const std::function<void(const std::string&)>& err, const std::vector<std::string>& t) {
-  const std::vector<std::string> types{"lambert", "phong", "blinn_phong", "mirror"};
-  if (t.size() != 2) err("'rendeq_brdf' takes one name: lambert, phong, blinn_phong or mirror");
+  const std::vector<std::string> types = mtl_bsdf_names();
+  std::string list;
+  for (const auto& n : types) list += (list.empty() ? "" : ", ") + n;
+  if (t.size() != 2) err("'rendeq_brdf' takes one name: one of " + list);
   if (std::find(types.begin(), types.end(), t[1]) == types.end()) {
     const std::string hint = suggest_name(t[1], types);
-    err("'rendeq_brdf' must be lambert, phong, blinn_phong or mirror, got '" + shown(t[1]) + "'" +
+    err("'rendeq_brdf' must be one of " + list + ", got '" + shown(t[1]) + "'" +
         (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
   }
 }

@@ -25,56 +25,27 @@ struct Loader {
     return std::uint32_t(scene.materials.size() - 1);
   }
 
-  // kd + ks > 1 creates energy and is refused (the BRDFs throw ParamError) unless the material asks
-  // for "renormalize": true, which scales kd and ks by 1/max_channel(kd + ks) (README, "Materials").
-  static void renormalize_kd_ks(Params& p, const ParamSpec* specs, std::size_t n) {
-    auto def = [&](const char* key) {
-      for (std::size_t i = 0; i < n; ++i)
-        if (std::string_view(specs[i].name) == key) return specs[i].default_value;
-      return 0.f;
-    };
-    // Malformed values (not one number or an RGB triple) are left for make_bsdf to report.
-    for (const char* key : {"kd", "ks"})
-      if (p.has(key) && p.values().at(key).size() != 1 && p.values().at(key).size() != 3) return;
-    Color kd = p.color("kd", def("kd")), ks = p.color("ks", def("ks"));
-    double m = max_component(kd + ks);
-    if (!(m > 1.0)) return;
-    Color k = Color(float(1.0 / m));
-    kd *= k, ks *= k;
-    // Rounding may leave the sum a hair above 1; pull ks down to the last ulp (sum <= 1 exactly).
-    for (int c = 0; c < 3; ++c)
-      while (kd[c] + ks[c] > 1.f) ks[c] = std::nextafter(ks[c], 0.f);
-    p.set("kd", {kd.x, kd.y, kd.z});
-    p.set("ks", {ks.x, ks.y, ks.z});
-  }
-
   Bsdf parse_bsdf(const Node& m) {
     if (!m.j.is_object()) m.error("a material is an object with a 'type'");
     std::string type = m.require("type").string();
     // The parameter names of this type, to name the offending key (with a did-you-mean).
-    std::vector<std::string> names;
-    const ParamSpec* specs = nullptr;
-    std::size_t nspecs = 0;
-    for_each_bsdf_type([&]<class T>() {
-      if (type == T::kName) {
-        specs = T::kParams.data(), nspecs = T::kParams.size();
-        for (const auto& ps : T::kParams) names.emplace_back(ps.name);
-      }
-    });
+    const auto specs = bsdf_params(type);
     if (!specs) m["type"].error(unknown_type("material type", type, bsdf_names()));
-    const bool has_kd_ks = std::find(names.begin(), names.end(), "ks") != names.end();
+    std::vector<std::string> names;
+    for (const auto& ps : *specs) names.emplace_back(ps.name);
+    const bool can_renormalize = bsdf_renormalizes(type);
     bool renormalize = false;
     Params p;
     for (auto it = m.j.begin(); it != m.j.end(); ++it) {
       if (it.key() == "type") continue;
-      if (it.key() == "renormalize" && has_kd_ks) {
+      if (it.key() == "renormalize" && can_renormalize) {
         renormalize = m["renormalize"].boolean();
         continue;
       }
       if (std::find(names.begin(), names.end(), it.key()) == names.end()) {
         auto all = names;
         all.push_back("type");
-        if (has_kd_ks) all.push_back("renormalize");
+        if (can_renormalize) all.push_back("renormalize");
         m[it.key()].error(unknown("key", it.key(), all, " for a " + type + " material"));
       }
       Node v = m[it.key()];
@@ -83,7 +54,7 @@ struct Loader {
         if (d < 0.0) v.error("'" + it.key() + "' must be non-negative");
       p.set(it.key(), std::move(x));
     }
-    if (renormalize) renormalize_kd_ks(p, specs, nspecs);
+    if (renormalize) renormalize_bsdf_params(type, p);
     try {
       return make_bsdf(type, p);
     } catch (const ParamError& e) {

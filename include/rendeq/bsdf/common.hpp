@@ -4,6 +4,8 @@
 // Conventions (pbrt-v4's, sec. 9.1): directions are in the local shading frame (z = normal), both
 // pointing away from the surface; eval(wo, wi) is f_r without the cosine; a sample's weight is
 // f_r * cos(theta_i) / pdf; pdf is per unit solid angle. A sample with pdf == 0 is "no sample".
+#include <array>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -19,8 +21,35 @@ enum BsdfFlags : unsigned {
   kDiffuse = 1u << 0,   // a cosine-like lobe spread over the hemisphere
   kGlossy = 1u << 1,    // a finite but directional lobe (Phong, Blinn-Phong)
   kSpecular = 1u << 2,  // a Dirac delta (mirror): eval/pdf are zero, only sample() reaches it
+  kReflection = 1u << 3,    // scatters into the hemisphere of wo (every BRDF of the list)
+  kTransmission = 1u << 4,  // scatters through the surface (none yet: a BTDF sets it)
+  kAllLobes = kDiffuse | kGlossy | kSpecular,
+  kAllFlags = kAllLobes | kReflection | kTransmission,
 };
 inline BsdfFlags operator|(BsdfFlags a, BsdfFlags b) { return BsdfFlags(unsigned(a) | unsigned(b)); }
+
+// Which quantity a path carries: radiance (camera paths) or importance (light paths). Reflection is
+// the same for both; a BTDF scales by eta^2 only for radiance [Veach 1997, sec. 5.2].
+enum class TransportMode { kRadiance, kImportance };
+
+// The query context of eval / pdf / sample / eval_pdf [after pbrt-v4's BSDF interface, sec. 9.1.2]:
+// `lobes` masks the lobes (and the reflection/transmission sides) the query considers. eval gives
+// the masked terms of f; sample draws from, and pdf is the density of, the mixture restricted to
+// the masked lobes (renormalized), so sample and pdf stay consistent for every mask. The default
+// context is the whole BSDF.
+struct BsdfContext {
+  unsigned lobes = kAllFlags;
+  TransportMode mode = TransportMode::kRadiance;
+  // Whether a lobe of the given kind (a lobe bit) on the reflection side is in the mask.
+  bool reflects(unsigned lobe) const { return (lobes & kReflection) && (lobes & lobe); }
+};
+
+// f and pdf of one direction pair, from one query (eval_pdf): shared work such as a half vector
+// is done once.
+struct BsdfEval {
+  Color f{0.f};
+  float pdf = 0.f;
+};
 
 struct BsdfSample {
   Vec3 wi{0.f};
@@ -30,17 +59,6 @@ struct BsdfSample {
   bool is_delta() const { return lobe & kSpecular; }
   explicit operator bool() const { return pdf > 0.f; }
 };
-
-// The terms of a kd/ks mixture f = kd/pi + ks lobe (Phong, Blinn-Phong [Lewis 1994, "Making Shaders More
-// Physically Plausible"]) selected by `lobes` (kDiffuse: kd/pi, kGlossy: the ks term); `lobe()` is only
-// evaluated when its term is asked for. eval is all of them, the path continuation some (path.cpp).
-template <class Lobe>
-inline Color kd_ks_terms(const Color& kd, const Color& ks, unsigned lobes, Lobe&& lobe) {
-  Color f(0.f);
-  if (lobes & kDiffuse) f += kd * kInvPi;
-  if (lobes & kGlossy) f += ks * lobe();
-  return f;
-}
 
 // The coefficients of the classic local lighting model a BRDF maps to (see README, "Local models").
 struct LocalCoefficients {
@@ -54,8 +72,22 @@ enum class ParamKind { kColor, kScalar };
 struct ParamSpec {
   const char* name;
   ParamKind kind;
-  float default_value;
-  const char* doc;  // what it means, shown in the loader's messages about it
+  float default_value;  // the only place a parameter's default is written
+  const char* doc;      // what it means, shown in the loader's messages about it
+};
+// The entry of `name` in a BRDF's parameter table; used in constant expressions, so a name that is
+// not in the table does not compile.
+template <std::size_t N>
+constexpr const ParamSpec& param_spec(const std::array<ParamSpec, N>& table, std::string_view name) {
+  for (const ParamSpec& s : table)
+    if (std::string_view(s.name) == name) return s;
+  throw std::logic_error("no such parameter");
+}
+
+// The values of an MTL material that a BRDF can map from (loader: OBJ/MTL; docs/scene-format.md).
+struct MtlValues {
+  Color Kd{0.f}, Ks{0.f};
+  float Ns = 0.f;
 };
 
 // Named parameter values of one BRDF instance, from a scene file or the command line. A colour
@@ -66,6 +98,9 @@ class Params {
   bool has(const std::string& key) const { return values_.count(key) != 0; }
   Color color(const std::string& key, float def) const;
   float scalar(const std::string& key, float def) const;
+  // The value of a parameter of the table, or its default there.
+  Color color(const ParamSpec& s) const { return color(s.name, s.default_value); }
+  float scalar(const ParamSpec& s) const { return scalar(s.name, s.default_value); }
   const std::map<std::string, std::vector<double>>& values() const { return values_; }
   std::string to_string() const;
 
@@ -78,9 +113,15 @@ struct ParamError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// Params from literal keys and values (test grids, params()).
+inline Params make_params(std::initializer_list<std::pair<const char*, std::vector<double>>> kv) {
+  Params p;
+  for (auto& [k, v] : kv) p.set(k, v);
+  return p;
+}
+inline std::vector<double> rgb(const Color& c) { return {c.x, c.y, c.z}; }
+
 // Checks every parameter name against the spec and every value for finiteness and range [0, +inf).
 void validate_params(std::string_view bsdf, const ParamSpec* specs, std::size_t n, const Params& p);
-// The closest name (Levenshtein distance) among candidates, or "" if none is close.
-std::string closest_name(std::string_view name, const std::vector<std::string>& candidates);
 
 }  // namespace rendeq

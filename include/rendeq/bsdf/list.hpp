@@ -1,8 +1,17 @@
 #pragma once
-// THE list of BRDFs. Adding a BRDF: write include/rendeq/bsdf/<name>.hpp (a value type with kName,
-// kParams, from_params, test_grid, params, flags, eval, pdf, sample, local, and eval_lobes if it can
-// have more than one lobe) and add it to BsdfTypes.
-// The scene loader, the CLI (brdf-test) and the test suite all iterate this list.
+// THE list of BRDFs. Adding a BRDF: write include/rendeq/bsdf/<name>.hpp and add its type to
+// BsdfTypes (docs/brdf-tests.md, "How to add a BRDF"). A BRDF is a small value type that owns its whole
+// contract:
+//   kName, kParams (names, kinds, defaults, docs), from_params (checks), params, test_grid,
+//   flags (lobes and reflection/transmission), eval / pdf / sample / eval_pdf with a BsdfContext,
+//   local (the classic local model's coefficients), reference_albedo and other tester hooks
+//   (bsdf/testing.hpp), and optionally from_mtl (it can be chosen by an MTL file's `rendeq_brdf`)
+//   and renormalize (it accepts "renormalize": true). A kd/ks mixture over one glossy lobe derives
+//   from KdKsMixture (bsdf/kd_ks.hpp) and writes only its lobe.
+// The scene loader (JSON and MTL), the CLI (brdf-test), the local models and the test suite all
+// iterate this list; tests/test_bsdf_registry.cpp fails if one of them misses a BRDF.
+#include <optional>
+#include <span>
 #include <tuple>
 #include <variant>
 #include "rendeq/bsdf/blinn_phong.hpp"
@@ -20,6 +29,10 @@ template <class... Ts> struct ToVariant<std::tuple<Ts...>> { using type = std::v
 }  // namespace detail
 using Bsdf = detail::ToVariant<BsdfTypes>::type;
 
+// The optional parts of the contract.
+template <class T> concept HasMtlMapping = requires(const MtlValues& m) { { T::from_mtl(m) } -> std::same_as<Params>; };
+template <class T> concept HasRenormalize = requires(Params& p) { T::renormalize(p); };
+
 // Calls f.template operator()<T>() for every BRDF type T in the list, in order.
 template <class F> void for_each_bsdf_type(F&& f) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
@@ -28,8 +41,17 @@ template <class F> void for_each_bsdf_type(F&& f) {
 }
 
 std::vector<std::string> bsdf_names();
+// The parameter table of the BRDF `name`, or nullopt if there is no such BRDF.
+std::optional<std::span<const ParamSpec>> bsdf_params(std::string_view name);
 // Builds a BRDF by name from validated parameters; throws ParamError naming the closest valid name.
 Bsdf make_bsdf(std::string_view name, const Params& params);
 std::string_view bsdf_name(const Bsdf& b);
+// Whether the BRDF `name` accepts "renormalize": true, and applying it (false if it does not).
+bool bsdf_renormalizes(std::string_view name);
+bool renormalize_bsdf_params(std::string_view name, Params& params);
+// The BRDFs an MTL file can choose (`rendeq_brdf NAME`), and the parameters of one from MTL values
+// (nullopt if `name` has no MTL mapping).
+std::vector<std::string> mtl_bsdf_names();
+std::optional<Params> bsdf_params_from_mtl(std::string_view name, const MtlValues& m);
 
 }  // namespace rendeq

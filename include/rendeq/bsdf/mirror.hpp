@@ -10,25 +10,31 @@ struct Mirror {
   static constexpr std::string_view kName = "mirror";
   static constexpr std::array<ParamSpec, 1> kParams{{
       {"reflectance", ParamKind::kColor, 1.f, "mirror reflectance in [0,1] per channel"}}};
-  // Exponent a mirror becomes in the classic local model (README, "Local models").
+  // Exponent a mirror becomes in the classic local model (docs/local-models.md).
   static constexpr float kLocalShininess = 1000.f;
 
-  Color reflectance{1.f};
+  Color reflectance{param_spec(kParams, "reflectance").default_value};
 
   static Mirror from_params(const Params& p) {
-    Mirror m{p.color("reflectance", 1.f)};
+    Mirror m{p.color(param_spec(kParams, "reflectance"))};
     if (max_component(m.reflectance) > 1.f) throw ParamError("mirror: reflectance > 1 creates energy");
     return m;
   }
-  static std::vector<Params> test_grid();
-  Params params() const;
+  Params params() const { return make_params({{"reflectance", rgb(reflectance)}}); }
+  // The MTL mapping (docs/scene-format.md, "OBJ and MTL"): Ks -> reflectance.
+  static Params from_mtl(const MtlValues& m) { return make_params({{"reflectance", rgb(m.Ks)}}); }
+  // The parameter grid of the statistical tests (docs/brdf-tests.md).
+  static std::vector<Params> test_grid() {
+    return {make_params({{"reflectance", {1.0}}}), make_params({{"reflectance", {0.9, 0.5, 0.1}}})};
+  }
 
-  BsdfFlags flags() const { return is_black(reflectance) ? kNone : kSpecular; }
-  Color eval(const Vec3&, const Vec3&) const { return Color(0.f); }
-  float pdf(const Vec3&, const Vec3&) const { return 0.f; }
-  BsdfSample sample(const Vec3& wo, float /*u_lobe*/, Vec2 /*u*/) const {
+  BsdfFlags flags() const { return is_black(reflectance) ? kNone : kSpecular | kReflection; }
+  Color eval(const Vec3&, const Vec3&, const BsdfContext& = {}) const { return Color(0.f); }
+  float pdf(const Vec3&, const Vec3&, const BsdfContext& = {}) const { return 0.f; }
+  BsdfEval eval_pdf(const Vec3&, const Vec3&, const BsdfContext& = {}) const { return {}; }
+  BsdfSample sample(const Vec3& wo, float /*u_lobe*/, Vec2 /*u*/, const BsdfContext& ctx = {}) const {
     BsdfSample s;
-    if (wo.z <= 0.f) return s;
+    if (wo.z <= 0.f || !ctx.reflects(kSpecular)) return s;
     s.wi = Vec3(-wo.x, -wo.y, wo.z);
     s.weight = reflectance;
     s.pdf = 1.f;
