@@ -4,6 +4,10 @@
 // dimension), so the images must be bit-identical.
 #include <catch2/catch.hpp>
 #include <cstring>
+#include <map>
+#include <nlohmann/json.hpp>
+#include "cli_support.hpp"
+#include "rendeq/io/output.hpp"
 #include "support.hpp"
 
 using namespace rendeq;
@@ -126,12 +130,50 @@ TEST_CASE("effect plan: a scene that needs everything gets the full kernel", "[e
 }
 
 TEST_CASE("the --effects option restricts the plan and rejects unknown effects", "[effects]") {
-  EffectLimits l = parse_effects("no-shadows,max-depth=2,no-specular-chains");
-  CHECK_FALSE(l.shadows);
-  CHECK(l.max_depth == 2);
-  CHECK((l.continue_lobes & kSpecular) == 0);
+  const ParsedEffects e = parse_effects("no-shadows,max-depth=2,no-specular-chains");
+  CHECK_FALSE(e.limits.shadows);
+  CHECK(e.max_depth == 2);
+  CHECK((e.limits.continue_lobes & kSpecular) == 0);
+  CHECK_FALSE(parse_effects("no-shadows").max_depth.has_value());
+  CHECK(parse_effects("max-depth=0").max_depth == 0);
   CHECK_THROWS_WITH(parse_effects("no-shadow"), Catch::Contains("unknown effect 'no-shadow'"));
   CHECK_THROWS(parse_effects("max-depth=x"));
+}
+
+// One depth setting: --max-depth and --effects max-depth=D make RenderSettings::max_depth, the
+// tighter of the two, and the EXR and the stats record that effective depth (--effects max-depth=2
+// alone once recorded -1). The same depth, however given, renders the same pixels.
+TEST_CASE("render: --max-depth and --effects max-depth=D are one setting, recorded as the effective depth",
+          "[effects][cli]") {
+  rendeq::testing::TempDir t("effects-depth");
+  const std::string cmd = "cd '" + t.dir.string() + "' && " + std::string(RENDEQ_BINARY) + " render '" +
+                          source_path("scenes/cornell-box-spheres.json") +
+                          "' -q --resolution 16x16 --spp 2 --seed 1 ";
+  const std::pair<const char*, int> cases[] = {{"", -1},
+                                               {"--max-depth 2", 2},
+                                               {"--effects max-depth=2", 2},
+                                               {"--max-depth 3 --effects max-depth=2", 2},
+                                               {"--effects max-depth=3 --max-depth 2", 2},
+                                               {"--effects no-shadows,max-depth=2 --max-depth -1", 2},
+                                               {"--integrator direct", 1},
+                                               {"--integrator direct --effects max-depth=0", 0}};
+  Image depth2;
+  for (std::size_t i = 0; i < std::size(cases); ++i) {
+    const auto& [args, want] = cases[i];
+    const std::string out = "o" + std::to_string(i);
+    std::string log;
+    const std::string outputs = " -o " + out + ".exr --stats " + out + ".json";
+    const int rc = rendeq::testing::run_command(cmd + args + outputs, &log);
+    INFO(args << ": " << log);
+    REQUIRE(rc == 0);
+    const auto js = nlohmann::json::parse(rendeq::testing::read_text(t.path(out + ".json")));
+    CHECK(js.at("max_depth").get<int>() == want);
+    std::map<std::string, std::string> attrs;
+    const Image img = read_exr(t.path(out + ".exr"), "", &attrs);
+    CHECK(attrs.at("rendeq:max_depth") == std::to_string(want));
+    if (i == 1) depth2 = img;
+    if (want == 2 && i <= 4) CHECK(same_pixels(img, depth2));
+  }
 }
 
 TEST_CASE("effect plan: a restricted continuation names the lobes that continue and why", "[effects]") {
@@ -141,18 +183,19 @@ TEST_CASE("effect plan: a restricted continuation names the lobes that continue 
     return std::string("(absent)");
   };
   auto cornell = load_scene(source_path("scenes/cornell-box-spheres.json"));  // diffuse, glossy, specular
-  EffectPlan p = plan_effects(*cornell, Estimator::kMis, -1, parse_effects("no-specular-chains"));
+  EffectPlan p = plan_effects(*cornell, Estimator::kMis, -1, parse_effects("no-specular-chains").limits);
   CHECK(rule(p) == "diffuse and glossy  (specular chains cut by --effects no-specular-chains)");
   CHECK(p.explain().find("  path continuation: diffuse and glossy  (specular chains cut by --effects "
                          "no-specular-chains)\n") != std::string::npos);
-  p = plan_effects(*cornell, Estimator::kMis, -1, parse_effects("no-glossy-chains,no-specular-chains"));
+  p = plan_effects(*cornell, Estimator::kMis, -1, parse_effects("no-glossy-chains,no-specular-chains").limits);
   CHECK(rule(p) == "diffuse  (glossy and specular chains cut by --effects no-glossy-chains,no-specular-chains)");
-  p = plan_effects(*cornell, Estimator::kMis, -1, parse_effects("no-diffuse-chains,no-glossy-chains,no-specular-chains"));
+  p = plan_effects(*cornell, Estimator::kMis, -1,
+                   parse_effects("no-diffuse-chains,no-glossy-chains,no-specular-chains").limits);
   CHECK(rule(p) == "none  (diffuse, glossy and specular chains cut by --effects "
                    "no-diffuse-chains,no-glossy-chains,no-specular-chains)");
   // A cut that changes nothing says so: a lobe the scene lacks, and paths that end after one bounce.
   auto diffuse_only = load_scene(source_path("scenes/cornell-box.json"));
-  p = plan_effects(*diffuse_only, Estimator::kMis, 1, parse_effects("no-glossy-chains"));
+  p = plan_effects(*diffuse_only, Estimator::kMis, 1, parse_effects("no-glossy-chains").limits);
   CHECK(rule(p) == "diffuse and specular  (glossy chains cut by --effects no-glossy-chains; the scene has no "
                    "glossy lobe, cutting it changes nothing; max depth 1: a path ends with what its first bounce "
                    "finds, the cut changes nothing)");

@@ -79,7 +79,9 @@ RenderResult render_with(const Scene& scene, const std::string& effects, std::ui
   st.spp = kSpp;
   st.seed = seed;
   st.sampler = SamplerKind::kIndependent;
-  st.effects = parse_effects(effects);
+  const ParsedEffects e = parse_effects(effects);
+  st.effects = e.limits;
+  st.max_depth = e.max_depth.value_or(-1);
   return render(scene, st);
 }
 

@@ -109,7 +109,9 @@ std::vector<Row> render_rungs(const LadderArgs& a, const Scene& scene, const Ima
       st.integrator = IntegratorKind::kLocal;
       r = render_local(scene, st, ls);
     } else {
-      st.effects = parse_effects(rung.effects);
+      const ParsedEffects e = parse_effects(rung.effects);
+      st.effects = e.limits;
+      st.max_depth = e.max_depth.value_or(-1);
       r = render(scene, st);
     }
     rows.push_back({&rung, r.stats.seconds, compare_images(r.image, ref), r.image});

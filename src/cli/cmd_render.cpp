@@ -61,20 +61,21 @@ RenderSettings make_settings(const RenderArgs& a) {
   st.spp = a.spp;
   st.seed = a.seed;
   st.sampler = enum_option<SamplerKind>("--sampler", a.sampler);
-  st.max_depth = a.max_depth;
   st.threads = a.threads;
   st.progress = !a.quiet;
   st.time_budget = a.time;
   st.target_error = a.target_error;
   st.debug_nan = a.debug_nan;
   st.general_kernel = a.kernel == "general";
-  if (!a.effects.empty()) {
-    try {
-      st.effects = parse_effects(a.effects);
-    } catch (const std::invalid_argument& e) {
-      throw CLI::ValidationError("--effects", e.what());
-    }
+  ParsedEffects effects;
+  try {
+    effects = parse_effects(a.effects);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--effects", e.what());
   }
+  st.effects = effects.limits;
+  // The one depth setting: --max-depth and --effects max-depth=D, the tighter when both are given.
+  st.max_depth = min_depth(a.max_depth, effects.max_depth.value_or(-1));
   if ((a.time > 0 || a.target_error > 0) && !a.spp_given) st.spp = 0;  // open-ended
   st.adaptive = a.adaptive;
   if (st.integrator == IntegratorKind::kLocal) st.local = make_local_settings(a);
@@ -104,7 +105,7 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
       {"rendeq:render_seconds", std::to_string(res.stats.seconds)},
       {"rendeq:scene", a.scene},
       {"rendeq:integrator", enum_name(st.integrator)},
-      {"rendeq:max_depth", std::to_string(st.max_depth)},
+      {"rendeq:max_depth", std::to_string(depth_limit(st))},
       {"rendeq:version", RENDEQ_VERSION},
       {"rendeq:command_line", command_line()}};
   if (res.stats.resumed_spp > 0) attrs["rendeq:resumed_spp"] = std::to_string(res.stats.resumed_spp);

@@ -6,8 +6,9 @@
 
 namespace rendeq {
 
-EffectLimits parse_effects(const std::string& list) {
-  EffectLimits e;
+ParsedEffects parse_effects(const std::string& list) {
+  ParsedEffects parsed;
+  EffectLimits& e = parsed.limits;
   std::stringstream ss(list);
   std::string tok;
   while (std::getline(ss, tok, ',')) {
@@ -19,8 +20,9 @@ EffectLimits parse_effects(const std::string& list) {
     else if (tok.rfind("max-depth=", 0) == 0) {
       try {
         std::size_t used = 0;
-        e.max_depth = std::stoi(tok.substr(10), &used);
-        if (used != tok.size() - 10 || e.max_depth < 0) throw std::invalid_argument("");
+        const int d = std::stoi(tok.substr(10), &used);
+        if (used != tok.size() - 10 || d < 0) throw std::invalid_argument("");
+        parsed.max_depth = d;
       } catch (const std::exception&) {
         throw std::invalid_argument("--effects: '" + tok + "' needs a depth >= 0");
       }
@@ -30,7 +32,7 @@ EffectLimits parse_effects(const std::string& list) {
                                   "no-specular-chains, max-depth=D)");
     }
   }
-  return e;
+  return parsed;
 }
 
 namespace {
@@ -75,9 +77,10 @@ void plan_scene_contents(const Scene& scene, EffectPlan& p) {
   add_rule(p, "lobes", lobes.str().empty() ? "none" : lobes.str(), "lobes of the materials that shapes use");
 }
 
-// Depth: the tighter of the render's and --effects' limits; 0 when nothing reflects.
-void plan_depth(int max_depth, const EffectLimits& limits, EffectPlan& p) {
-  p.max_depth = min_depth(max_depth, limits.max_depth);
+// Depth: the render's limit (RenderSettings::max_depth, --effects max-depth=D included); 0 when
+// nothing reflects.
+void plan_depth(int max_depth, EffectPlan& p) {
+  p.max_depth = max_depth;
   if (!p.reflects) {
     p.max_depth = 0;
     add_rule(p, "max depth", "0", "no surface reflects light: only emission seen directly contributes");
@@ -204,7 +207,7 @@ void plan_continuation(const EffectLimits& limits, EffectPlan& p) {
 EffectPlan plan_effects(const Scene& scene, Estimator estimator, int max_depth, const EffectLimits& limits) {
   EffectPlan p;
   plan_scene_contents(scene, p);
-  plan_depth(max_depth, limits, p);
+  plan_depth(max_depth, p);
   plan_nee(scene, estimator, p);
   plan_mis(estimator, p);
   plan_shadows(scene, limits, p);

@@ -120,7 +120,11 @@ class SoloShare final : public SampleShare {
 
 }  // namespace
 
-int depth_limit(const RenderSettings& st) { return st.integrator == IntegratorKind::kDirect ? 1 : st.max_depth; }
+// The render's depth limit: st.max_depth (--max-depth and --effects max-depth=D, combined by the
+// caller), and at most 1 for the direct integrator.
+int depth_limit(const RenderSettings& st) {
+  return st.integrator == IntegratorKind::kDirect ? min_depth(1, st.max_depth) : st.max_depth;
+}
 
 EffectPlan render_plan(const Scene& scene, const RenderSettings& st) {
   return plan_effects(scene, st.estimator, depth_limit(st), st.effects);
@@ -165,7 +169,6 @@ Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel*
     su.kp.local = local;
     return su;
   }
-  const int max_depth = depth_limit(st);
   const EffectLimits& limits = st.effects;
   Setup su{render_plan(scene, st), nullptr, {}};
   su.kp.seed = st.seed;
@@ -176,7 +179,7 @@ Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel*
     // Everything on that the estimator defines; only the user's restrictions apply.
     const bool nee = st.estimator != Estimator::kBsdf;
     su.kernel = select_path_kernel(nee, st.estimator == Estimator::kMis, limits.shadows);
-    su.kp.max_depth = min_depth(max_depth, limits.max_depth);
+    su.kp.max_depth = depth_limit(st);
   } else {
     su.kernel = select_path_kernel(su.plan.nee, su.plan.mis, su.plan.shadows);
     su.kp.max_depth = su.plan.max_depth;

@@ -45,7 +45,7 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
     j["adaptive"] = {{"pilot_spp", s.pilot_spp}, {"pilot_seconds", s.pilot_seconds},
                      {"min_pixel_spp", s.min_pixel_spp}, {"max_pixel_spp", s.max_pixel_spp}};
   j["integrator"] = enum_name(st.integrator);
-  j["max_depth"] = st.max_depth;
+  j["max_depth"] = depth_limit(st);  // the effective limit: --max-depth, --effects max-depth=D, direct
   j["estimator"] = enum_name(st.estimator);
   j["resolution"] = {scene.camera.width, scene.camera.height};
   j["scene"] = scene.path;

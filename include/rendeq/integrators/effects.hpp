@@ -8,14 +8,20 @@
 
 namespace rendeq {
 
-// What the user allows (--effects); the plan never enables more than the scene needs.
+// What the user allows (--effects); the plan never enables more than the scene needs. The depth
+// limit is not here: it is RenderSettings::max_depth, the one setting (see ParsedEffects).
 struct EffectLimits {
   bool shadows = true;        // "no-shadows": lights are never occluded (a local-model rung)
-  int max_depth = -1;         // "max-depth=D"
   unsigned continue_lobes = kDiffuse | kGlossy | kSpecular;  // "no-glossy-chains", "no-specular-chains"
 };
+// A parsed --effects list: the restrictions, and the depth of "max-depth=D" if given, which the
+// caller combines with --max-depth (the tighter of the two, min_depth) into RenderSettings::max_depth.
+struct ParsedEffects {
+  EffectLimits limits;
+  std::optional<int> max_depth;  // "max-depth=D", D >= 0
+};
 // Parses a comma-separated --effects list; throws std::invalid_argument naming a bad token.
-EffectLimits parse_effects(const std::string& list);
+ParsedEffects parse_effects(const std::string& list);
 
 // The tighter of two depth limits, -1 meaning unlimited.
 inline int min_depth(int a, int b) { return a < 0 ? b : b < 0 ? a : (a < b ? a : b); }
