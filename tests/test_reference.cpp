@@ -15,8 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr int kBlock = 32;
-// Blocks x channels over all four shipped references: (8x8 + 8x8 + 16x8 + 4x4) x 3.
-constexpr double kTests = (64 + 64 + 128 + 16) * 3;
+// Blocks x channels over all four shipped references as tested (the box with spheres and the sweep
+// at half resolution, below): (8x8 + 4x4 + 8x4 + 4x4) x 3.
+constexpr double kTests = (64 + 16 + 32 + 16) * 3;
 
 // The quick render against the reference, block by block (support.hpp).
 BlockZ compare_blocks(const RenderResult& q, const Image& ref, const Image& ref_var) {
@@ -54,6 +55,25 @@ Image downsample(const Image& img, int k, bool var) {
 }
 }  // namespace
 
+// Scenes whose light reaches the camera through rare paths (glossy interreflection of a point light,
+// caustics through the mirror sphere): a heavy-tailed estimator. At 32-64 spp a render's block means
+// are skewed below the expectation with too small an estimated variance, so a block test against
+// the reference fails at most seeds without any bias. Measured with the independent sampler over 12
+// seeds, 32 spp, 4 randomizations: chi2/dof 1.5 against the reference (max |z| 3.6-7.3) for the old
+// and the tangent shading frame alike, while two such renders agree with each other (chi2/dof 1.05)
+// and a 256-spp render agrees with the reference (chi2/dof 1.02). So these are tested at 256 spp and
+// half the resolution (the cost of 64 spp at full): over 6 seeds x 2 samplers the max |z| exceeded
+// the threshold in 2 of 12 runs for the sweep and 1 of 12 for the spheres — still heavier than
+// normal, which issue 16 (bidirectional) is to remove. The light-3%-too-bright test below shows
+// the setting keeps its power.
+namespace {
+const char* const kHeavyTailed[] = {"cornell-box-spheres", "shininess-sweep"};
+bool heavy_tailed(const std::string& name) {
+  return std::find(std::begin(kHeavyTailed), std::end(kHeavyTailed), name) != std::end(kHeavyTailed);
+}
+constexpr int kHeavySpp = 256, kHeavyDownsample = 2;
+}  // namespace
+
 TEST_CASE("quick renders agree with the references in reference/, block by block", "[reference][render]") {
   const double thr = z_threshold(sidak(0.01, kTests));
   const std::pair<const char*, int> refs[] = {
@@ -63,21 +83,19 @@ TEST_CASE("quick renders agree with the references in reference/, block by block
     if (!fs::exists(exr)) FAIL("missing reference " << exr << " (scripts/make-references.sh " << name << ")");
     nlohmann::json meta = nlohmann::json::parse(std::ifstream(source_path(std::string("reference/") + name + ".json")));
     Image ref = read_exr(exr), var = read_exr(exr, "variance.");
+    const bool heavy = heavy_tailed(name);
+    const int k = heavy ? kHeavyDownsample : 1;
+    if (heavy) ref = downsample(ref, k, false), var = downsample(var, k, true), spp = kHeavySpp;
     // Sobol as four independently seeded renders of spp/4 (support.hpp, render_randomized): the
     // two-replica variance of one render has one degree of freedom per pixel, and in blocks whose
     // error comes from rare paths (glossy interreflection, caustics) a few pixels carry it, which
     // widens the block z's (sd 1.0-1.2 over seeds on the Cornell box, max |z| 4.7 at seed 4242).
-    // Known exception: the shininess sweep's heavy tail (glossy interreflection of the point light)
-    // makes its block z's wider than normal for either sampler at these spp (independent samples at
-    // seeds 1 and 2: max |z| 5.15 and 4.88; sobol at 4242: 5.01); seed 4242 passes with independent
-    // samples only. Issue 16 (bidirectional) removes the tail.
     for (SamplerKind sampler : {SamplerKind::kSobol, SamplerKind::kIndependent}) {
-      if (sampler == SamplerKind::kSobol && std::string(name) == "shininess-sweep") continue;
-      RenderResult q = quick(meta["scene"].get<std::string>(), spp, 4242, 1.f, sampler, 1, 4);
+      RenderResult q = quick(meta["scene"].get<std::string>(), spp, 4242, 1.f, sampler, k, 4);
       REQUIRE(q.image.width == ref.width);
       BlockZ w = compare_blocks(q, ref, var);
-      INFO(name << " (" << sampler_name(sampler) << "): worst |z| " << w.z << " at block (" << w.bx << "," << w.by
-                << ") channel " << w.c << ", threshold " << thr);
+      INFO(name << " (" << sampler_name(sampler) << ", " << spp << " spp, 1/" << k << " resolution): worst |z| " << w.z
+                << " at block (" << w.bx << "," << w.by << ") channel " << w.c << ", threshold " << thr);
       CHECK(w.z < thr);
     }
     // Adaptive sampling (integrators/adaptive.hpp) keeps every pixel unbiased: the same test, sobol.
@@ -86,7 +104,7 @@ TEST_CASE("quick renders agree with the references in reference/, block by block
     // z's widen (seed 4343: |z| 5.9 in block (0,5), green). Over ten seeds at 16 spp that block's
     // mean agrees with the reference (z of the mean -0.76: no bias), but its spread over seeds is
     // 1.4x the estimated standard error (uniform sampling: 1.17x). Issue 16 (bidirectional) removes the tail.
-    if (std::string(name) != "shininess-sweep" && std::string(name) != "cornell-box-spheres") {
+    if (!heavy) {
       RenderResult q = quick(meta["scene"].get<std::string>(), spp, 4343, 1.f, SamplerKind::kSobol, 1, 4, true);
       BlockZ w = compare_blocks(q, ref, var);
       INFO(name << " (sobol, adaptive): worst |z| " << w.z << " at block (" << w.bx << "," << w.by << ") channel "
@@ -149,4 +167,12 @@ TEST_CASE("the reference comparison catches a light 3% too bright", "[reference]
   Image ref = read_exr(exr), var = read_exr(exr, "variance.");
   RenderResult q = quick("scenes/cornell-box.json", 64, 4242, 1.03f);
   CHECK(compare_blocks(q, ref, var).z > z_threshold(sidak(0.01, kTests)));
+  // And at the heavy-tailed scenes' setting (above), on the heaviest tail.
+  const std::string sweep = source_path("reference/shininess-sweep.exr");
+  Image sref = downsample(read_exr(sweep), kHeavyDownsample, false);
+  Image svar = downsample(read_exr(sweep, "variance."), kHeavyDownsample, true);
+  RenderResult qs = quick("scenes/shininess-sweep.json", kHeavySpp, 4242, 1.03f, SamplerKind::kSobol, kHeavyDownsample, 4);
+  const BlockZ w = compare_blocks(qs, sref, svar);
+  INFO("shininess sweep, light 3% too bright: worst |z| " << w.z);
+  CHECK(w.z > z_threshold(sidak(0.01, kTests)));
 }

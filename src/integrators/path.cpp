@@ -19,7 +19,8 @@ namespace {
 constexpr float kMaxSurvival = 0.95f;
 constexpr int kRouletteStartVertex = 1;
 
-// The shading frame of a hit, flipped to the side the ray arrives from (two-sided reflection).
+// The shading frame of a hit (z the shading normal, x along the surface tangent dp/du), flipped to
+// the side the ray arrives from (two-sided reflection).
 struct ShadingPoint {
   Frame frame;
   Vec3 ng;  // geometric normal on the side of wo
@@ -31,7 +32,7 @@ inline bool make_shading_point(const SurfaceHit& hit, const Vec3& wo, ShadingPoi
   if (!(side != 0.f)) return false;  // grazing exactly, or a degenerate (zero-normal) triangle
   float sign = side > 0.f ? 1.f : -1.f;
   sp.ng = sign * hit.ng;
-  sp.frame = Frame::from_z(sign * hit.ns);
+  sp.frame = Frame::from_z_tangent(sign * hit.ns, hit.dpdu);
   sp.wo_local = sp.frame.to_local(wo);
   return sp.wo_local.z > 0.f;  // view direction below the shading horizon: no reflection
 }

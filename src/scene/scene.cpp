@@ -199,6 +199,7 @@ bool intersect(const Scene& s, const Ray& r, SurfaceHit& hit) {
     hit.p = b0 * p0 + b1 * p1 + b2 * p2;
     hit.p_err = interpolation_error(glm::abs(b0 * p0), glm::abs(b1 * p1), glm::abs(b2 * p2));
     hit.ng = m.ng[rh.hit.primID];
+    hit.dpdu = p1 - p0;  // dp/db1 of p = p0 + b1 (p1 - p0) + b2 (p2 - p0): the triangle's own u (no UVs yet)
     hit.ns = shading_normal(m, rh.hit.primID, b0, b1, b2, hit.ng);
     if (!m.n.empty()) {
       // Shading-normal rule (README, "Shading normals"): a view direction above the geometric
@@ -229,6 +230,7 @@ bool intersect(const Scene& s, const Ray& r, SurfaceHit& hit) {
     hit.p = Vec3(sp.center + sp.radius * n);
     hit.p_err = interpolation_error(glm::abs(hit.p), Vec3(0.f), Vec3(0.f));
     hit.ng = hit.ns = Vec3(n);
+    hit.dpdu = Vec3(float(-n.y), float(n.x), 0.f);  // dp/dphi around the z axis [pbrt-v4, sec. 6.2.2], 0 at the poles
     hit.material = sp.material;
     hit.light = sp.light;
   }

@@ -23,6 +23,7 @@ struct SurfaceHit {
   Vec3 p_err{0.f};  // absolute error bound of p, per axis
   Vec3 ng{0.f};     // unit geometric normal (front-face side)
   Vec3 ns{0.f};     // unit shading normal, on the same side as ng
+  Vec3 dpdu{0.f};   // a surface tangent, not unit: dp/du of the shape's parametrisation (the shading frame's x)
   float t = 0.f;
   std::uint32_t material = 0;
   std::int32_t light = -1;
