@@ -49,7 +49,7 @@ target_compile_definitions(rendeq_lib PUBLIC RENDEQ_VERSION="${PROJECT_VERSION}"
 target_link_libraries(rendeq_lib PUBLIC embree OpenEXR::OpenEXR TBB::tbb glm::glm
   nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader CLI11::CLI11 PNG::PNG)
 
-# MPI is optional: rendeq builds and works without it (README, "MPI").
+# MPI is optional: rendeq builds and works without it (docs/distributed.md, "MPI").
 option(RENDEQ_MPI "Build with MPI support when an MPI library is found" ON)
 if(RENDEQ_MPI)
   find_package(MPI COMPONENTS CXX QUIET)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Timed CLI runs of rendeq: medians of paths/s and rays/s from the stats JSON.
 
-  scripts/bench.py speed   [--runs 5]   Cornell box, 256x256, 2 threads (the README's speed figures)
+  scripts/bench.py speed   [--runs 5]   Cornell box, 256x256, 2 threads (the figures of docs/speed.md)
   scripts/bench.py effects [--runs 5]   planned vs general kernel for each effect-plan rule, same run
   scripts/bench.py mpi     [--runs 5]   1 -> 2 threads in one process against 1 -> 2 MPI ranks, same run
   scripts/bench.py sampling [--seeds 5] [--spp 64] [--max-spp 2048] [--scenes cornell-box,cornell-box-spheres]
@@ -37,7 +37,7 @@ sampling: for each scene (scenes/NAME.json, 256x256, 2 threads, estimator mis) a
   previous one) that would not fit in its scene's share of the time left is not started, and the table's
   "sweep" column shows where each sweep ended.
   The default run (2 scenes x 2 samplers x (5 x 64 + 16 + 32 + ... + 2048) spp at 256x256, about
-  1.2e9 camera paths) takes 8 - 9 minutes on 2 idle cores at the README's ~2.9 M paths/s; a smoke
+  1.2e9 camera paths) takes 8 - 9 minutes on 2 idle cores at docs/speed.md's ~2.9 M paths/s; a smoke
   test: --seeds 2 --max-spp 256 (1.6e8 paths, about 1.5 minutes idle), or --scenes cornell-box.
 """
 import argparse, json, math, os, statistics, struct, subprocess, sys, tempfile, time, zlib

@@ -19,9 +19,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -222,6 +224,133 @@ std::vector<std::string> problems_of(const fs::path& file, const std::vector<std
   return problems;
 }
 
+
+// Citations of the docs in comments and help texts: `docs/<page>.md, "<Section>"`, more sections
+// following as `, "<Other>"` or ` and "<Other>"` (in a C++ string literal the quotes are `\"`). The
+// page must exist and each section must be one of its headings: a markdown heading outside code, or
+// a run-in heading, the bold text that opens a paragraph or list item (`**Stats JSON.** ...`,
+// `- <a id="x"></a>**Stopping a render.**`) without its final '.' or ':'. A citation may go on to the
+// next comment line. The README is the front page only: a citation of it (its name, then a quoted
+// section) is an error.
+std::set<std::string> headings(const std::vector<std::string>& lines) {
+  std::set<std::string> out;
+  bool fence = false;
+  for (const auto& line : lines) {
+    if (is_fence(line)) { fence = !fence; continue; }
+    if (fence) continue;
+    std::size_t h = 0;
+    while (h < line.size() && line[h] == '#') ++h;
+    if (h >= 1 && h <= 6 && h < line.size() && line[h] == ' ') out.insert(line.substr(h + 1));
+    std::string s = line.rfind("- ", 0) == 0 ? line.substr(2) : line;
+    if (s.rfind("<a id=\"", 0) == 0 && s.find("</a>") != std::string::npos) s = s.substr(s.find("</a>") + 4);
+    if (s.rfind("**", 0) != 0) continue;
+    const std::size_t end = s.find("**", 2);
+    if (end == std::string::npos) continue;
+    std::string t = s.substr(2, end - 2);
+    if (!t.empty() && (t.back() == '.' || t.back() == ':')) t.pop_back();
+    out.insert(t);
+  }
+  return out;
+}
+
+struct Citation {
+  std::size_t pos;  // where `docs/` starts
+  std::string page;
+  std::vector<std::string> sections;
+  std::string problem;  // not empty: a malformed citation
+};
+
+// The quoted text at s[i] ("X" or \"X\"), i moved past it; false if no quote starts there.
+bool quoted(const std::string& s, std::size_t& i, std::string& text, bool& unclosed) {
+  const std::string q = s.compare(i, 2, "\\\"") == 0 ? "\\\"" : "\"";
+  if (s.compare(i, q.size(), q) != 0) return false;
+  const std::size_t e = s.find(q, i + q.size());
+  unclosed = e == std::string::npos;
+  if (!unclosed) text = s.substr(i + q.size(), e - i - q.size()), i = e + q.size();
+  return true;
+}
+
+// The citations in a text (a `docs/<page>.md,` followed by no quote mentions the page, it cites no section).
+std::vector<Citation> citations(const std::string& line) {
+  static const std::regex start(R"(docs/([A-Za-z0-9_-]+)\.md,)");
+  std::vector<Citation> out;
+  for (auto it = std::sregex_iterator(line.begin(), line.end(), start); it != std::sregex_iterator(); ++it) {
+    Citation c{static_cast<std::size_t>(it->position()), (*it)[1].str(), {}, ""};
+    std::size_t i = static_cast<std::size_t>(it->position() + it->length());
+    for (std::string sep = " "; c.problem.empty() && line.compare(i, sep.size(), sep) == 0;
+         sep = line.compare(i, 2, ", ") == 0 ? ", " : " and ") {
+      std::size_t j = i + sep.size();
+      std::string sec;
+      bool unclosed = false;
+      if (!quoted(line, j, sec, unclosed)) break;
+      if (unclosed) c.problem = "the section's quote is not closed";
+      else c.sections.push_back(sec), i = j;
+    }
+    if (!c.problem.empty() || !c.sections.empty()) out.push_back(c);
+  }
+  return out;
+}
+
+bool cites_readme(const std::string& line) {
+  static const std::regex readme(R"(README([,;]\s*|\s+)\\?"|\(README[;,)]|README,\s*$)");
+  return std::regex_search(line, readme);
+}
+
+// The source files that may cite the docs: src/, include/, tests/, scripts/, fuzz/, CMakeLists.txt.
+std::vector<fs::path> source_files() {
+  std::vector<fs::path> out = {kRoot / "CMakeLists.txt"};
+  const std::set<std::string> ext = {".cpp", ".hpp", ".h", ".py", ".sh", ".txt", ".cmake"};
+  for (const char* d : {"src", "include", "tests", "scripts", "fuzz"})
+    for (const auto& e : fs::recursive_directory_iterator(kRoot / d))
+      if (e.is_regular_file() && ext.count(e.path().extension().string())) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A line with its comment leader (white space, then //, # or *) removed.
+std::string comment_text(const std::string& line) {
+  static const std::regex leader(R"(^\s*(//+|#+|\*+)?\s*)");
+  return std::regex_replace(line, leader, "", std::regex_constants::format_first_only);
+}
+
+// Every bad citation of the docs and every citation of the README in `lines`, as "FILE:LINE: problem".
+std::vector<std::string> citation_problems(const std::string& name, const std::vector<std::string>& lines,
+                                           int& checked) {
+  static const std::regex mention(R"(docs/([A-Za-z0-9_-]+)\.md)");
+  std::vector<std::string> problems;
+  for (std::size_t n = 0; n < lines.size(); ++n) {
+    const std::string& line = lines[n];
+    const std::string where = name + ":" + std::to_string(n + 1) + ": ";
+    if (cites_readme(line)) problems.push_back(where + "cites the README; cite the docs page that holds the section");
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), mention); it != std::sregex_iterator(); ++it)
+      if (!fs::exists(kRoot / "docs" / ((*it)[1].str() + ".md")))
+        problems.push_back(where + "docs/" + (*it)[1].str() + ".md does not exist");
+    // A citation that starts on this line, read on into the next one.
+    const std::string text = n + 1 < lines.size() ? line + " " + comment_text(lines[n + 1]) : line;
+    for (const auto& c : citations(text)) {
+      if (c.pos >= line.size()) continue;  // the next line's
+      if (!c.problem.empty()) {
+        problems.push_back(where + "citation of docs/" + c.page + ".md: " + c.problem);
+        continue;
+      }
+      const fs::path page = kRoot / "docs" / (c.page + ".md");
+      if (!fs::exists(page)) continue;  // said above
+      const auto h = headings(read_lines(page));
+      for (const auto& s : c.sections) {
+        ++checked;
+        if (!h.count(s)) problems.push_back(where + "docs/" + c.page + ".md has no heading \"" + s + "\"");
+      }
+    }
+  }
+  return problems;
+}
+
+// Known problems in files that another change is editing (file, part of the problem's message); each
+// must still be found, so an entry is removed when its file is fixed.
+const std::vector<std::pair<std::string, std::string>> kPending = {
+    {"src/scene/scene.cpp", "cites the README"},                         // "Shading normals": robustness.md
+    {"include/rendeq/bsdf/common.hpp", "cites the README"}};             // "Local models": local-models.md
+
 }  // namespace
 
 TEST_CASE("docs: the reference rule and GitHub's anchors", "[docs]") {
@@ -278,4 +407,72 @@ TEST_CASE("docs: README.md is the front page", "[docs]") {
     INFO("README.md does not link " << rel(f));
     CHECK(text.find(link) != std::string::npos);
   }
+}
+
+TEST_CASE("docs: the citation rule", "[docs]") {
+  const std::string d = "docs/", readme = "READ" "ME";  // split: this file's own text cites nothing
+  auto c = citations("// (" + d + "a.md, \"X y\" and \"Z\"; " + d + "b.md, \"W\")");
+  REQUIRE(c.size() == 2);
+  CHECK(c[0].page == "a");
+  CHECK(c[0].sections == std::vector<std::string>{"X y", "Z"});
+  CHECK(c[1].sections == std::vector<std::string>{"W"});
+  c = citations("\"help (" + d + "a.md, \\\"X\\\", \\\"Y\\\")\"");  // in a string literal
+  REQUIRE(c.size() == 1);
+  CHECK(c[0].sections == std::vector<std::string>{"X", "Y"});
+  CHECK(citations("see " + d + "a.md, the page, and " + d + "b.md").empty());
+  c = citations("// (" + d + "a.md, \"X and");
+  REQUIRE(c.size() == 1);
+  CHECK(c[0].problem.find("not closed") != std::string::npos);
+  CHECK(cites_readme("// (" + readme + ", \"X\")"));
+  CHECK(cites_readme("// (" + readme + " \"X\")"));
+  CHECK(cites_readme("\"(" + readme + ", \\\"X\\\")\""));
+  CHECK(cites_readme("// (" + readme + "; issue 12)"));
+  CHECK(cites_readme("// checkpoints (" + readme + ","));
+  CHECK_FALSE(cites_readme("# The " + readme + "'s first command; " + readme + ".md"));
+  const auto h = headings({"# A b", "```", "# not a heading", "```", "**Run in.** text",
+                           "- <a id=\"x\"></a>**Item** (y)", "text **not** a heading", "  **indented** no"});
+  CHECK(h == std::set<std::string>{"A b", "Run in", "Item"});
+  CHECK(comment_text("   // x // y") == "x // y");
+  CHECK(comment_text("# x") == "x");
+  CHECK(comment_text(" * x") == "x");
+  int checked = 0;
+  const std::vector<std::string> lines = {"// (" + d + "effects.md, \"Effect plan\")",
+                                          "// (" + d + "effects.md, \"Effect plans\")",
+                                          "// " + d + "nowhere.md",
+                                          "// (" + readme + ", \"Effect plan\")",
+                                          "// (" + d + "effects.md, \"The effect",
+                                          "// ladder\"), (" + d + "effects.md,",
+                                          "// \"Effect plan\" and \"Effect ladder\")",
+                                          "// (" + d + "effects.md, \"Effect"};
+  const auto p = citation_problems("f.cpp", lines, checked);
+  CHECK(checked == 5);
+  CHECK(p == std::vector<std::string>{"f.cpp:2: docs/effects.md has no heading \"Effect plans\"",
+                                      "f.cpp:3: " + d + "nowhere.md does not exist",
+                                      "f.cpp:4: cites the README; cite the docs page that holds the section",
+                                      "f.cpp:6: docs/effects.md has no heading \"Effect ladder\"",
+                                      "f.cpp:8: citation of docs/effects.md: the section's quote is not closed"});
+}
+
+TEST_CASE("docs: every docs citation in the code names a page and a heading in it; none cites the README",
+          "[docs]") {
+  int checked = 0;
+  std::vector<std::string> problems;
+  std::vector<bool> seen(kPending.size(), false);
+  for (const auto& f : source_files()) {
+    const std::string name = rel(f);
+    for (const auto& p : citation_problems(name, read_lines(f), checked)) {
+      bool pending = false;
+      for (std::size_t k = 0; k < kPending.size(); ++k)
+        if (p.rfind(kPending[k].first + ":", 0) == 0 && p.find(kPending[k].second) != std::string::npos)
+          pending = seen[k] = true;
+      if (!pending) problems.push_back(p);
+    }
+  }
+  for (std::size_t k = 0; k < kPending.size(); ++k)
+    if (!seen[k])
+      problems.push_back(kPending[k].first + ": no longer has the problem '" + kPending[k].second +
+                         "': remove it from kPending");
+  for (const auto& p : problems) FAIL_CHECK(p);
+  CHECK(problems.empty());
+  CHECK(checked > 50);  // the rule finds the citations (it is not silently matching nothing)
 }

@@ -1,7 +1,7 @@
-// The effect ladder nests (README, "The effect ladder"): each nested rung simulates a superset of the
-// light paths of the one before, and every contribution is non-negative (radiance, BRDFs and cosines
-// are), so its expected image is nowhere darker. And a restriction never biases what it keeps: at max
-// depth 1 every path is direct light, so `no-*-chains` must render the unrestricted image.
+// The effect ladder nests (docs/effects.md, "The effect ladder"): each nested rung simulates a superset
+// of the light paths of the one before, and every contribution is non-negative (radiance, BRDFs and
+// cosines are), so its expected image is nowhere darker. And a restriction never biases what it keeps: at
+// max depth 1 every path is direct light, so `no-*-chains` must render the unrestricted image.
 //
 // Statistics: independent samples (the per-pixel variance of the mean is then the sample variance / N,
 // well estimated), different seeds for the two images of a comparison (independent estimates), block
@@ -153,7 +153,8 @@ TEST_CASE("ladder: at max depth 1 a restricted continuation renders the unrestri
       CHECK(zhi < zcrit);
     }
     // With the same seed, bit for bit: a ray sampled by a lobe that does not continue is still traced
-    // with the same numbers, and at depth 1 every path ends at that ray's hit (README, "Effect plan").
+    // with the same numbers, and at depth 1 every path ends at that ray's hit
+    // (docs/effects.md, "Effect plan").
     RenderResult same = render_with(*s.scene, "max-depth=1,no-diffuse-chains,no-glossy-chains,no-specular-chains", 21);
     CHECK(std::memcmp(same.image.px.data(), full.image.px.data(), full.image.px.size() * sizeof(Color)) == 0);
   }

@@ -1,8 +1,8 @@
-// No silent failures (issue 13; README, "Warnings" and "Errors and exit codes"): output names that do
-// not match their format are refused, a scene no light can reach the camera from warns (stderr and
-// the stats JSON), ignored MTL lines warn with file:line, CLI mistakes get a suggestion, plan
-// decisions have no trailing spaces, and brdf-test --histograms all writes every histogram.
-// Everything happens inside a temporary directory.
+// No silent failures (issue 13; docs/robustness.md, "Warnings" and "Errors and exit codes"): output names
+// that do not match their format are refused, a scene no light can reach the camera from warns (stderr
+// and the stats JSON), ignored MTL lines warn with file:line, CLI mistakes get a suggestion, plan
+// decisions have no trailing spaces, and brdf-test --histograms all writes every histogram. Everything
+// happens inside a temporary directory.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -59,7 +59,7 @@ TEST_CASE("silent: an output whose name is not its format is refused before anyt
                                                                 "name has no extension: name it out.exr");
   expect_refused(run_in(t, "render s.json --spp 1 -q -o o.exr --png p.exr"),
                  "p.exr: --png writes a PNG image (8-bit sRGB), but the name ends in .exr: name it p.png");
-  // --png naming the -o file is refused as the same file (README, "Outputs are never lost").
+  // --png naming the -o file is refused as the same file (docs/rendering.md, "Outputs are never lost").
   expect_refused(run_in(t, "render s.json --spp 1 -q -o o.exr --png o.exr"), "names the same file as the output o.exr");
   // A symlink is judged by the file it writes too.
   fs::create_symlink("pic.png", t.dir / "link.exr");

@@ -1,8 +1,8 @@
-// Outputs are never lost (README; issue 12, items 1, 2, 3, 8, 10): an output never overwrites an input
-// or another output, never replaces a device, FIFO or directory, is written through an exclusive
-// temporary file that is never left behind, and a full disk (EFBIG under RLIMIT_FSIZE) exits 1 with
-// the previous file intact. Everything happens inside a temporary directory (the device node is made
-// there with mknod; the system's /dev is never touched).
+// Outputs are never lost (docs/rendering.md, "Outputs are never lost"; issue 12, items 1, 2, 3, 8,
+// 10): an output never overwrites an input or another output, never replaces a device, FIFO or
+// directory, is written through an exclusive temporary file that is never left behind, and a full
+// disk (EFBIG under RLIMIT_FSIZE) exits 1 with the previous file intact. Everything happens inside a
+// temporary directory (the device node is made there with mknod; the system's /dev is never touched).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>

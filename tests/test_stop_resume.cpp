@@ -1,6 +1,6 @@
-// Stopping and resuming (issue 12, README "Stopping a render", "Checkpoints and resume"): SIGINT and
-// SIGTERM write what is done with its true sample count; a partial records the range it really holds;
-// a checkpoint resumed after kill -9 gives the image of one uninterrupted run, bit for bit; a
+// Stopping and resuming (issue 12, docs/accuracy.md, "Stopping a render", "Checkpoints and resume"):
+// SIGINT and SIGTERM write what is done with its true sample count; a partial records the range it really
+// holds; a checkpoint resumed after kill -9 gives the image of one uninterrupted run, bit for bit; a
 // checkpoint of another render is refused. Every process runs in a temporary directory.
 #include <catch2/catch.hpp>
 #include <fcntl.h>

@@ -77,7 +77,7 @@ bsdftest::TestOptions test_options(const BrdfTestArgs& a) {
   if (opt.all_histograms) check_writable(a.png_dir + "/brdf-test.png");  // a histogram per case: fail now, not per case
   if (!a.json.empty()) {
     check_outputs({a.json}, {});
-    // The histograms' paths go into the JSON, which is UTF-8 (README, "Outputs are never lost").
+    // The histograms' paths go into the JSON, which is UTF-8 (docs/rendering.md, "Outputs are never lost").
     if (utf8_or_escaped(a.png_dir) != a.png_dir)
       throw CLI::ValidationError("--png-dir", utf8_or_escaped(a.png_dir) + " is not valid UTF-8 (its files are named in the --json output)");
   }

@@ -62,7 +62,8 @@ int run(const CompareArgs& a) {
 
 Command add_compare_command(CLI::App& app) {
   auto a = std::make_shared<CompareArgs>();
-  auto* c = app.add_subcommand("compare", "error metrics of image A against reference B (README, \"Comparing images\")");
+  auto* c = app.add_subcommand(
+      "compare", "error metrics of image A against reference B (docs/local-models.md, \"Comparing images\")");
   c->add_option("A", a->a, "image to measure (EXR)")->required()->check(CLI::ExistingFile);
   c->add_option("B", a->ref, "reference image (EXR)")->required()->check(CLI::ExistingFile);
   c->add_option("--heatmap", a->heatmap, "write a false-colour map of |A-B| with a colour bar (PNG)");

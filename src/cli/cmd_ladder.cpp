@@ -1,5 +1,5 @@
 // rendeq ladder: the same scene from the cheapest local model up to full global illumination, each
-// rung's time and error against the full reference (README, "The effect ladder").
+// rung's time and error against the full reference (docs/effects.md, "The effect ladder").
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>

@@ -173,7 +173,7 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   return scene;
 }
 
-// A black image that the warnings before the render did not foresee (README, "Warnings").
+// A black image that the warnings before the render did not foresee (docs/robustness.md, "Warnings").
 void warn_if_black(const RenderArgs& a, Scene& scene, const RenderResult& res) {
   if (res.stats.spp > 0 && is_black_image(res.image) && dark_scene_reason(scene).empty()) {  // else said before
     scene.warnings.push_back(a.scene + ": the image is black (every pixel is 0), with an estimated error of 0");
@@ -184,7 +184,7 @@ void warn_if_black(const RenderArgs& a, Scene& scene, const RenderResult& res) {
 int run(const RenderArgs& a) {
   const bool local = enum_from_name<IntegratorKind>(a.integrator) == IntegratorKind::kLocal;
   auto scene = prepare(a, local);
-  print_warnings(scene->warnings);  // README, "Warnings": also in the stats JSON
+  print_warnings(scene->warnings);  // docs/robustness.md, "Warnings": also in the stats JSON
   RenderSettings st = make_settings(a);
   const std::uint64_t range_end = parse_sample_range(a, st);
   if (a.explain)

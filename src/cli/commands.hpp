@@ -1,7 +1,7 @@
 #pragma once
 // The rendeq subcommands. Each lives in its own cmd_*.cpp and registers itself with add_*_command,
 // returning the function that runs it once the command line is parsed. Exit codes: 0 success,
-// 1 failure during the work, 2 bad usage or bad input (README, "Errors").
+// 1 failure during the work, 2 bad usage or bad input (docs/robustness.md, "Errors and exit codes").
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
@@ -24,7 +24,7 @@ SampleShare* mpi_share();
 // "WxH" for --resolution, each side a whole number in [1, 65536] written in decimal digits only (no
 // sign or spaces; overflow detected); throws CLI::ValidationError naming the option and the value.
 std::pair<int, int> parse_resolution(const std::string& s);
-// Prints each warning as "rendeq: warning: ..." on stderr (escaped; README, "Warnings").
+// Prints each warning as "rendeq: warning: ..." on stderr (escaped; docs/robustness.md, "Warnings").
 void print_warnings(const std::vector<std::string>& warnings);
 // Is every pixel of the image 0 (a render that saw no light)?
 bool is_black_image(const Image& img);

@@ -1,5 +1,5 @@
 #pragma once
-// The reports of rendeq converge (README, "The convergence study"): the CSV of every point, the
+// The reports of rendeq converge (docs/accuracy.md, "The convergence study"): the CSV of every point, the
 // markdown table and summary.json, made from the finished study.
 #include <cstdint>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 #pragma once
 // The options of `rendeq render` and what src/cli/render_samples.cpp does with them: the sample range
-// of a partial render, the key of the samples, checkpoints, resume and partial files (README,
-// "Rendering on many machines", "Checkpoints and resume").
+// of a partial render, the key of the samples, checkpoints, resume and partial files
+// (docs/distributed.md, "Rendering on many machines"; docs/accuracy.md, "Checkpoints and resume").
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
@@ -21,12 +21,12 @@ struct RenderArgs {
   bool quiet = false;
   bool variance = false;
   bool spp_given = false;
-  bool adaptive = false;  // README, "Adaptive sampling"
+  bool adaptive = false;  // docs/path-tracer.md, "Adaptive sampling"
   double time = 0, target_error = 0;
   std::string samples;  // "A:B": a partial render of sample indices [A, B)
   std::string effects, kernel = "planned";
   bool explain = false, debug_nan = false;
-  std::string checkpoint, resume;  // README, "Checkpoints and resume"
+  std::string checkpoint, resume;  // docs/accuracy.md, "Checkpoints and resume"
   double checkpoint_every = 300;
   // --integrator local (docs/local-models.md)
   std::string lighting = "material", shading = "phong", ambient = "scene";

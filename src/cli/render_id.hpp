@@ -1,7 +1,8 @@
 #pragma once
-// What identifies a render's samples, for partial renders, merges and checkpoints (README,
-// "Rendering on many machines", "Checkpoints"): the key hashes the text of every input file and every
-// setting that changes the image; the build id hashes the executable itself.
+// What identifies a render's samples, for partial renders, merges and checkpoints
+// (docs/distributed.md, "Rendering on many machines"; docs/accuracy.md, "Checkpoints and resume"):
+// the key hashes the text of every input file and every setting that changes the image; the build
+// id hashes the executable itself.
 #include <cstdint>
 #include <string>
 #include "rendeq/scene/scene.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// SIGINT and SIGTERM during a command (README, "Stopping a render"). The first one sets the stop
+// SIGINT and SIGTERM during a command (docs/accuracy.md, "Stopping a render"). The first one sets the stop
 // flag: the render stops after the current pass (the first pass is cut and undone) and the command
 // writes what it has with its true sample count, then exits with 128 + the signal's number. A second
 // one exits at once with that code, removing any temporary file being written (outputs are replaced

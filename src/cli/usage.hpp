@@ -1,6 +1,6 @@
 #pragma once
-// Usage errors that say what to type (README, "Errors and exit codes"): an unknown command or option
-// gets the closest valid name, an integer option given a non-integer says so.
+// Usage errors that say what to type (docs/robustness.md, "Errors and exit codes"): an unknown command or
+// option gets the closest valid name, an integer option given a non-integer says so.
 #include <CLI/CLI.hpp>
 #include <string>
 

@@ -1,5 +1,5 @@
 // The effect plan: rules that decide, from the scene alone, which parts of the estimator can
-// contribute, so the render dispatches once to a kernel without the rest (README, "Effect plan").
+// contribute, so the render dispatches once to a kernel without the rest (docs/effects.md, "Effect plan").
 #include "rendeq/integrators/effects.hpp"
 #include <sstream>
 #include <stdexcept>
@@ -203,7 +203,7 @@ void plan_continuation(const EffectLimits& limits, EffectPlan& p) {
 
 }  // namespace
 
-// The steps in order: each may use what the ones before decided (README, "Effect plan").
+// The steps in order: each may use what the ones before decided (docs/effects.md, "Effect plan").
 EffectPlan plan_effects(const Scene& scene, Estimator estimator, int max_depth, const EffectLimits& limits) {
   EffectPlan p;
   plan_scene_contents(scene, p);

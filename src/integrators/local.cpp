@@ -212,7 +212,8 @@ Color LocalModel::lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Ve
       l = L.l;
       E = L.value;
     }
-    if (glm::dot(l, ng) <= 0.f) continue;  // below the geometric surface (README, "Shading normals")
+    // Below the geometric surface (docs/robustness.md, "Shading normals").
+    if (glm::dot(l, ng) <= 0.f) continue;
     float cos_l = glm::dot(l, n);
     if (cos_l <= 0.f) continue;  // max(l.n, 0); no highlight from behind [Foley et al. 1990, sec. 16.1.4]
     // Diffuse max(l.n,0) c_d l_d [Phong 1975, eq. 1; lecture, "Diffuse / Lambertian Reflectance"].

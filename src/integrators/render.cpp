@@ -76,13 +76,13 @@ bool render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, 
           const int b = map ? int(map->count(pixel, std::uint64_t(s1))) : s1;
           for (int s = a; s < b; ++s) {
             BounceSampler film_rng(kp.sampler, kp.seed, pixel, std::uint64_t(s), 0);
-            // Box filter: a uniform position inside the pixel (README, "Pixel reconstruction").
+            // Box filter: a uniform position inside the pixel (docs/path-tracer.md, "Pixel reconstruction").
             const Vec2 j = film_rng.get2(kDimFilmX);
             Ray ray = cam.generate(float(x) + j.x, float(y) + j.y);
             counters.nan_vertex = -1;
             Color L = kernel(scene, kp, pixel, std::uint64_t(s), ray, counters);
             if (!is_finite(L) || L.x < 0.f || L.y < 0.f || L.z < 0.f) {
-              ++nans;  // dropped: counts as a zero sample (README, "Numerical guards")
+              ++nans;  // dropped: counts as a zero sample (docs/robustness.md, "Numerical guards")
               if (debug_nan) {
                 std::lock_guard lock(totals.nan_mutex);
                 NanReport& f = totals.first_nan;

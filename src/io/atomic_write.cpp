@@ -1,4 +1,4 @@
-// Atomic writes (README, "Outputs are never lost"): an exclusive temporary file with a random name
+// Atomic writes (docs/rendering.md, "Outputs are never lost"): an exclusive temporary file with a random name
 // beside the target, written through its descriptor, fsync'ed, renamed into place; removed on every
 // error path, and by remove_pending_temporaries() from a signal handler.
 #include <fcntl.h>

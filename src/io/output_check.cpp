@@ -1,5 +1,5 @@
-// Output checks before a long run (README, "Outputs are never lost"): an output never names an input
-// or another output, is a regular file if it exists, and can be created.
+// Output checks before a long run (docs/rendering.md, "Outputs are never lost"): an output never names an
+// input or another output, is a regular file if it exists, and can be created.
 #include <sys/stat.h>
 #include <cctype>
 #include <cerrno>

@@ -41,7 +41,8 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   j["effect_plan"] = {{"kernel", s.plan.kernel_name()}, {"rules", rules}};
   j["seed"] = st.seed;
   j["sampler"] = sampler_name(st.sampler);
-  if (st.adaptive)  // README, "Adaptive sampling": spp is the mean per pixel, paths include the pilot
+  // docs/path-tracer.md, "Adaptive sampling": spp is the mean per pixel, paths include the pilot.
+  if (st.adaptive)
     j["adaptive"] = {{"pilot_spp", s.pilot_spp}, {"pilot_seconds", s.pilot_seconds},
                      {"min_pixel_spp", s.min_pixel_spp}, {"max_pixel_spp", s.max_pixel_spp}};
   j["integrator"] = enum_name(st.integrator);
@@ -50,7 +51,7 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   j["resolution"] = {scene.camera.width, scene.camera.height};
   j["scene"] = scene.path;
   j["version"] = RENDEQ_VERSION;
-  j["warnings"] = scene.warnings;  // README, "Warnings": [] when there is nothing to say
+  j["warnings"] = scene.warnings;  // docs/robustness.md, "Warnings": [] when there is nothing to say
   make_utf8(j);  // the scene path and names from OBJ/MTL files are bytes
   return j;
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Scene-loader errors (internal to src/scene/): "FILE: PLACE: PROBLEM" on one line, with every
-// control byte and invalid UTF-8 escaped (README, "Errors and exit codes").
+// control byte and invalid UTF-8 escaped (docs/robustness.md, "Errors and exit codes").
 #include <string>
 #include "rendeq/scene/input.hpp"
 #include "rendeq/scene/loader.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // A JSON value with its place in the scene file, for the loader's checks and messages (internal to
-// src/scene/; README, "Errors and exit codes").
+// src/scene/; docs/robustness.md, "Errors and exit codes").
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -18,7 +18,7 @@ namespace rendeq::detail {
 
 using json = nlohmann::json;
 
-// "unknown KIND 'NAME'" with the closest of `names` (README, "Errors and exit codes").
+// "unknown KIND 'NAME'" with the closest of `names` (docs/robustness.md, "Errors and exit codes").
 // `context` follows the name ("unknown key 'x' for a lambert material").
 inline std::string unknown(const std::string& kind, const std::string& name, const std::vector<std::string>& names,
                     const std::string& context = "") {

@@ -1,5 +1,5 @@
-// JSON scene loader (README, "Scene format"). Every error names the file, the place (JSON pointer
-// or line:column) and the problem; unknown keys get the closest valid one; duplicate keys and
+// JSON scene loader (docs/scene-format.md, "Scene format"). Every error names the file, the place (JSON
+// pointer or line:column) and the problem; unknown keys get the closest valid one; duplicate keys and
 // non-finite numbers are refused. The parts: json_node (values and their places), scene_builder
 // (materials, shapes, lights, camera), mesh_shape and obj_text (OBJ and MTL), input (file reading).
 #include <filesystem>

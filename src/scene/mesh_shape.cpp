@@ -1,4 +1,4 @@
-// A mesh shape: an OBJ file with its MTL materials (README, "OBJ and MTL").
+// A mesh shape: an OBJ file with its MTL materials (docs/scene-format.md, "OBJ and MTL").
 #include <map>
 #include <sstream>
 #include "obj_text.hpp"

@@ -13,8 +13,8 @@ namespace rendeq::detail {
 
 namespace {
 
-// The MTL keys rendeq reads (README, "OBJ and MTL"), those that mean nothing lost at their default
-// value, and those it does not read: a line of the last two kinds that changes the material warns
+// The MTL keys rendeq reads (docs/scene-format.md, "OBJ and MTL"), those that mean nothing lost at their
+// default value, and those it does not read: a line of the last two kinds that changes the material warns
 // (once per key and file, with the first line and the count of the others).
 const std::set<std::string> kMtlColours{"Ka", "Kd", "Ks", "Ke", "Kt", "Tf"};
 const std::set<std::string> kMtlScalars{"Ns", "Ni", "d", "Tr", "illum", "Pr", "Pm", "Ps", "Pc", "Pcr", "aniso",

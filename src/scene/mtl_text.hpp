@@ -1,6 +1,7 @@
 #pragma once
-// The checks of an MTL text before tinyobjloader reads it (internal to src/scene/; README, "OBJ and
-// MTL"): errors for what cannot be read, warnings for what is not rendered as written.
+// The checks of an MTL text before tinyobjloader reads it (internal to src/scene/;
+// docs/scene-format.md, "OBJ and MTL"): errors for what cannot be read, warnings for what is not
+// rendered as written.
 #include <string>
 #include <vector>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Reading an OBJ mesh and its MTL files for the scene loader (internal to src/scene/). What
-// tinyobjloader lets through is checked on the text first (README, "Errors and exit codes"); every
-// file is read once, by read_input_file, and tinyobjloader parses the text already read.
+// tinyobjloader lets through is checked on the text first (docs/robustness.md, "Errors and exit codes");
+// every file is read once, by read_input_file, and tinyobjloader parses the text already read.
 #include <tiny_obj_loader.h>
 #include <filesystem>
 #include <set>

@@ -140,7 +140,7 @@ struct Loader {
     v.array(4);
     Mesh m;
     for (std::size_t i = 0; i < 4; ++i) m.p.push_back(tr.point(v.at(i).vec3()));
-    // Split along the v0-v2 diagonal: (v0,v1,v2) and (v0,v2,v3) (README, "Conventions").
+    // Split along the v0-v2 diagonal: (v0,v1,v2) and (v0,v2,v3) (docs/scene-format.md, "shapes").
     m.idx = {0, 1, 2, 0, 2, 3};
     m.material.assign(2, mat);
     add_mesh(std::move(m), {em}, s, true);
@@ -241,8 +241,8 @@ struct Loader {
     if (!(glm::length(glm::cross(glm::normalize(f), cam.up)) > 1e-6f)) c.error("up must not be parallel to the view direction");
   }
 
-  // The shape types: their keys and the function that makes one (README, "Scene format"); a mesh
-  // (no function here) takes its materials from its MTL unless the shape names one.
+  // The shape types: their keys and the function that makes one (docs/scene-format.md, "Scene format"); a
+  // mesh (no function here) takes its materials from its MTL unless the shape names one.
   using ShapeFn = void (Loader::*)(const Node&, const Transform&, std::uint32_t, const std::optional<Emission>&);
   struct ShapeType {
     std::vector<std::string> keys;
@@ -277,7 +277,7 @@ struct Loader {
       if (s.has("material")) mat = material_ref(s);
       shape_mesh(s, tr, mat, em);
     }
-    // The shape's label (README, "Scene format") stays with the one mesh or sphere it made.
+    // The shape's label (docs/scene-format.md, "Scene format") stays with the one mesh or sphere it made.
     if (s.has("name"))
       (k->second.make == &Loader::shape_sphere ? scene.spheres.back().name : scene.meshes.back().name) = s["name"].string();
   }

@@ -1,6 +1,6 @@
 #pragma once
 // The convergence study: error against time for each (estimator, sampler) series at doubling sample
-// counts (README, "What accuracy costs").
+// counts (docs/accuracy.md, "What accuracy costs").
 #include <string>
 #include <vector>
 #include "rendeq/film/image.hpp"

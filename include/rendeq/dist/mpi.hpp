@@ -1,6 +1,6 @@
 #pragma once
 // MPI support (optional at build time: RENDEQ_HAVE_MPI). Under mpirun every rank renders a disjoint
-// part of every pass; rank 0 takes the decisions and receives the exact sums (README, "MPI").
+// part of every pass; rank 0 takes the decisions and receives the exact sums (docs/distributed.md, "MPI").
 #include <memory>
 #include "rendeq/integrators/render.hpp"
 

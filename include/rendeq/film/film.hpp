@@ -5,7 +5,7 @@
 // fractional bits, square with 32), converted exactly from the float's bits (truncating below the
 // resolution). Integer addition is associative, so a pixel's sums are the same whatever the split of
 // its samples into passes, threads, processes or partial renders: the image is bit-identical for any
-// thread count, pass schedule, MPI rank count or merge of sample ranges (README, "Determinism").
+// thread count, pass schedule, MPI rank count or merge of sample ranges (docs/distributed.md, "Determinism").
 // Resolution: 2^-64 (5e-20) for values, 2^-32 for squares; samples above 2^35 (3.4e10) are clamped.
 #include <cstdint>
 #include <cstring>
@@ -99,7 +99,7 @@ class Film {
 };
 
 // Estimated relative RMSE of an image against the truth from its per-pixel variance of the mean:
-// sqrt(mean over pixels and channels of var) / mean of the image (README, "Error metrics").
+// sqrt(mean over pixels and channels of var) / mean of the image (docs/local-models.md, "Comparing images").
 double estimated_relative_rmse(const Image& mean, const Image& variance);
 
 }  // namespace rendeq

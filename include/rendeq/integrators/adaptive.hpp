@@ -1,8 +1,9 @@
 #pragma once
-// Adaptive sample allocation (README, "Adaptive sampling"): a pilot render with its own, independent
-// randomization measures how hard each pixel is; the render then gives pixel i about m_i samples per
-// nominal sample per pixel (mean of m_i = 1), and only these samples make the image. The allocation
-// depends on the pilot alone, never on the samples it weights, so every pixel's mean stays unbiased.
+// Adaptive sample allocation (docs/path-tracer.md, "Adaptive sampling"): a pilot render with its own,
+// independent randomization measures how hard each pixel is; the render then gives pixel i about m_i
+// samples per nominal sample per pixel (mean of m_i = 1), and only these samples make the image. The
+// allocation depends on the pilot alone, never on the samples it weights, so every pixel's mean stays
+// unbiased.
 #include <cstdint>
 #include <vector>
 #include "rendeq/film/film.hpp"

@@ -1,6 +1,7 @@
 #pragma once
 // The effect plan: which light transport a scene can have, worked out before rendering, and the
-// kernel specialised for it (README, "Effect plan").
+// kernel specialised for it (docs/effects.md, "Effect plan").
+#include <optional>
 #include <string>
 #include <vector>
 #include "rendeq/integrators/kinds.hpp"

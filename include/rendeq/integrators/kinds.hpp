@@ -15,7 +15,7 @@ namespace rendeq {
 
 enum class IntegratorKind { kPath, kDirect, kLocal };  // kLocal: the classic local models (local.hpp)
 
-// How the path tracer finds light (README, "Estimators"):
+// How the path tracer finds light (docs/path-tracer.md, "Estimators"):
 //  kMis:  next-event estimation and BSDF sampling, combined by the power heuristic (default);
 //  kNee:  next-event estimation only; emission found by BSDF-sampled rays counts only when seen
 //         directly or through a chain of delta (mirror) bounces;

@@ -1,5 +1,5 @@
 #pragma once
-// The rungs of the effect ladder (README, "The effect ladder"): `rendeq ladder` renders them, and
+// The rungs of the effect ladder (docs/effects.md, "The effect ladder"): `rendeq ladder` renders them, and
 // tests/test_ladder_nesting.cpp checks that the nested rungs do nest.
 #include <string>
 #include <vector>
@@ -12,7 +12,7 @@ struct LadderRung {
   bool local = false;                           // a local model (render_local), not the path tracer
   LocalShading shading = LocalShading::kPhong;  // of a local rung
   std::string effects;                          // --effects of a path-traced rung
-  // A restriction of the full light transport (a subset of its light paths, README "Effect plan");
+  // A restriction of the full light transport (a subset of its light paths, docs/effects.md, "Effect plan");
   // each nested rung simulates a superset of the light paths of the nested rung before it.
   bool nested = false;
 };

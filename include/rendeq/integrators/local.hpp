@@ -37,7 +37,8 @@ struct LocalLight {
   Color intensity(const Vec3& w) const;
 };
 
-// The local coefficients of one material after the mapping (docs/local-models.md, "Mapping").
+// The local coefficients of one material after the mapping (docs/local-models.md, "Mapping the
+// physical scene to the local model").
 struct LocalMaterial {
   Color cd{0.f};  // c_d = kd / pi
   Color cs{0.f};  // c_s = ks * N(sigma) (normalized) or ks (classic)

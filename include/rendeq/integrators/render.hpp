@@ -34,7 +34,7 @@ struct RenderSettings {
   int spp = 16;               // samples per pixel (the most, with a time budget or target error)
   int sample_begin = 0;       // first sample index: renders indices [sample_begin, sample_begin + spp)
   std::uint64_t seed = 0;
-  SamplerKind sampler = SamplerKind::kSobol;  // README, "Random numbers"
+  SamplerKind sampler = SamplerKind::kSobol;  // docs/path-tracer.md, "Random numbers"
   // Adaptive sample allocation (integrators/adaptive.hpp): spp is then the mean per pixel. Needs
   // sample_begin = 0 (the allocation is of the whole range [0, spp)).
   bool adaptive = false;
@@ -77,7 +77,7 @@ struct RenderStats {
   std::uint64_t primary_rays = 0, extension_rays = 0, shadow_rays = 0;
   std::uint64_t nan_samples = 0;      // NaN/Inf/negative samples, dropped (counted as zero)
   std::uint64_t clamped_samples = 0;  // samples above Film::kMaxSample
-  double estimated_rel_error = 0.0;   // estimated relative RMSE (README, "Error metrics")
+  double estimated_rel_error = 0.0;   // estimated relative RMSE (docs/local-models.md, "Comparing images")
   // Adaptive sampling: the pilot's samples per pixel (0: not adaptive) and seconds, and the fewest
   // and most samples a pixel got.
   int pilot_spp = 0;

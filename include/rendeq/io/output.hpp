@@ -1,7 +1,8 @@
 #pragma once
 // Writing images and reports: OpenEXR (linear float RGB), PNG previews and whole files written
-// atomically (README, "Outputs are never lost"): into an exclusive temporary file beside the target,
-// fsync'ed and renamed into place, so an existing output is never half overwritten and no input is.
+// atomically (docs/rendering.md, "Outputs are never lost"): into an exclusive temporary file beside
+// the target, fsync'ed and renamed into place, so an existing output is never half overwritten and no
+// input is.
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -16,8 +17,8 @@ struct IoError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 // A failure while writing an output that passed the checks (disk full, file too large, I/O error).
-// Not derived from IoError: it is a failure during the work, exit code 1 (README, "Errors and exit
-// codes"); the previous file at the path, if any, is left as it was.
+// Not derived from IoError: it is a failure during the work, exit code 1 (docs/robustness.md,
+// "Errors and exit codes"); the previous file at the path, if any, is left as it was.
 struct WriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -31,8 +32,8 @@ void check_writable(const std::string& path);
 // hard links all match. Refuses an output that exists and is not a regular file (device, FIFO,
 // directory, socket). Then check_writable.
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
-// The name says the format (README, "Outputs are never lost"): throws IoError unless `path` ends in
-// `ext` (".exr" or ".png", any case), so `-o out.png` never gets EXR bytes nor `--png x.exr` PNG
+// The name says the format (docs/rendering.md, "Outputs are never lost"): throws IoError unless `path`
+// ends in `ext` (".exr" or ".png", any case), so `-o out.png` never gets EXR bytes nor `--png x.exr` PNG
 // bytes. `option` names the option in the message ("-o", "--png").
 void check_image_name(const std::string& path, const std::string& option, const std::string& ext);
 

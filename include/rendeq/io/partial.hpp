@@ -1,7 +1,7 @@
 #pragma once
 // Partial renders (--samples A:B) and their merge: an EXR whose UINT channels hold the exact
 // per-pixel fixed-point sums of film.hpp, with the sample range and what must match in its header
-// (README, "Rendering on many machines").
+// (docs/distributed.md, "Rendering on many machines").
 #include <cstdint>
 #include <map>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The stats JSON of a render (README, "Stats JSON").
+// The stats JSON of a render (docs/rendering.md, "Stats JSON").
 #include <nlohmann/json.hpp>
 #include <string>
 #include "rendeq/integrators/render.hpp"

@@ -4,7 +4,8 @@
 // Every use of a random number has a fixed slot (Dim) in its bounce, so a kernel that skips work (no
 // NEE, no Russian roulette) draws exactly the same numbers for everything else, and every number is a
 // pure function of (seed, pixel, sample index, bounce, slot): the image does not depend on the thread
-// count, the pass split, the MPI rank count or a merge of sample ranges (README, "Random numbers").
+// count, the pass split, the MPI rank count or a merge of sample ranges
+// (docs/path-tracer.md, "Random numbers").
 //
 //  - independent: each bounce of each sample gets its own PCG32 generator [O'Neill 2014, "PCG: A
 //    Family of Simple Fast Space-Efficient Statistically Good Algorithms for Random Number

@@ -1,6 +1,6 @@
 #pragma once
-// Input safety for the scene loader (README, "Errors and exit codes"): reading an input file without
-// hanging on a FIFO or reading a device forever, echoing input text in messages without control
+// Input safety for the scene loader (docs/robustness.md, "Errors and exit codes"): reading an input file
+// without hanging on a FIFO or reading a device forever, echoing input text in messages without control
 // bytes, and a bounded "did you mean" suggester.
 #include <cstdint>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 #pragma once
-// Loading a scene from JSON (with OBJ/MTL meshes). Format: README, "Scene format".
+// Loading a scene from JSON (with OBJ/MTL meshes). Format: docs/scene-format.md, "Scene format".
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -17,7 +17,7 @@ struct SceneError : std::runtime_error {
 // The largest emitted radiance (emission, MTL Ke, environment), point-light intensity and
 // directional irradiance accepted. A sample is radiance x throughput / pdf in single precision
 // (max 3.4e38); 1e30 leaves eight orders of magnitude for throughput / pdf, where 3e38 made every
-// sample non-finite. Samples above 2^35 are clamped by the film anyway (README, "Determinism").
+// sample non-finite. Samples above 2^35 are clamped by the film anyway (docs/distributed.md, "Determinism").
 inline constexpr double kMaxEmission = 1e30;
 
 struct LoadOptions {

@@ -73,7 +73,8 @@ class Scene {
 
   std::string path;  // the scene file
   std::vector<std::string> inputs;  // every file the scene was read from (scene, meshes, MTLs), as opened
-  std::vector<std::string> warnings;  // what the loader could not render as written, "FILE:LINE: ..." (README, "Warnings")
+  // What the loader could not render as written, "FILE:LINE: ..." (docs/robustness.md, "Warnings").
+  std::vector<std::string> warnings;
   Camera camera;
   std::vector<Material> materials;
   std::vector<Mesh> meshes;

@@ -1,5 +1,5 @@
 #pragma once
-// What can be told from a scene alone that makes its image black (README, "Warnings"): the loader
+// What can be told from a scene alone that makes its image black (docs/robustness.md, "Warnings"): the loader
 // adds it to Scene::warnings, the render prints every warning and writes them to the stats JSON.
 #include <string>
 #include "rendeq/scene/scene.hpp"
