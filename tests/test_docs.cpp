@@ -345,12 +345,6 @@ std::vector<std::string> citation_problems(const std::string& name, const std::v
   return problems;
 }
 
-// Known problems in files that another change is editing (file, part of the problem's message); each
-// must still be found, so an entry is removed when its file is fixed.
-const std::vector<std::pair<std::string, std::string>> kPending = {
-    {"src/scene/scene.cpp", "cites the README"},                         // "Shading normals": robustness.md
-    {"include/rendeq/bsdf/common.hpp", "cites the README"}};             // "Local models": local-models.md
-
 }  // namespace
 
 TEST_CASE("docs: the reference rule and GitHub's anchors", "[docs]") {
@@ -457,21 +451,10 @@ TEST_CASE("docs: every docs citation in the code names a page and a heading in i
           "[docs]") {
   int checked = 0;
   std::vector<std::string> problems;
-  std::vector<bool> seen(kPending.size(), false);
   for (const auto& f : source_files()) {
     const std::string name = rel(f);
-    for (const auto& p : citation_problems(name, read_lines(f), checked)) {
-      bool pending = false;
-      for (std::size_t k = 0; k < kPending.size(); ++k)
-        if (p.rfind(kPending[k].first + ":", 0) == 0 && p.find(kPending[k].second) != std::string::npos)
-          pending = seen[k] = true;
-      if (!pending) problems.push_back(p);
-    }
+    for (const auto& p : citation_problems(name, read_lines(f), checked)) problems.push_back(p);
   }
-  for (std::size_t k = 0; k < kPending.size(); ++k)
-    if (!seen[k])
-      problems.push_back(kPending[k].first + ": no longer has the problem '" + kPending[k].second +
-                         "': remove it from kPending");
   for (const auto& p : problems) FAIL_CHECK(p);
   CHECK(problems.empty());
   CHECK(checked > 50);  // the rule finds the citations (it is not silently matching nothing)

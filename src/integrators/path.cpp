@@ -66,126 +66,135 @@ inline Color continuation_weight(const B& b, unsigned flags, const Vec3& wo, con
   return b.eval(wo, bs.wi, cont) * (bs.wi.z / bs.pdf);
 }
 
-// kNee: next-event estimation. kMis: weight NEE and BSDF-found emission by the power heuristic
-// (without it, BSDF-found emission counts fully when !kNee and not at all when kNee).
-// kShadows: trace shadow rays (otherwise every light is visible).
+// One camera path, vertex by vertex. kNee: next-event estimation. kMis: weight NEE and BSDF-found
+// emission by the power heuristic (without it, BSDF-found emission counts fully when !kNee and not
+// at all when kNee). kShadows: trace shadow rays (otherwise every light is visible).
+template <bool kNee, bool kMis, bool kShadows>
+class PathTracer {
+ public:
+  PathTracer(const Scene& scene, const KernelParams& kp, PathCounters& counters)
+      : scene_(scene), kp_(kp), counters_(counters), cont_{kp.continue_lobes | kReflection | kTransmission} {}
+
+  Color trace(std::uint64_t pixel, std::uint64_t sample, const Ray& camera_ray) {
+    ray_ = camera_ray;
+    for (int depth = 0;; ++depth) {
+      SurfaceHit hit;
+      if (!intersect(scene_, ray_, hit)) {
+        add_environment(depth);
+        break;
+      }
+      const Vec3 wo = -ray_.d;
+      if (hit.light >= 0) add_emission(hit, wo, depth);
+      if (kp_.debug_nan && counters_.nan_vertex < 0 && !is_finite(L_)) counters_.nan_vertex = depth;
+      if (depth == kp_.max_depth) break;
+      if (is_black(beta_)) break;  // sampled by a lobe that does not continue: traced for its emission only
+
+      ShadingPoint sp;
+      if (!make_shading_point(hit, wo, sp)) break;
+      BounceSampler rng(kp_.sampler, kp_.seed, pixel, sample, std::uint32_t(depth));
+      const bool goes_on = std::visit([&](const auto& b) { return scatter(b, hit, sp, rng); },
+                                      scene_.materials[hit.material].bsdf);
+      if (kp_.debug_nan && counters_.nan_vertex < 0 && (!is_finite(L_) || !is_finite(beta_) || !is_finite(beta_le_)))
+        counters_.nan_vertex = depth;
+      if (!goes_on || is_black(beta_le_)) break;
+      if (depth >= kRouletteStartVertex && !survives_roulette(rng)) break;
+      ++counters_.extension_rays;
+    }
+    return L_;
+  }
+
+ private:
+  // The MIS weight of emission found by BSDF sampling, against the light sampling that could have
+  // found it [Veach 1997, sec. 9.2.4].
+  template <class F> float hit_weight(int depth, F&& light_pdf) const {
+    if (depth == 0 || specular_bounce_) return 1.f;
+    if constexpr (!kNee) return 1.f;
+    else if constexpr (!kMis) return 0.f;
+    else return warp::power_heuristic(prev_bsdf_pdf_, light_pdf());
+  }
+  void add_environment(int depth) {
+    if (scene_.environment < 0) return;
+    const Light& env = scene_.lights[scene_.environment];
+    const float w = hit_weight(depth, [&] { return scene_.light_pmf(scene_.environment) * warp::uniform_sphere_pdf(); });
+    L_ += beta_le_ * env.value * w;
+  }
+  void add_emission(const SurfaceHit& hit, const Vec3& wo, int depth) {
+    const Color Le = area_emission(scene_.lights[hit.light], hit.ng, wo);
+    if (is_black(Le)) return;
+    const float w = hit_weight(depth, [&] {
+      return scene_.light_pmf(hit.light) * light_pdf(scene_, hit.light, prev_p_, ray_.d, hit.t, hit.ng);
+    });
+    L_ += beta_le_ * Le * w;
+  }
+
+  // NEE, then BSDF sampling of the continuation; false when the path ends here.
+  template <class B> bool scatter(const B& b, const SurfaceHit& hit, const ShadingPoint& sp, BounceSampler& rng) {
+    const BsdfFlags flags = b.flags();
+    if (flags == kNone) return false;
+    if constexpr (kNee)
+      if (flags & (kDiffuse | kGlossy)) next_event(b, hit, sp, rng);
+    const BsdfSample bs = b.sample(sp.wo_local, rng.get(kDimLobe), rng.get2(kDimBsdfU));
+    if (!bs) return false;
+    const Vec3 wi = sp.frame.to_world(bs.wi);
+    if (glm::dot(wi, sp.ng) <= 0.f) return false;  // would leave through the geometric surface
+    beta_le_ = beta_ * bs.weight;
+    beta_ *= continuation_weight(b, flags, sp.wo_local, bs, cont_);
+    specular_bounce_ = bs.is_delta();
+    prev_bsdf_pdf_ = bs.pdf;
+    prev_p_ = hit.p;
+    ray_ = Ray{offset_ray_origin(hit.p, hit.p_err, sp.ng, wi), wi, kInf};
+    return true;
+  }
+
+  // Next-event estimation: one light chosen by power (none to choose with one light, and no number
+  // drawn), sampled from this point, weighted against BSDF sampling by the power heuristic.
+  template <class B> void next_event(const B& b, const SurfaceHit& hit, const ShadingPoint& sp, BounceSampler& rng) {
+    const int li = scene_.lights.size() == 1 ? 0 : scene_.pick_light(rng.get(kDimLightPick));
+    LightSample ls;
+    if (!sample_light(scene_, li, hit.p, rng.get2(kDimLightU), ls)) return;
+    const BsdfEval fe = eval_cos<kMis>(b, sp, ls.wi);
+    if (is_black(fe.f) || !visible(hit, sp, ls)) return;
+    const float pmf = scene_.light_pmf(li);
+    float w = 1.f;
+    if constexpr (kMis)
+      if (!ls.delta) w = warp::power_heuristic(pmf * ls.pdf, fe.pdf);
+    L_ += beta_ * fe.f * ls.Li * (w / (pmf * ls.pdf));
+  }
+  bool visible(const SurfaceHit& hit, const ShadingPoint& sp, const LightSample& ls) {
+    if constexpr (!kShadows) return true;
+    ++counters_.shadow_rays;
+    const Vec3 o = offset_ray_origin(hit.p, hit.p_err, sp.ng, ls.wi);
+    if (ls.infinite) return !occluded(scene_, o, ls.wi, kInf);
+    const Vec3 pl = ls.delta ? ls.p : offset_ray_origin(ls.p, ls.p_err, ls.n, -ls.wi);
+    return !occluded(scene_, o, pl - o, 1.f - kShadowEpsilon);
+  }
+
+  // From beta_le, not beta: a ray traced only for its emission (beta 0) must survive too.
+  bool survives_roulette(BounceSampler& rng) {
+    const float q = std::min(max_component(beta_le_), kMaxSurvival);
+    if (!(rng.get(kDimRoulette) < q)) return false;
+    beta_ /= q;
+    beta_le_ /= q;
+    return true;
+  }
+
+  const Scene& scene_;
+  const KernelParams& kp_;
+  PathCounters& counters_;
+  const BsdfContext cont_;  // the lobes the path continues by (both sides): the continuation's eval mask
+  // beta: the throughput to the current vertex (its NEE and its continuation); beta_le: that of the
+  // emission the current ray finds, more than beta when only some lobes continue (docs/effects.md, "Effect plan").
+  Color L_{0.f}, beta_{1.f}, beta_le_{1.f};
+  Ray ray_{};
+  bool specular_bounce_ = false;
+  float prev_bsdf_pdf_ = 0.f;
+  Vec3 prev_p_{0.f};
+};
+
 template <bool kNee, bool kMis, bool kShadows>
 Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std::uint64_t sample,
             const Ray& camera_ray, PathCounters& counters) {
-  // beta: the throughput to the current vertex (its NEE and its continuation); beta_le: that of the
-  // emission the current ray finds, more than beta when only some lobes continue (docs/effects.md, "Effect plan").
-  Color L(0.f), beta(1.f), beta_le(1.f);
-  Ray ray = camera_ray;
-  bool specular_bounce = false;
-  float prev_bsdf_pdf = 0.f;
-  Vec3 prev_p(0.f);
-
-  auto hit_weight = [&](auto light_pdf_fn) -> float {
-    if constexpr (!kNee) return 1.f;
-    else if constexpr (!kMis) return 0.f;
-    else return warp::power_heuristic(prev_bsdf_pdf, light_pdf_fn());
-  };
-
-  // The lobes the path continues by (and both sides): the mask of the continuation's eval.
-  const BsdfContext cont{kp.continue_lobes | kReflection | kTransmission};
-
-  for (int depth = 0;; ++depth) {
-    SurfaceHit hit;
-    if (!intersect(scene, ray, hit)) {
-      if (scene.environment >= 0) {
-        const Light& env = scene.lights[scene.environment];
-        float w = 1.f;
-        if (depth > 0 && !specular_bounce)
-          w = hit_weight([&] { return scene.light_pmf(scene.environment) * warp::uniform_sphere_pdf(); });
-        L += beta_le * env.value * w;
-      }
-      break;
-    }
-    const Vec3 wo = -ray.d;
-    if (hit.light >= 0) {
-      const Light& l = scene.lights[hit.light];
-      Color Le = area_emission(l, hit.ng, wo);
-      if (!is_black(Le)) {
-        float w = 1.f;
-        if (depth > 0 && !specular_bounce)
-          w = hit_weight([&] {
-            return scene.light_pmf(hit.light) * light_pdf(scene, hit.light, prev_p, ray.d, hit.t, hit.ng);
-          });
-        L += beta_le * Le * w;
-      }
-    }
-    if (kp.debug_nan && counters.nan_vertex < 0 && !is_finite(L)) counters.nan_vertex = depth;
-    if (depth == kp.max_depth) break;
-    if (is_black(beta)) break;  // sampled by a lobe that does not continue: traced for its emission only
-
-    ShadingPoint sp;
-    if (!make_shading_point(hit, wo, sp)) break;
-    const Bsdf& bsdf = scene.materials[hit.material].bsdf;
-    BounceSampler rng(kp.sampler, kp.seed, pixel, sample, std::uint32_t(depth));
-
-    bool done = std::visit(
-        [&](const auto& b) -> bool {
-          const BsdfFlags flags = b.flags();
-          if (flags == kNone) return true;
-          // Next-event estimation: one light chosen by power, sampled from this point.
-          if constexpr (kNee) {
-            if (flags & (kDiffuse | kGlossy)) {
-              // One light: nothing to choose (and no number to draw).
-              int li = scene.lights.size() == 1 ? 0 : scene.pick_light(rng.get(kDimLightPick));
-              LightSample ls;
-              if (sample_light(scene, li, hit.p, rng.get2(kDimLightU), ls)) {
-                const BsdfEval fe = eval_cos<kMis>(b, sp, ls.wi);
-                if (!is_black(fe.f)) {
-                  bool visible = true;
-                  if constexpr (kShadows) {
-                    ++counters.shadow_rays;
-                    Vec3 o = offset_ray_origin(hit.p, hit.p_err, sp.ng, ls.wi);
-                    if (ls.infinite) {
-                      visible = !occluded(scene, o, ls.wi, kInf);
-                    } else {
-                      Vec3 pl = ls.delta ? ls.p : offset_ray_origin(ls.p, ls.p_err, ls.n, -ls.wi);
-                      visible = !occluded(scene, o, pl - o, 1.f - kShadowEpsilon);
-                    }
-                  }
-                  if (visible) {
-                    float pmf = scene.light_pmf(li);
-                    float w = 1.f;
-                    if constexpr (kMis)
-                      if (!ls.delta) w = warp::power_heuristic(pmf * ls.pdf, fe.pdf);
-                    L += beta * fe.f * ls.Li * (w / (pmf * ls.pdf));
-                  }
-                }
-              }
-            }
-          }
-          // BSDF sampling continues the path.
-          BsdfSample bs = b.sample(sp.wo_local, rng.get(kDimLobe), rng.get2(kDimBsdfU));
-          if (!bs) return true;
-          Vec3 wi = sp.frame.to_world(bs.wi);
-          if (glm::dot(wi, sp.ng) <= 0.f) return true;  // would leave through the geometric surface
-          beta_le = beta * bs.weight;
-          beta *= continuation_weight(b, flags, sp.wo_local, bs, cont);
-          specular_bounce = bs.is_delta();
-          prev_bsdf_pdf = bs.pdf;
-          prev_p = hit.p;
-          ray = Ray{offset_ray_origin(hit.p, hit.p_err, sp.ng, wi), wi, kInf};
-          return false;
-        },
-        bsdf);
-    if (kp.debug_nan && counters.nan_vertex < 0 && (!is_finite(L) || !is_finite(beta) || !is_finite(beta_le)))
-      counters.nan_vertex = depth;
-    if (done || is_black(beta_le)) break;
-
-    if (depth >= kRouletteStartVertex) {
-      // From beta_le, not beta: a ray traced only for its emission (beta 0) must survive too.
-      float q = std::min(max_component(beta_le), kMaxSurvival);
-      if (!(rng.get(kDimRoulette) < q)) break;
-      beta /= q;
-      beta_le /= q;
-    }
-    ++counters.extension_rays;
-  }
-  return L;
+  return PathTracer<kNee, kMis, kShadows>(scene, kp, counters).trace(pixel, sample, camera_ray);
 }
 
 }  // namespace

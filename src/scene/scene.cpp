@@ -202,7 +202,7 @@ bool intersect(const Scene& s, const Ray& r, SurfaceHit& hit) {
     hit.dpdu = p1 - p0;  // dp/db1 of p = p0 + b1 (p1 - p0) + b2 (p2 - p0): the triangle's own u (no UVs yet)
     hit.ns = shading_normal(m, rh.hit.primID, b0, b1, b2, hit.ng);
     if (!m.n.empty()) {
-      // Shading-normal rule (README, "Shading normals"): a view direction above the geometric
+      // Shading-normal rule (docs/robustness.md, "Shading normals"): a view direction above the geometric
       // surface but at or below the shading horizon would see a black seam, so the shading normal
       // is bent towards the geometric one, n' = n + t g with t = (eta - n.wo)/(g.wo), just enough
       // that wo lies above its horizon (n'.wo = eta = 1e-2 g.wo > 0); continuous in wo (t = 0 at

@@ -60,7 +60,8 @@ struct BsdfSample {
   explicit operator bool() const { return pdf > 0.f; }
 };
 
-// The coefficients of the classic local lighting model a BRDF maps to (see README, "Local models").
+// The coefficients of the classic local lighting model a BRDF maps to (docs/local-models.md,
+// "Mapping the physical scene to the local model").
 struct LocalCoefficients {
   Color kd{0.f};          // c_d: diffuse colour (times 1/pi gives the BRDF)
   Color ks{0.f};          // c_s: specular colour
