@@ -4,7 +4,8 @@
 //
 // The rule for a repository path mentioned in the text (in backticks, in a code block or bare): a
 // token that starts, at a word boundary, with one of the tracked top-level directories and a '/'
-// (kTopDirs), or is README.md or CMakeLists.txt, and ends at white space or one of `'"()[]|;,:=.
+// (kTopDirs), or is README.md or CMakeLists.txt, and ends at white space or one of `'"()[]|;,:=#
+// (a link's #anchor is checked by the link rule below).
 // It is relative to the repository root, wherever it is written. Outputs and user files (out/...,
 // build/..., part-*.exr, mesh.obj) do not start with a tracked directory and are not references.
 // Skipped as patterns or placeholders: a token with * { } < > $ "..." or "…", and one with a
@@ -49,7 +50,7 @@ std::vector<std::string> read_lines(const fs::path& p) {
 bool is_fence(const std::string& line) { return line.rfind("```", 0) == 0; }
 
 bool is_terminator(char c) {
-  return std::isspace(static_cast<unsigned char>(c)) || std::string_view("`'\"()[]|;,:=").find(c) !=
+  return std::isspace(static_cast<unsigned char>(c)) || std::string_view("`'\"()[]|;,:=#").find(c) !=
                                                             std::string_view::npos;
 }
 
