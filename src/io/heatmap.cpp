@@ -79,68 +79,42 @@ std::vector<double> colour_bar_ticks(double vmax, int max_intervals) {
   return t;
 }
 
-double write_error_heatmap(const std::string& path, const Image& a, const Image& ref, double vmax) {
-  Image e = abs_error_image(a, ref);
-  const int W = e.width, H = e.height;
-  if (!(vmax > 0.0)) {
-    std::vector<float> v;
-    v.reserve(e.px.size());
-    for (const Color& c : e.px)
-      if (std::isfinite(c.x)) v.push_back(c.x);
-    if (!v.empty()) {
-      std::size_t k = std::min(v.size() - 1, std::size_t(0.99 * double(v.size())));
-      std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
-      vmax = v[k];
-      if (!(vmax > 0.0)) vmax = *std::max_element(v.begin(), v.end());
-    }
-    if (!(vmax > 0.0)) vmax = 1.0;  // identical images: an all-zero map
+namespace {
+
+// The scale's top when none is given: the 99th percentile of the finite errors (one firefly must
+// not wash the map out), else their maximum, else 1 (identical images: an all-zero map).
+double default_vmax(const Image& e) {
+  std::vector<float> v;
+  v.reserve(e.px.size());
+  for (const Color& c : e.px)
+    if (std::isfinite(c.x)) v.push_back(c.x);
+  double vmax = 0.0;
+  if (!v.empty()) {
+    std::size_t k = std::min(v.size() - 1, std::size_t(0.99 * double(v.size())));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+    vmax = v[k];
+    if (!(vmax > 0.0)) vmax = *std::max_element(v.begin(), v.end());
   }
-  // Layout, left to right: the map, a gap, the colour bar (top = vmax, bottom = 0, as tall as the
-  // canvas) with tick marks on its right, the tick labels, a gap, the quantity written upwards. The
-  // map stays at the top left (plot_ladder.py cuts it out by the image's size).
-  const int sc = std::max(1, int(std::lround(H / 128.0)));  // font pixel size: 7 px text up to 191 rows
-  const int gap = 3 * sc, bar = 8 * sc, tick = 2 * sc, text_h = kGlyphH * sc;
-  auto text_w = [&](const std::string& s) { return s.empty() ? 0 : (int(s.size()) * kAdvance - 1) * sc; };
-  // The quantity: the longest wording that fits beside the map, else the shortest (the canvas grows).
-  std::string quantity;
-  for (const char* q : {"MEAN |A-B| OVER RGB", "MEAN |A-B|", "|A-B|"}) {
-    quantity = q;
-    if (text_w(quantity) <= H - 2 * gap) break;
+  return vmax > 0.0 ? vmax : 1.0;
+}
+
+// An 8-bit RGB canvas (background grey 40) with filled blocks and the 5x7 font scaled by sc.
+struct Canvas {
+  int w, h, sc;
+  std::vector<unsigned char> rgb;
+  Canvas(int w_, int h_, int sc_) : w(w_), h(h_), sc(sc_), rgb(std::size_t(w_) * h_ * 3, 40) {}
+  void put(int x, int y, Vec3 c) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return;
+    for (int k = 0; k < 3; ++k) rgb[(std::size_t(y) * w + x) * 3 + k] = (unsigned char)std::lround(255.f * c[k]);
   }
-  const int CH = std::max({H, text_w(quantity) + 2 * gap, 3 * text_h});
-  // Ticks at least 1.7 label heights apart, at most 6 steps; a bar too short for two ticks labels 0 and vmax.
-  std::vector<double> ticks = colour_bar_ticks(vmax, std::min(6, (CH - 1) * 10 / (17 * text_h)));
-  std::vector<std::string> labels;
-  if (ticks.size() < 2) {
-    char top[32];
-    std::snprintf(top, sizeof top, "%.3g", vmax);
-    ticks = {0.0, vmax};
-    labels = {"0", top};
-  } else {
-    for (double t : ticks) labels.push_back(tick_label(t, ticks[1]));
+  void block(int x0, int y0, int bw, int bh, Vec3 c) {
+    for (int y = y0; y < y0 + bh; ++y)
+      for (int x = x0; x < x0 + bw; ++x) put(x, y, c);
   }
-  int lw = 0;
-  for (const std::string& l : labels) lw = std::max(lw, text_w(l));
-  const int bx = W + gap, lx = bx + bar + tick + 2 * sc, qx = lx + lw + gap;  // a tick, a space, its label
-  const int CW = qx + text_h + gap;
-  std::vector<unsigned char> rgb(std::size_t(CW) * CH * 3, 40);
-  auto put = [&](int x, int y, Vec3 c) {
-    if (x < 0 || y < 0 || x >= CW || y >= CH) return;
-    for (int k = 0; k < 3; ++k) rgb[(std::size_t(y) * CW + x) * 3 + k] = (unsigned char)std::lround(255.f * c[k]);
-  };
-  auto block = [&](int x0, int y0, int w, int h, Vec3 c) {
-    for (int y = y0; y < y0 + h; ++y)
-      for (int x = x0; x < x0 + w; ++x) put(x, y, c);
-  };
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      float v = e.at(x, y).x;
-      put(x, y, std::isfinite(v) ? viridis(float(v / vmax)) : Vec3(1.f, 0.f, 1.f));
-    }
-  for (int y = 0; y < CH; ++y) block(bx, y, bar, 1, viridis(CH > 1 ? 1.f - float(y) / float(CH - 1) : 1.f));
-  // upright: left to right from (x0, y0) at the top left; else upwards from (x0, y0) at the bottom left,
-  // the glyphs' tops to the left.
-  auto text = [&](const std::string& s, int x0, int y0, bool upright) {
+  int text_w(const std::string& s) const { return s.empty() ? 0 : (int(s.size()) * kAdvance - 1) * sc; }
+  // upright: left to right from (x0, y0) at the top left; else upwards from (x0, y0) at the bottom
+  // left, the glyphs' tops to the left.
+  void text(const std::string& s, int x0, int y0, bool upright) {
     for (std::size_t i = 0; i < s.size(); ++i) {
       const std::uint8_t* g = glyph(s[i]);
       for (int r = 0; r < kGlyphH; ++r)
@@ -153,14 +127,62 @@ double write_error_heatmap(const std::string& path, const Image& a, const Image&
             block(x0 + across, y0 - along - sc + 1, sc, sc, Vec3(1.f));
         }
     }
-  };
+  }
+};
+
+// The colour bar's ticks and their labels: at least 1.7 label heights apart, at most 6 steps; a bar
+// too short for two ticks labels 0 and vmax.
+void bar_ticks(double vmax, int bar_h, int text_h, std::vector<double>& ticks, std::vector<std::string>& labels) {
+  ticks = colour_bar_ticks(vmax, std::min(6, (bar_h - 1) * 10 / (17 * text_h)));
+  if (ticks.size() < 2) {
+    char top[32];
+    std::snprintf(top, sizeof top, "%.3g", vmax);
+    ticks = {0.0, vmax};
+    labels = {"0", top};
+  } else {
+    for (double t : ticks) labels.push_back(tick_label(t, ticks[1]));
+  }
+}
+
+}  // namespace
+
+double write_error_heatmap(const std::string& path, const Image& a, const Image& ref, double vmax) {
+  const Image e = abs_error_image(a, ref);
+  const int W = e.width, H = e.height;
+  if (!(vmax > 0.0)) vmax = default_vmax(e);
+  // Layout, left to right: the map, a gap, the colour bar (top = vmax, bottom = 0, as tall as the
+  // canvas) with tick marks on its right, the tick labels, a gap, the quantity written upwards. The
+  // map stays at the top left (plot_ladder.py cuts it out by the image's size).
+  const int sc = std::max(1, int(std::lround(H / 128.0)));  // font pixel size: 7 px text up to 191 rows
+  const int gap = 3 * sc, bar = 8 * sc, tick = 2 * sc, text_h = kGlyphH * sc;
+  const Canvas measure(0, 0, sc);
+  // The quantity: the longest wording that fits beside the map, else the shortest (the canvas grows).
+  std::string quantity;
+  for (const char* q : {"MEAN |A-B| OVER RGB", "MEAN |A-B|", "|A-B|"}) {
+    quantity = q;
+    if (measure.text_w(quantity) <= H - 2 * gap) break;
+  }
+  const int CH = std::max({H, measure.text_w(quantity) + 2 * gap, 3 * text_h});
+  std::vector<double> ticks;
+  std::vector<std::string> labels;
+  bar_ticks(vmax, CH, text_h, ticks, labels);
+  int lw = 0;
+  for (const std::string& l : labels) lw = std::max(lw, measure.text_w(l));
+  const int bx = W + gap, lx = bx + bar + tick + 2 * sc, qx = lx + lw + gap;  // a tick, a space, its label
+  Canvas c(qx + text_h + gap, CH, sc);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const float v = e.at(x, y).x;
+      c.put(x, y, std::isfinite(v) ? viridis(float(v / vmax)) : Vec3(1.f, 0.f, 1.f));
+    }
+  for (int y = 0; y < CH; ++y) c.block(bx, y, bar, 1, viridis(CH > 1 ? 1.f - float(y) / float(CH - 1) : 1.f));
   for (std::size_t i = 0; i < ticks.size(); ++i) {
     const int y = int(std::lround((CH - 1) * (1.0 - ticks[i] / vmax)));
-    block(bx + bar, std::clamp(y - sc / 2, 0, CH - sc), tick, sc, Vec3(0.7f));  // grey: not a minus sign
-    text(labels[i], lx, std::clamp(y - text_h / 2, 0, CH - text_h), true);
+    c.block(bx + bar, std::clamp(y - sc / 2, 0, CH - sc), tick, sc, Vec3(0.7f));  // grey: not a minus sign
+    c.text(labels[i], lx, std::clamp(y - text_h / 2, 0, CH - text_h), true);
   }
-  text(quantity, qx, CH / 2 + text_w(quantity) / 2, false);
-  write_png_rgb8(path, CW, CH, rgb);
+  c.text(quantity, qx, CH / 2 + c.text_w(quantity) / 2, false);
+  write_png_rgb8(path, c.w, c.h, c.rgb);
   return vmax;
 }
 
