@@ -1,8 +1,11 @@
-// Hard cases, BRDFs: shininess 1e4, 1e5, 1e6 for Phong and Blinn-Phong (pow underflow/overflow,
+// Hard cases, BRDFs: every BRDF of the list at grazing and degenerate direction pairs; shininess
+// 1e4, 1e5, 1e6 for Phong and Blinn-Phong (pow underflow/overflow,
 // sampling precision near the lobe axis). The albedo stays <= 1 and matches its large-exponent
 // limit: ks cos(theta_o) for modified Phong, ks cos^2(theta_o) for Giesen-normalized Blinn-Phong;
 // rendered highlights stay finite.
 #include <catch2/catch.hpp>
+#include <pcg_random.hpp>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include "rendeq/bsdf/list.hpp"
 #include "rendeq/integrators/render.hpp"
@@ -143,6 +146,41 @@ TEST_CASE("glossy BRDFs stay finite and <= 1 in albedo at grazing angles up to 8
           }
         }
       }
+}
+
+// Every BRDF of the list, at every parameter set of its grid (the extremes of each parameter), at
+// grazing and degenerate direction pairs: wo at 89.999 degrees, wi at the horizon (z = 0), wi = wo,
+// wi = -wo's reflection, wi below the surface: eval, pdf, eval_pdf and sample stay finite and
+// non-negative, and nothing is returned below the horizon. A new BRDF is tested without a line here.
+TEST_CASE("every BRDF of the list stays finite at grazing and degenerate direction pairs", "[hard][brdf][sanitize]") {
+  for_each_bsdf_type([]<class B>() {
+    for (const Params& p : B::test_grid()) {
+      const B b = B::from_params(p);
+      INFO(B::kName << " " << p.to_string());
+      for (double to : {0.0, 60.0, 89.9, 89.999}) {
+        const Vec3 wo = dir_from_theta(to);
+        const Vec3 pairs[] = {wo, Vec3(-wo.x, -wo.y, wo.z), Vec3(1.f, 0.f, 0.f), Vec3(0.f, 1.f, 0.f),
+                              Vec3(0.f, 0.f, 1.f), Vec3(wo.x, wo.y, -wo.z), Vec3(-wo.x, -wo.y, -wo.z)};
+        for (const Vec3& wi : pairs) {
+          const BsdfEval e = b.eval_pdf(wo, wi);
+          CHECK(is_finite(e.f));
+          CHECK(std::isfinite(e.pdf));
+          CHECK(std::min({e.f.x, e.f.y, e.f.z}) >= 0.f);
+          CHECK(e.pdf >= 0.f);
+          if (wi.z < 0.f) CHECK((is_black(e.f) && e.pdf == 0.f));  // reflection only
+        }
+        pcg32 rng(11);
+        for (int i = 0; i < 2000; ++i) {
+          const BsdfSample s = b.sample(wo, to_unit_float(rng()), Vec2(to_unit_float(rng()), to_unit_float(rng())));
+          if (!s) continue;
+          CHECK(is_finite(s.weight));
+          CHECK(std::min({s.weight.x, s.weight.y, s.weight.z}) >= 0.f);
+          CHECK(s.wi.z > 0.f);
+          CHECK(std::isfinite(s.pdf));
+        }
+      }
+    }
+  });
 }
 
 TEST_CASE("rendered highlights at shininess 1e6 are finite and match the limit", "[hard][brdf][sanitize]") {
