@@ -33,6 +33,9 @@ sampling: for each scene (scenes/NAME.json, 256x256, 2 threads, estimator mis) a
      measured errors against the reference, not the renderer's own estimate (--target-error).
   The gain of sobol at equal error is (MSE_ind / MSE_sobol) * (t_ind / t_sobol) at --spp, and the same
   with relMSE (which weights dark pixels more).
+  --sweep-samplers (default: every one of --samplers) restricts step 3 to those samplers, e.g. to
+  measure sobol's time to 1 % without independent sampling's sweep to the same spp (its per-path cost
+  then comes from the fixed-spp runs alone).
   --budget (minutes, default 14, 0: none) caps the whole run: a sweep step (predicted as twice the
   previous one) that would not fit in its scene's share of the time left is not started, and the table's
   "sweep" column shows where each sweep ended.
@@ -249,6 +252,8 @@ def crossing(curve, target):
 
 
 def fmt_time(t, how):
+    if how == "-":
+        return "- (not swept)"
     if how == "~":
         return "not reached" + (f" (~{t:.0f} s)" if t is not None else "")
     return f"{how}{t:.3g} s"
@@ -265,6 +270,9 @@ def sampling(args):
     if samplers[:2] != ["independent", "sobol"] or any(v not in ("sobol+adaptive", "independent+adaptive")
                                                        for v in samplers[2:]):
         sys.exit("--samplers: independent,sobol first, then optionally sobol+adaptive, independent+adaptive")
+    swept = [v.strip() for v in args.sweep_samplers.split(",") if v.strip()] if args.sweep_samplers else samplers
+    if any(v not in samplers for v in swept):
+        sys.exit("--sweep-samplers: a subset of --samplers")
     names = [n.strip() for n in args.scenes.split(",") if n.strip()]
     res = ["--resolution", "256x256", "--threads", "2", "--estimator", "mis"]
     rows, gains = [], []
@@ -307,13 +315,14 @@ def sampling(args):
                     print(f"  {stem}: the sweep stops at {top} spp (--budget)", file=sys.stderr)
                     break
                 t_step = time.monotonic()
-                order = samplers if k % 2 == 0 else samplers[::-1]
+                order = swept if k % 2 == 0 else swept[::-1]
                 r = {s: one(s, spp, 8000000 + spp) for s in order}
-                for s in samplers:
+                for s in swept:
                     curve[s].append((spp, r[s][0]["seconds"], r[s][1][0]))
                     print(f"  {stem} {s:14s} {spp:5d} spp {r[s][0]['seconds']:8.3f} s  rel RMSE {r[s][1][0]:.4g}  "
                           f"relMSE {r[s][1][1]:.4g}", file=sys.stderr)
-                cost.append(r["independent"][0]["paths_per_second"] / r["sobol"][0]["paths_per_second"])
+                if "independent" in r and "sobol" in r:
+                    cost.append(r["independent"][0]["paths_per_second"] / r["sobol"][0]["paths_per_second"])
                 last, top = time.monotonic() - t_step, spp
                 spp, k = spp * 2, k + 1
             ratio = statistics.median(cost)
@@ -326,9 +335,9 @@ def sampling(args):
                 rms = math.sqrt(statistics.fmean(x * x for x in e))
                 summary[s] = (rms, statistics.fmean(q), t)
                 fit = fit_slope(curve[s])
-                rows.append((stem, s, top, None if fit is None else fit[0], rms, min(e), max(e), statistics.fmean(q),
-                             min(q), max(q), t, pps, ratio if s == "sobol" else None, crossing(curve[s], 0.02),
-                             crossing(curve[s], 0.01), noise))
+                rows.append((stem, s, top if curve[s] else 0, None if fit is None else fit[0], rms, min(e), max(e), statistics.fmean(q),
+                             min(q), max(q), t, pps, ratio if s == "sobol" else None, crossing(curve[s], 0.02) if curve[s] else (None, "-"),
+                             crossing(curve[s], 0.01) if curve[s] else (None, "-"), noise))
             ei, qi, ti = summary["independent"]
             for s in samplers[1:]:
                 es, qs, ts = summary[s]
@@ -342,7 +351,7 @@ def sampling(args):
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for (stem, s, top, slope, rms, emin, emax, q, qmin, qmax, t, pps, ratio, c2, c1, noise) in rows:
         print(f"| {stem} | {s} | {rms:.4f} | {emin:.4f} – {emax:.4f} | {q:.4g} | {qmin:.4g} – {qmax:.4g} | {t:.3f} | "
-              f"{pps / 1e6:.2f} M | {'(baseline)' if s == 'independent' else '-' if ratio is None else f'{ratio:.3f}'} | 16–{top} spp | "
+              f"{pps / 1e6:.2f} M | {'(baseline)' if s == 'independent' else '-' if ratio is None else f'{ratio:.3f}'} | {f'16–{top} spp' if top else '-'} | "
               f"{'-' if slope is None else f'{slope:.3f}'} | {fmt_time(*c2)} | {fmt_time(*c1)} |")
     print()
     for stem, s, mse, rel, tr, n, noise in gains:
@@ -358,6 +367,7 @@ ap.add_argument("--spp", type=int, default=64)
 ap.add_argument("--bin", default=BIN, help="the rendeq binary (default: build/rendeq)")
 ap.add_argument("--seeds", type=int, default=5, help="sampling: seeds per sampler at --spp")
 ap.add_argument("--max-spp", type=int, default=2048, help="sampling: top of the 16, 32, ... sweep")
+ap.add_argument("--sweep-samplers", default="", help="sampling: the samplers of the sweep (default: all of --samplers)")
 ap.add_argument("--budget", type=float, default=14,
                 help="sampling: minutes; a sweep step that would not fit is not started (0: no limit)")
 ap.add_argument("--samplers", default="independent,sobol,sobol+adaptive",
