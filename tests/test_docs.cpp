@@ -19,6 +19,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <map>
 #include <regex>
 #include <set>
@@ -150,17 +151,28 @@ std::vector<Link> links(const std::vector<std::string>& lines) {
 }
 
 // The anchors of a page: its headings' slugs (outside code) and explicit <a id="..."> / <a name="...">.
-std::set<std::string> anchors(const std::vector<std::string>& lines) {
-  std::set<std::string> out;
-  std::map<std::string, int> seen;
+// Calls f(line) for every line outside fenced code.
+template <class F> void for_each_prose_line(const std::vector<std::string>& lines, F&& f) {
   bool fence = false;
   for (const auto& line : lines) {
     if (is_fence(line)) { fence = !fence; continue; }
-    if (fence) continue;
-    std::size_t h = 0;
-    while (h < line.size() && line[h] == '#') ++h;
-    if (h >= 1 && h <= 6 && h < line.size() && line[h] == ' ') {
-      const std::string base = slug(line.substr(h + 1));
+    if (!fence) f(line);
+  }
+}
+// The text of a markdown heading line ("## Text"), or nullopt.
+std::optional<std::string> heading_text(const std::string& line) {
+  std::size_t h = 0;
+  while (h < line.size() && line[h] == '#') ++h;
+  if (h >= 1 && h <= 6 && h < line.size() && line[h] == ' ') return line.substr(h + 1);
+  return std::nullopt;
+}
+
+std::set<std::string> anchors(const std::vector<std::string>& lines) {
+  std::set<std::string> out;
+  std::map<std::string, int> seen;
+  for_each_prose_line(lines, [&](const std::string& line) {
+    if (const auto t = heading_text(line)) {
+      const std::string base = slug(*t);
       const int k = seen[base]++;
       out.insert(k == 0 ? base : base + "-" + std::to_string(k));
     }
@@ -172,7 +184,7 @@ std::set<std::string> anchors(const std::vector<std::string>& lines) {
         out.insert(line.substr(i, end - i));
       }
     }
-  }
+  });
   return out;
 }
 
@@ -235,22 +247,17 @@ std::vector<std::string> problems_of(const fs::path& file, const std::vector<std
 // section) is an error.
 std::set<std::string> headings(const std::vector<std::string>& lines) {
   std::set<std::string> out;
-  bool fence = false;
-  for (const auto& line : lines) {
-    if (is_fence(line)) { fence = !fence; continue; }
-    if (fence) continue;
-    std::size_t h = 0;
-    while (h < line.size() && line[h] == '#') ++h;
-    if (h >= 1 && h <= 6 && h < line.size() && line[h] == ' ') out.insert(line.substr(h + 1));
+  for_each_prose_line(lines, [&](const std::string& line) {
+    if (const auto t = heading_text(line)) out.insert(*t);
     std::string s = line.rfind("- ", 0) == 0 ? line.substr(2) : line;
     if (s.rfind("<a id=\"", 0) == 0 && s.find("</a>") != std::string::npos) s = s.substr(s.find("</a>") + 4);
-    if (s.rfind("**", 0) != 0) continue;
+    if (s.rfind("**", 0) != 0) return;
     const std::size_t end = s.find("**", 2);
-    if (end == std::string::npos) continue;
+    if (end == std::string::npos) return;
     std::string t = s.substr(2, end - 2);
     if (!t.empty() && (t.back() == '.' || t.back() == ':')) t.pop_back();
     out.insert(t);
-  }
+  });
   return out;
 }
 
