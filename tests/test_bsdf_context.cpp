@@ -103,35 +103,38 @@ TEST_CASE("bsdf context: masked sampling is the masked mixture's, consistent wit
   });
 }
 
-// The masked pdf is the density of masked sampling: its integral over the hemisphere (stratified
-// quadrature in (cos theta, phi), at exponents <= 10 where 256x256 cells resolve the lobe) equals the
-// fraction of sample() calls under the same mask that return a direction (1 for lobes wholly above
-// the horizon; less for Blinn-Phong's half-vector lobe, whose wide tail reflects below it), within
-// 4 binomial sigma (fixed seed) plus the quadrature's 2e-3.
+// The masked pdf is the density of masked sampling: for every mask that keeps some but not all of a
+// BRDF's lobes, its integral over the sphere equals the fraction of masked sample() calls that return a
+// direction. The integral is estimated by importance sampling from the whole BRDF's sampler (whose pdf
+// the chi-square tests check), E[pdf_mask(wi) / pdf(wi)], so no grid has to resolve the lobe and any
+// lobe width works; the ratio is bounded (at most 1 / the masked lobes' share), so its variance is
+// small. Agreement within 4 sigma of the two estimates combined (fixed seeds), at four outgoing angles.
 TEST_CASE("bsdf context: the masked pdf integrates to the masked sampler's mass", "[bsdf][context]") {
   for_each_bsdf_type([]<class B>() {
     for (const Params& p : B::test_grid()) {
       const B b = B::from_params(p);
-      if (b.flags() & kSpecular) continue;  // a delta pdf has no density
-      if (p.has("shininess") && p.values().at("shininess")[0] > 10.0) continue;
+      const unsigned lobes = b.flags() & kAllLobes;
       INFO(B::kName << " " << p.to_string());
-      const Vec3 wo = glm::normalize(Vec3(0.3f, 0.1f, 0.9f));
-      for (unsigned lobe : {unsigned(kDiffuse), unsigned(kGlossy), unsigned(kDiffuse | kGlossy)}) {
-        if ((b.flags() & lobe) != lobe) continue;
-        const BsdfContext ctx{lobe | kReflection};
-        const int n = 256, m = 20000;
-        double sum = 0.0;
-        for (int i = 0; i < n; ++i)
-          for (int j = 0; j < n; ++j) {
-            const double z = (i + 0.5) / n, phi = 2.0 * M_PI * (j + 0.5) / n, s = std::sqrt(1.0 - z * z);
-            sum += b.pdf(wo, Vec3(float(s * std::cos(phi)), float(s * std::sin(phi)), float(z)), ctx);
+      for (unsigned mask = 1; mask < lobes; ++mask) {
+        if ((mask & ~lobes) || (mask & kSpecular)) continue;  // a strict subset of the BRDF's non-delta lobes
+        const BsdfContext ctx{mask | kReflection};
+        for (double theta : {0.0, 40.0, 75.0, 89.0}) {
+          const Vec3 wo(float(std::sin(theta * M_PI / 180.0)), 0.f, float(std::cos(theta * M_PI / 180.0)));
+          const int m = 40000;
+          Pairs r;
+          double sum = 0.0, sum2 = 0.0;
+          for (int k = 0; k < m; ++k) {
+            const BsdfSample s = b.sample(wo, r.u(), Vec2(r.u(), r.u()));
+            const double x = s && !s.is_delta() ? double(b.pdf(wo, s.wi, ctx)) / s.pdf : 0.0;
+            sum += x, sum2 += x * x;
           }
-        Pairs r;
-        int returned = 0;
-        for (int k = 0; k < m; ++k) returned += bool(b.sample(wo, r.u(), Vec2(r.u(), r.u()), ctx));
-        const double mass = double(returned) / m, sigma = std::sqrt(std::max(mass * (1.0 - mass), 1e-12) / m);
-        INFO("lobes " << lobe << ": sampled mass " << mass);
-        CHECK(sum * 2.0 * M_PI / (double(n) * n) == Approx(mass).margin(4.0 * sigma + 2e-3));
+          const double integral = sum / m, var_i = std::max(sum2 / m - integral * integral, 0.0) / m;
+          int returned = 0;
+          for (int k = 0; k < m; ++k) returned += bool(b.sample(wo, r.u(), Vec2(r.u(), r.u()), ctx));
+          const double mass = double(returned) / m, var_m = mass * (1.0 - mass) / m;
+          INFO("lobes " << mask << ", theta_o " << theta << ": integral " << integral << ", sampled mass " << mass);
+          CHECK(std::abs(integral - mass) <= 4.0 * std::sqrt(var_i + var_m) + 1e-6);
+        }
       }
     }
   });
