@@ -15,13 +15,14 @@
 #include <tuple>
 #include <variant>
 #include "rendeq/bsdf/blinn_phong.hpp"
+#include "rendeq/bsdf/ggx.hpp"
 #include "rendeq/bsdf/lambert.hpp"
 #include "rendeq/bsdf/mirror.hpp"
 #include "rendeq/bsdf/phong.hpp"
 
 namespace rendeq {
 
-using BsdfTypes = std::tuple<Lambert, Phong, BlinnPhong, Mirror>;
+using BsdfTypes = std::tuple<Lambert, Phong, BlinnPhong, Mirror, Ggx>;
 
 namespace detail {
 template <class T> struct ToVariant;

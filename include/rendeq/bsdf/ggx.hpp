@@ -1,0 +1,160 @@
+#pragma once
+// GGX (Trowbridge-Reitz) microfacet conductor [Walter et al. 2007, "Microfacet Models for Refraction
+// through Rough Surfaces", EGSR]:
+//   f = D(h) F(wo.h) G2(wo, wi) / (4 cos(theta_o) cos(theta_i)),  h = (wo + wi) / |wo + wi|,
+// with
+//   D   the GGX distribution [Walter et al. 2007, eq. 33], written with the frame's x/y:
+//       D(h) = 1 / (pi ax ay (hx^2/ax^2 + hy^2/ay^2 + hz^2)^2)  (ax = ay = roughness: isotropic),
+//   F   Schlick's approximation F0 + (1 - F0)(1 - wo.h)^5 [Schlick 1994], F0 = reflectance,
+//   G2  the height-correlated Smith masking-shadowing 1 / (1 + Lambda(wo) + Lambda(wi))
+//       [Heitz 2014, "Understanding the Masking-Shadowing Function in Microfacet-Based BRDFs",
+//       JCGT 3(2), eq. 99], with GGX's Lambda(w) = (-1 + sqrt(1 + a2)) / 2,
+//       a2 = (ax^2 wx^2 + ay^2 wy^2) / wz^2 [Heitz 2014, eq. 86], evaluated as a2 / (2 (1 + sqrt(1 + a2)))
+//       (no cancellation at small roughness or near normal incidence).
+// Sampling: the distribution of visible normals D_wo(h) = G1(wo) max(0, wo.h) D(h) / cos(theta_o)
+// [Heitz 2018, "Sampling the GGX Distribution of Visible Normals", JCGT 7(4), eq. 3 and its listing],
+// wi = reflect(wo, h), so p(wi) = D_wo(h) / (4 |wo.h|) = G1(wo) D(h) / (4 cos(theta_o)) [eq. 17];
+// directions below the horizon are rejected. The weight f cos(theta_i) / p is F G2 / G1(wo) <= F.
+// Everything is computed in double from the float directions: at roughness 1e-3, D reaches 3e5 and
+// the terms (1 - hz^2)/ax^2 and Lambda at grazing angles would lose their digits in float.
+// Single scattering loses energy at high roughness (no multiple-scattering compensation), so the
+// tester has no reference albedo for it. A black reflectance is a black surface (flags() = kNone,
+// f = 0), not Schlick's grazing reflection of F0 = 0.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include "rendeq/bsdf/common.hpp"
+
+namespace rendeq {
+
+struct Ggx {
+  static constexpr std::string_view kName = "ggx";
+  static constexpr std::array<ParamSpec, 2> kParams{{
+      {"roughness", ParamKind::kScalar, 0.3f, "GGX alpha in (0, 1] (alpha = 0 is a mirror: use `mirror`)"},
+      {"reflectance", ParamKind::kColor, 0.9f, "Schlick F0 (normal-incidence reflectance) in [0,1] per channel"}}};
+
+  float alpha = param_spec(kParams, "roughness").default_value;
+  Color f0{param_spec(kParams, "reflectance").default_value};
+
+  static Ggx from_params(const Params& p) {
+    Ggx g;
+    g.alpha = p.scalar(param_spec(kParams, "roughness"));
+    g.f0 = p.color(param_spec(kParams, "reflectance"));
+    if (!(g.alpha > 0.f))
+      throw ParamError("ggx: roughness must be > 0 (the GGX lobe degenerates to a delta at 0: use `mirror`)");
+    if (g.alpha > 1.f) throw ParamError("ggx: roughness > 1 is outside GGX's range (0, 1]");
+    if (max_component(g.f0) > 1.f) throw ParamError("ggx: reflectance > 1 creates energy");
+    return g;
+  }
+  Params params() const { return make_params({{"roughness", {alpha}}, {"reflectance", rgb(f0)}}); }
+  // The parameter grid of the statistical tests (docs/brdf-tests.md): roughness from nearly a mirror
+  // (1e-3) to the widest lobe (1), white (F = 1: only G2 loses energy) and copper-like F0.
+  static std::vector<Params> test_grid() {
+    std::vector<Params> g;
+    for (double a : {0.001, 0.01, 0.1, 0.3, 0.6, 1.0}) {
+      g.push_back(make_params({{"roughness", {a}}, {"reflectance", {1.0}}}));
+      g.push_back(make_params({{"roughness", {a}}, {"reflectance", {0.95, 0.64, 0.54}}}));
+    }
+    return g;
+  }
+
+  BsdfFlags flags() const { return is_black(f0) ? kNone : kGlossy | kReflection; }
+
+  Color eval(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const { return eval_pdf(wo, wi, ctx).f; }
+  float pdf(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const { return eval_pdf(wo, wi, ctx).pdf; }
+  // f and pdf from one half vector, one D and one pair of Lambdas.
+  BsdfEval eval_pdf(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const {
+    Terms t;
+    if (!active(wo, ctx) || !terms(wo, wi, t)) return {};
+    BsdfEval r;
+    r.f = fresnel(t.cos_h) * float(t.d * t.g2 / (4.0 * double(wo.z) * double(wi.z)));
+    r.pdf = float(t.d / ((1.0 + t.lambda_o) * 4.0 * double(wo.z)));  // G1(wo) D / (4 cos_o)
+    return r;
+  }
+  BsdfSample sample(const Vec3& wo, float /*u_lobe*/, Vec2 u, const BsdfContext& ctx = {}) const {
+    if (!active(wo, ctx)) return BsdfSample{};
+    const DVec3 h = sample_visible_normal(DVec3(wo), u);
+    const DVec3 wod(wo);
+    const Vec3 wi = Vec3(2.0 * glm::dot(wod, h) * h - wod);
+    // The record is that of the float direction returned, so that it equals eval_pdf(wo, wi).
+    Terms t;
+    if (!(wi.z > 0.f) || !terms(wo, wi, t)) return BsdfSample{};  // below the horizon: rejected
+    BsdfSample s;
+    s.wi = wi;
+    s.pdf = float(t.d / ((1.0 + t.lambda_o) * 4.0 * double(wo.z)));
+    if (!(s.pdf > 0.f) || !std::isfinite(s.pdf)) return BsdfSample{};
+    s.weight = fresnel(t.cos_h) * float((1.0 + t.lambda_o) * t.g2);  // F G2 / G1(wo)
+    s.lobe = kGlossy;
+    return s;
+  }
+
+  // The classic local model [docs/local-models.md]: no diffuse term, c_s = F0, and a Blinn-Phong
+  // (half-vector) exponent from the Beckmann/Phong correspondence n = 2 / alpha^2 - 2 [Walter et al.
+  // 2007, sec. 5.2] (GGX and Beckmann agree near the peak for the same alpha), clamped to n >= 0
+  // (alpha = 1 gives 0, a constant lobe).
+  LocalCoefficients local() const {
+    const double a = alpha;
+    return {Color(0.f), f0, float(std::max(0.0, 2.0 / (a * a) - 2.0)), true};
+  }
+  // Tester hook (bsdf/testing.hpp): the lobe is sampled through the half vector; histogram h around
+  // the normal (where D peaks), with d(omega_i) = 4 |wo.h| d(omega_h).
+  static constexpr bool kHalfVectorLobe = true;
+
+ private:
+  struct Terms {
+    double d = 0.0, g2 = 0.0, lambda_o = 0.0, cos_h = 0.0;
+  };
+  bool active(const Vec3& wo, const BsdfContext& ctx) const {
+    return wo.z > 0.f && ctx.reflects(kGlossy) && !is_black(f0);
+  }
+  // Smith's Lambda for GGX, in the frame's x/y [Heitz 2014, eq. 86]; w.z > 0.
+  double lambda(const DVec3& w) const {
+    const double ax = alpha, ay = alpha;
+    const double a2 = (ax * ax * w.x * w.x + ay * ay * w.y * w.y) / (w.z * w.z);
+    return a2 / (2.0 * (1.0 + std::sqrt(1.0 + a2)));  // (sqrt(1 + a2) - 1) / 2 without cancellation
+  }
+  // The GGX distribution of the unit half vector h [Walter et al. 2007, eq. 33].
+  double distribution(const DVec3& h) const {
+    const double ax = alpha, ay = alpha;
+    const double e = h.x * h.x / (ax * ax) + h.y * h.y / (ay * ay) + h.z * h.z;
+    return 1.0 / (M_PI * ax * ay * e * e);
+  }
+  Color fresnel(double cos_h) const {
+    const double m = std::clamp(1.0 - cos_h, 0.0, 1.0), m2 = m * m;
+    const float w = float(m2 * m2 * m);
+    return f0 + (Color(1.f) - f0) * w;
+  }
+  // h, D, the Lambdas and G2 of a pair of directions above the horizon; false when f = 0. Symmetric
+  // in wo and wi to the last bit (sums of two terms; wo.h and wi.h averaged), so f is reciprocal.
+  bool terms(const Vec3& wo, const Vec3& wi, Terms& t) const {
+    if (!(wo.z > 0.f) || !(wi.z > 0.f)) return false;
+    const DVec3 o(wo), i(wi);
+    DVec3 h = o + i;
+    const double len = glm::length(h);
+    if (!(len > 1e-12)) return false;
+    h /= len;
+    t.cos_h = 0.5 * (glm::dot(o, h) + glm::dot(i, h));
+    if (!(t.cos_h > 0.0)) return false;
+    t.d = distribution(h);
+    t.lambda_o = lambda(o);
+    t.g2 = 1.0 / (1.0 + t.lambda_o + lambda(i));
+    return std::isfinite(t.d) && t.d > 0.0;
+  }
+  // A visible normal for wo (wo.z > 0) [Heitz 2018, listing 1]: stretch wo to the hemisphere
+  // configuration, sample a point on the projected hemisphere, unstretch.
+  DVec3 sample_visible_normal(const DVec3& wo, Vec2 u) const {
+    const double ax = alpha, ay = alpha;
+    const DVec3 vh = glm::normalize(DVec3(ax * wo.x, ay * wo.y, wo.z));
+    const double lensq = vh.x * vh.x + vh.y * vh.y;
+    const DVec3 t1 = lensq > 0.0 ? DVec3(-vh.y, vh.x, 0.0) / std::sqrt(lensq) : DVec3(1.0, 0.0, 0.0);
+    const DVec3 t2 = glm::cross(vh, t1);
+    const double r = std::sqrt(double(u.x)), phi = 2.0 * M_PI * double(u.y);
+    const double p1 = r * std::cos(phi), s = 0.5 * (1.0 + vh.z);
+    const double p2 = (1.0 - s) * std::sqrt(std::max(0.0, 1.0 - p1 * p1)) + s * r * std::sin(phi);
+    const DVec3 nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
+    return glm::normalize(DVec3(ax * nh.x, ay * nh.y, std::max(0.0, nh.z)));
+  }
+};
+
+}  // namespace rendeq
