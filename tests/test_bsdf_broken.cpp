@@ -96,6 +96,25 @@ struct BlinnPhongMissingJacobian : BlinnPhong {
   }
 };
 
+// GGX whose pdf is that of the half vector, without the Jacobian 1/(4 |wo.h|) of the reflection map
+// [Walter et al. 2007, eq. 14; issue 14's broken variant] (weight computed from that pdf).
+struct GgxMissingJacobian : Ggx {
+  static constexpr std::string_view kName = "ggx_missing_jacobian";
+  static GgxMissingJacobian from_params(const Params& p) { return {Ggx::from_params(p)}; }
+  float pdf(const Vec3& wo, const Vec3& wi) const {
+    const Vec3 h = glm::normalize(wo + wi);
+    return Ggx::pdf(wo, wi) * 4.f * std::abs(glm::dot(wo, h));
+  }
+  BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u) const {
+    BsdfSample s = Ggx::sample(wo, u_lobe, u);
+    if (!s) return s;
+    s.pdf = pdf(wo, s.wi);
+    if (!(s.pdf > 0.f)) return BsdfSample{};
+    s.weight = eval(wo, s.wi) * (s.wi.z / s.pdf);
+    return s;
+  }
+};
+
 // Phong with cos(alpha) = normalize(r).wi in float, r the mirror of wo: the defensive normalization
 // rounds differently for wo and wi, so this is not reciprocal at high exponents (the symmetric form
 // 2 (n.wo)(n.wi) - wo.wi is).
@@ -235,6 +254,13 @@ std::string rows(const std::vector<CaseResult>& res) {
   for (const auto& r : res) os << table_row(r) << "\n";
   return os.str();
 }
+Params ggx(double roughness) {
+  Params p;
+  p.set("roughness", {roughness});
+  p.set("reflectance", {1.0});
+  return p;
+}
+
 TestOptions options(std::vector<double> thetas = {0.0, 60.0, 89.9}) {
   TestOptions o;  // family size: the whole suite's T, as for the built-in BRDFs
   o.thetas_deg = std::move(thetas);
@@ -280,6 +306,16 @@ TEST_CASE("a pdf missing a normalization factor fails the mass and chi-square te
   INFO(rows(jac));
   for (const auto& r : jac) CHECK(flagged(r, "mass"));
   for (const auto& r : jac) CHECK(flagged(r, "chi2"));
+}
+
+TEST_CASE("GGX without the reflection Jacobian fails the mass and chi-square tests", "[bsdf][power]") {
+  auto res = run_bsdf_tests<GgxMissingJacobian>({ggx(0.01), ggx(0.3), ggx(1.0)}, options());
+  REQUIRE(res.size() == 9);  // 3 parameter sets x 3 angles (0, 60, 89.9 degrees)
+  for (const auto& r : res) {
+    INFO(r.params << " theta " << r.theta_deg);
+    CHECK(flagged(r, "mass"));
+    CHECK(flagged(r, "chi2"));
+  }
 }
 
 TEST_CASE("a BRDF that is not reciprocal fails the reciprocity test", "[bsdf][power]") {
@@ -351,6 +387,7 @@ TEST_CASE("report: the tester's verdicts on the broken variants", "[.][bsdf][rep
   show(run_bsdf_tests<PhongSampler10Percent>({glossy(0, 1, 1e3), glossy(0, 1, 1e4), glossy(0.8, 0.2, 1e4)}, options()));
   show(run_bsdf_tests<PhongPdfMissingNorm>({glossy(0, 1, 10), glossy(0.5, 0.5, 100), glossy(0.8, 0.2, 1e4)}, options()));
   show(run_bsdf_tests<BlinnPhongMissingJacobian>({glossy(0, 1, 10), glossy(0.5, 0.5, 1000)}, options()));
+  show(run_bsdf_tests<GgxMissingJacobian>({ggx(0.01), ggx(0.3), ggx(1.0)}, options()));
   show(run_bsdf_tests<PhongAsymmetric>({glossy(0, 1, 1e4), glossy(0.5, 0.5, 1e6)}, options()));
   show(run_bsdf_tests<PhongCosineInEval>({glossy(0, 1, 1), glossy(0.5, 0.5, 100)}, options()));
   show(run_bsdf_tests<BlinnPhongRtrFactor>({glossy(0, 1, 1), glossy(0, 1, 10), glossy(0, 1, 100), glossy(0, 1, 1000)},
