@@ -61,6 +61,13 @@ TEST_CASE("bsdf registry: defaults come from the parameter table only", "[bsdf][
       for (double v : def.values().at(s.name)) CHECK(float(v) == s.default_value);
       CHECK(std::string(s.doc).size() > 0);
     }
+    // A default-constructed BRDF is the one built from no parameters, derived state included.
+    const B a{}, b = B::from_params(Params{});
+    for (const Vec3& wi : {Vec3(0.f, 0.f, 1.f), glm::normalize(Vec3(0.3f, 0.2f, 0.9f)), glm::normalize(Vec3(-0.6f, 0.f, 0.8f))}) {
+      const Vec3 wo = glm::normalize(Vec3(0.3f, -0.1f, 0.9f));
+      CHECK(a.eval(wo, wi) == b.eval(wo, wi));
+      CHECK(a.pdf(wo, wi) == b.pdf(wo, wi));
+    }
     // params() round-trips through from_params.
     for (const Params& p : B::test_grid()) CHECK(B::from_params(B::from_params(p).params()).params().to_string() ==
                                                  B::from_params(p).params().to_string());

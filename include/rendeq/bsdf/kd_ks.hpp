@@ -27,8 +27,8 @@ struct KdKsMixture {
 
   Color kd{param_spec(kParams, "kd").default_value}, ks{param_spec(kParams, "ks").default_value};
   float n = param_spec(kParams, "shininess").default_value;
-  float p_spec = 0.5f;  // probability of sampling the glossy lobe: its share of the luminance
-  float norm = 0.f;     // Self::normalization(n), once
+  float p_spec = 0.5f;  // probability of sampling the glossy lobe: its share of the luminance (kd = ks here)
+  float norm = float(Self::normalization(param_spec(kParams, "shininess").default_value));  // once per n
 
   // kd + ks <= 1 per channel is sufficient for energy conservation [Lafortune & Willems 1994, sec. 3].
   static Self from_params(const Params& p) {
