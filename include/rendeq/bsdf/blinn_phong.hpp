@@ -26,19 +26,7 @@ struct BlinnPhong : KdKsMixture<BlinnPhong> {
     omc = 0.5 * (hd.x * hd.x + hd.y * hd.y + (hd.z - 1.0) * (hd.z - 1.0));
     return true;
   }
-  // The specular lobe without ks: c(n) cos^n theta_h.
-  float lobe(const Vec3& wo, const Vec3& wi) const {
-    Vec3 h;
-    double omc;
-    return half(wo, wi, h, omc) ? norm * warp::pow_cos_from_one_minus(omc, n) : 0.f;
-  }
-  float lobe_pdf(const Vec3& wo, const Vec3& wi) const {
-    Vec3 h;
-    double omc;
-    if (!half(wo, wi, h, omc)) return 0.f;
-    float d = glm::dot(wo, h);
-    return d > 0.f ? warp::power_cosine_pdf(omc, n) / (4.f * d) : 0.f;
-  }
+  // The specular lobe without ks, c(n) cos^n theta_h, and its sampling pdf p_h / (4 wo.h).
   BsdfEval lobe_eval_pdf(const Vec3& wo, const Vec3& wi) const {
     Vec3 h;
     double omc;

@@ -6,9 +6,8 @@
 // KdKsMixture<Self> (CRTP) and defines only its lobe:
 //   static constexpr std::string_view kName;  static constexpr bool kBlinn (its local model);
 //   static double normalization(double n);    the lobe's factor, so that lobe = norm * shape
-//   float lobe(wo, wi) const;                 the lobe without ks
-//   float lobe_pdf(wo, wi) const;             solid-angle pdf of sample_lobe
-//   BsdfEval lobe_eval_pdf(wo, wi) const;     both, from one evaluation of the lobe's geometry
+//   BsdfEval lobe_eval_pdf(wo, wi) const;     the lobe without ks (in f.x) and the solid-angle pdf of
+//                                             sample_lobe, from one evaluation of the lobe's geometry
 //   Vec3 sample_lobe(wo, u) const;            a direction drawn from the lobe (may be below the horizon)
 #include <array>
 #include <cmath>
@@ -71,22 +70,9 @@ struct KdKsMixture {
     return BsdfFlags((is_black(kd) ? 0u : unsigned(kDiffuse)) | (is_black(ks) ? 0u : unsigned(kGlossy)) |
                      (is_black(kd) && is_black(ks) ? 0u : unsigned(kReflection)));
   }
-  // The masked terms of f (kDiffuse: kd/pi, kGlossy: the ks term); lobe() only when its term is asked.
-  Color eval(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const {
-    if (wo.z <= 0.f || wi.z <= 0.f) return Color(0.f);
-    Color f(0.f);
-    if (ctx.reflects(kDiffuse)) f += kd * kInvPi;
-    if (ctx.reflects(kGlossy)) f += ks * self().lobe(wo, wi);
-    return f;
-  }
-  // The mixture pdf (1 - p) p_diffuse + p p_lobe, with p the glossy probability under the mask.
-  float pdf(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const {
-    if (wo.z <= 0.f || wi.z <= 0.f) return 0.f;
-    const float ps = spec_probability(ctx);
-    const float pd = ctx.reflects(kDiffuse) ? (1.f - ps) * warp::cosine_hemisphere_pdf(wi.z) : 0.f;
-    return pd + (ps > 0.f ? ps * self().lobe_pdf(wo, wi) : 0.f);
-  }
-  // eval and pdf together, the lobe's geometry (reflection vector, half vector) computed once.
+  // The masked terms of f (kDiffuse: kd/pi, kGlossy: the ks term) and the density of the mixture
+  // (1 - p) p_diffuse + p p_lobe, p the glossy probability under the mask; the lobe's geometry
+  // (reflection vector, half vector) is computed once, and only when its term is asked for.
   BsdfEval eval_pdf(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const {
     if (wo.z <= 0.f || wi.z <= 0.f) return {};
     const float ps = spec_probability(ctx);
@@ -99,6 +85,8 @@ struct KdKsMixture {
     r.pdf = pd + (ps > 0.f ? ps * l.pdf : 0.f);
     return r;
   }
+  Color eval(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const { return eval_pdf(wo, wi, ctx).f; }
+  float pdf(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const { return eval_pdf(wo, wi, ctx).pdf; }
   // One lobe chosen by u_lobe, then a direction from it; weight f cos / pdf of the (masked) mixture.
   BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u, const BsdfContext& ctx = {}) const {
     BsdfSample s;
@@ -112,9 +100,10 @@ struct KdKsMixture {
       s.lobe = kDiffuse;
     }
     if (s.wi.z <= 0.f) return BsdfSample{};  // below the horizon: rejected (weight 0)
-    s.pdf = pdf(wo, s.wi, ctx);
+    const BsdfEval e = eval_pdf(wo, s.wi, ctx);
+    s.pdf = e.pdf;
     if (!(s.pdf > 0.f)) return BsdfSample{};
-    s.weight = eval(wo, s.wi, ctx) * (s.wi.z / s.pdf);
+    s.weight = e.f * (s.wi.z / s.pdf);
     return s;
   }
 

@@ -28,12 +28,8 @@ struct Phong : KdKsMixture<Phong> {
     }
     return omc;
   }
-  // The specular lobe without ks: (n+2)/(2pi) cos^n alpha.
-  float lobe(const Vec3& wo, const Vec3& wi) const {
-    return norm * warp::pow_cos_from_one_minus(one_minus_cos_alpha(wo, wi), n);
-  }
-  // (n+1)/(2pi) cos^n alpha around the mirror direction [Lafortune & Willems 1994, sec. 4].
-  float lobe_pdf(const Vec3& wo, const Vec3& wi) const { return warp::power_cosine_pdf(one_minus_cos_alpha(wo, wi), n); }
+  // The specular lobe without ks, (n+2)/(2pi) cos^n alpha, and its sampling pdf (n+1)/(2pi) cos^n
+  // alpha around the mirror direction [Lafortune & Willems 1994, sec. 3 and 4].
   BsdfEval lobe_eval_pdf(const Vec3& wo, const Vec3& wi) const {
     const double omc = one_minus_cos_alpha(wo, wi);
     return {Color(norm * warp::pow_cos_from_one_minus(omc, n)), warp::power_cosine_pdf(omc, n)};
