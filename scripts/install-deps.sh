@@ -9,6 +9,7 @@ PKGS=(
   libpng-dev libpcg-cpp-dev
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
+  pybind11-dev python3-pybind11 python3-pytest  # the Python module (docs/python.md)
   clang libclang-rt-14-dev  # scripts/ci-extra.sh: libFuzzer targets and their sanitizer runtimes
 )
 missing=()
