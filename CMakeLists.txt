@@ -41,6 +41,7 @@ find_package(PNG REQUIRED)
 
 file(GLOB_RECURSE RENDEQ_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER RENDEQ_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+list(FILTER RENDEQ_LIB_SOURCES EXCLUDE REGEX "/src/python/")
 file(GLOB RENDEQ_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_library(rendeq_lib STATIC ${RENDEQ_LIB_SOURCES})
 target_include_directories(rendeq_lib PUBLIC include)
@@ -67,8 +68,18 @@ add_executable(rendeq ${RENDEQ_CLI_SOURCES})
 target_include_directories(rendeq PRIVATE src)
 target_compile_definitions(rendeq PRIVATE RENDEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rendeq PRIVATE rendeq_lib)
+# The probe of scripts/bench.py mesh (docs/speed.md, "Big meshes"): tinyobjloader + Embree alone, built on
+# request (cmake --build B --target mesh_probe), never installed.
+add_executable(mesh_probe EXCLUDE_FROM_ALL bench/mesh_probe.cpp)
+target_link_libraries(mesh_probe PRIVATE embree tinyobjloader::tinyobjloader)
 
 include(CTest)
+# The Python module `rendeq` (pybind11, for Debian's /usr/bin/python3; docs/python.md). Not in the
+# sanitizer and fuzz builds (an instrumented module cannot be loaded by an uninstrumented python3).
+option(RENDEQ_PYTHON "Build the Python module when pybind11 is found" ON)
+if(RENDEQ_PYTHON AND NOT RENDEQ_SANITIZE AND NOT RENDEQ_FUZZ)
+  add_subdirectory(src/python)
+endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

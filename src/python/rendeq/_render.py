@@ -1,0 +1,73 @@
+"""rendeq.render (docs/python.md, "Rendering"): the render loop of `rendeq render`, its options by
+the same names, its result as numpy arrays and the stats JSON as a dict."""
+import json
+import os
+import warnings
+
+from . import _rendeq
+from ._scene import RenderWarning, Scene, load
+
+
+class RenderResult:
+    """`image` and `variance` (per-pixel variance of the mean): float32 arrays H x W x 3 that own the
+    render's memory (no copy); `stats`: the stats JSON of `rendeq render --stats` as a dict."""
+
+    def __init__(self, image, variance, stats, scene):
+        self.image = image
+        self.variance = variance
+        self.stats = stats
+        self.scene = scene
+
+    spp = property(lambda self: self.stats["spp"])
+
+    def __repr__(self):
+        h, w, _ = self.image.shape
+        return f"rendeq.RenderResult({w}x{h}, {self.spp} spp, {self.stats['stop_reason']})"
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C (or a KeyboardInterrupt from the progress callback) during a render: the render stopped
+    after the current pass; `result` is what it had (None if the first pass was not finished)."""
+
+    def __init__(self, result):
+        self.result = result
+        what = f"at {result.spp} spp (the partial result is .result)" if result else "before the first pass finished"
+        super().__init__(f"render interrupted {what}")
+
+
+_OPTIONS = ("integrator", "estimator", "sampler", "spp", "seed", "time", "target_error", "max_depth",
+            "threads", "adaptive", "debug_nan", "effects", "kernel", "lighting", "shading", "ambient",
+            "tessellation", "classic_specular")
+
+
+def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimator="mis", time=0.0,
+           target_error=0.0, max_depth=-1, threads=0, adaptive=False, effects="", kernel="planned",
+           lighting=None, shading=None, ambient=None, tessellation=None, classic_specular=None,
+           debug_nan=False, progress=None):
+    """Renders `scene` (a Scene or a scene file's path). The options are `rendeq render`'s
+    (docs/rendering.md): spp (default 16; the most with time/target_error), seed, integrator
+    ("path", "direct", "local"), sampler ("sobol", "independent"), ...; the local models take
+    lighting, shading, ambient, tessellation, classic_specular. `progress(spp, seconds)` is called
+    after each pass; what it raises stops the render. The GIL is released while rendering."""
+    if not isinstance(scene, Scene):
+        scene = load(scene)
+    opts = _rendeq.RenderOptions()
+    given = locals()
+    for name in _OPTIONS:
+        setattr(opts, name, given[name])
+    handle = scene.handle()
+    load_warnings = list(handle.warnings)
+    out = _rendeq.render(handle, opts, progress)
+    result = None
+    if out["spp"] > 0:
+        stats = json.loads(out["stats"])
+        for w in stats["warnings"][len(load_warnings):]:  # said at load already: the rest
+            warnings.warn(w, RenderWarning, stacklevel=2)
+        result = RenderResult(out["image"], out["variance"], stats, scene.name)
+    raised = out["raised"]
+    if isinstance(raised, KeyboardInterrupt):
+        raise Interrupted(result) from raised
+    if raised is not None:
+        raised.partial_result = result
+        raise raised
+    return result

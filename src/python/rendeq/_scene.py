@@ -1,0 +1,79 @@
+"""Scenes (docs/python.md, "Scenes"): the JSON of docs/scene-format.md as Python dicts and lists,
+editable, checked by the loader itself whenever it is rendered after a change."""
+import copy
+import json
+import os
+import warnings
+
+from . import _rendeq
+
+
+def _plain(obj):
+    """numpy scalars and arrays in a scene dict become JSON numbers and lists."""
+    if hasattr(obj, "tolist"):
+        return obj.tolist()
+    raise TypeError(f"scene: a {type(obj).__name__} is not JSON (numbers, strings, lists, dicts)")
+
+
+class Scene:
+    """A loaded scene. `data` is the scene's JSON (edit it, or `camera`, `materials`, `lights`,
+    `shapes`); the next render loads the edited scene with the same checks and messages as a file."""
+
+    def __init__(self, data, name, handle, resolution=None):
+        self.data = data
+        self.name = name  # what the loader's messages name; relative mesh paths resolve beside it
+        self.resolution = resolution
+        self._handle = handle
+        self._loaded_text = self._text()
+        self._warn(handle.warnings)
+
+    def _text(self):
+        return json.dumps(self.data, sort_keys=True, default=_plain)
+
+    def _warn(self, messages):
+        for w in messages:
+            warnings.warn(w, RenderWarning, stacklevel=4)
+
+    def handle(self):
+        """The loader's scene of the current `data` (reloaded, and so checked, if it changed)."""
+        text = self._text()
+        if text != self._loaded_text:
+            self._handle = _rendeq.load_text(text, self.name, self.resolution)
+            self._loaded_text = text
+            self._warn(self._handle.warnings)
+        return self._handle
+
+    camera = property(lambda self: self.data["camera"])
+    materials = property(lambda self: self.data.setdefault("materials", {}))
+    lights = property(lambda self: self.data.setdefault("lights", []))
+    shapes = property(lambda self: self.data.setdefault("shapes", []))
+    width = property(lambda self: self.handle().width)
+    height = property(lambda self: self.handle().height)
+    warnings = property(lambda self: list(self.handle().warnings))
+
+    def __repr__(self):
+        return f"rendeq.Scene({self.name!r}, {self.width}x{self.height})"
+
+
+class RenderWarning(UserWarning):
+    """What rendeq ignores or cannot do (docs/robustness.md, "Warnings"), also in result.stats."""
+
+
+def load(path, resolution=None):
+    """Loads a scene file (JSON, with OBJ/MTL meshes) as `rendeq render` does; raises SceneError with
+    the loader's message ("FILE: PLACE: PROBLEM"). `resolution`: (width, height) instead of the camera's."""
+    path = os.fspath(path)
+    res = tuple(resolution) if resolution is not None else None
+    handle = _rendeq.load_file(path, res)
+    with open(path, encoding="utf-8") as f:  # the loader has read and checked it already
+        data = json.load(f)
+    return Scene(data, path, handle, res)
+
+
+def load_dict(data, name="<dict>", resolution=None):
+    """Loads a scene from its JSON as Python dicts and lists (copied). `name` stands for the file in
+    messages, and relative mesh paths resolve against its directory."""
+    data = copy.deepcopy(data)
+    res = tuple(resolution) if resolution is not None else None
+    text = json.dumps(data, sort_keys=True, default=_plain)
+    return Scene(data, os.fspath(name), _rendeq.load_text(text, os.fspath(name), res), res)
