@@ -6,6 +6,8 @@
   scripts/bench.py mpi     [--runs 5]   1 -> 2 threads in one process against 1 -> 2 MPI ranks, same run
   scripts/bench.py sampling [--seeds 5] [--spp 64] [--max-spp 2048] [--scenes cornell-box,cornell-box-spheres]
                                         the sobol sampler against independent samples (below)
+  scripts/bench.py mesh    [--runs 3] [--triangles 1,4]  big-mesh load + BVH build against tinyobjloader +
+                                        Embree alone (scripts/bench_mesh.py)
 
 Every mode runs `--bin` (default build/rendeq).
 
@@ -361,7 +363,7 @@ def sampling(args):
 
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling"])
+ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh"])
 ap.add_argument("--runs", type=int, default=5)
 ap.add_argument("--spp", type=int, default=64)
 ap.add_argument("--bin", default=BIN, help="the rendeq binary (default: build/rendeq)")
@@ -372,10 +374,17 @@ ap.add_argument("--budget", type=float, default=14,
                 help="sampling: minutes; a sweep step that would not fit is not started (0: no limit)")
 ap.add_argument("--samplers", default="independent,sobol,sobol+adaptive",
                 help="sampling: the variants, independent,sobol first; sobol+adaptive adds --adaptive")
+ap.add_argument("--triangles", default="2", help="mesh: comma-separated sizes in millions of triangles")
+ap.add_argument("--probe", default="", help="mesh: the probe binary (default: built next to --bin)")
 ap.add_argument("--scenes", default="cornell-box,cornell-box-spheres",
                 help="sampling: comma-separated scene names (scenes/NAME.json, reference/NAME.exr) or paths")
 a = ap.parse_args()
 BIN = os.path.abspath(a.bin)
 if a.what == "sampling" and (a.seeds < 1 or a.max_spp < 16):
     ap.error("--seeds must be at least 1 and --max-spp at least 16")
-{"speed": speed, "effects": effects, "mpi": mpi, "sampling": sampling}[a.what](a)
+if a.what == "mesh":
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bench_mesh
+    bench_mesh.mesh(a, BIN)
+else:
+    {"speed": speed, "effects": effects, "mpi": mpi, "sampling": sampling}[a.what](a)
