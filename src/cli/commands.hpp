@@ -37,5 +37,6 @@ Command add_ladder_command(CLI::App& app);
 Command add_merge_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_brdf_test_command(CLI::App& app);
+Command add_report_command(CLI::App& app);  // cmd_report.cpp (docs/report.md, "The HTML report")
 
 }  // namespace rendeq::cli

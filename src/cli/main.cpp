@@ -59,6 +59,7 @@ int run_cli(int argc, char** argv) {
       cli::add_merge_command(app),
       cli::add_compare_command(app),
       cli::add_brdf_test_command(app),
+      cli::add_report_command(app),
   };
   cli::prepare_options(app);
   try {

@@ -18,7 +18,7 @@ set_target_properties(rendeq_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(RENDEQ_PY_DIR ${CMAKE_BINARY_DIR}/python/rendeq)
 file(GLOB RENDEQ_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-pybind11_add_module(_rendeq ${RENDEQ_PY_SOURCES})
+pybind11_add_module(_rendeq NO_EXTRAS ${RENDEQ_PY_SOURCES})  # NO_EXTRAS: no LTO (its serial-link warning)
 target_link_libraries(_rendeq PRIVATE rendeq_lib)
 target_include_directories(_rendeq PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(_rendeq PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RENDEQ_PY_DIR})
@@ -34,5 +34,5 @@ if(BUILD_TESTING)
   add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
            ${PROJECT_SOURCE_DIR}/tests/python)
   set_tests_properties(python PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;RENDEQ_BINARY=$<TARGET_FILE:rendeq>;RENDEQ_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;RENDEQ_BINARY=$<TARGET_FILE:rendeq>;RENDEQ_SOURCE_DIR=${PROJECT_SOURCE_DIR};RENDEQ_ARTIFACT_DIR=${CMAKE_BINARY_DIR}/test-artifacts")
 endif()
