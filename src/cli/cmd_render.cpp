@@ -258,7 +258,7 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
   c->add_option("--estimator", a->estimator, "mis (default), nee (light sampling only) or bsdf (BSDF sampling only)")
       ->check(CLI::IsMember(enum_names<Estimator>()));
-  c->add_option("--integrator", a->integrator, "path (default), direct or local (the classic local models)")
+  c->add_option("--integrator", a->integrator, "path (default), direct, local (the classic local models) or bdpt (bidirectional, docs/bdpt.md)")
       ->check(CLI::IsMember(enum_names<IntegratorKind>()));
   a->local_opts = {
       c->add_option("--lighting", a->lighting, "local: material (each BRDF's own), phong or blinn-phong")

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/integrators/adaptive.hpp"
+#include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/math/rng.hpp"
 
@@ -99,10 +100,13 @@ bool render_pass(const Scene& scene, PathKernel kernel, const KernelParams& kp, 
       }
       totals.ext += counters.extension_rays;
       totals.shadow += counters.shadow_rays;
-      totals.nans += nans;
-      totals.clamped += clamped;
+      totals.nans += nans + counters.dropped_splats;
+      totals.clamped += clamped + counters.clamped_splats;
     }
   });
+  // Splats (bdpt's connections to the camera) land in any pixel: added once the pass is done, as
+  // exact integer sums, so the order of the threads does not matter (film/splat.hpp).
+  if (kp.splats) kp.splats->fold_into(film);
   return !skipped.load();
 }
 
@@ -141,14 +145,19 @@ namespace {
 
 struct Setup {
   EffectPlan plan;
-  PathKernel kernel;
+  PathKernel kernel = nullptr;
   KernelParams kp;
   const SampleMap* map = nullptr;  // adaptive sampling
   double pilot_seconds = 0;
+  std::unique_ptr<SplatFilm> splats;  // bdpt
+  // The film's error estimate: bdpt's splats have no per-sample squares, so its error comes from
+  // the replicas (even and odd samples) whatever the sampler (film/splat.hpp).
+  bool replica_error = false;
 };
 
 // The mean image and its error variance of a film after `done` samples per pixel (adaptive: per the map).
 void image_of(const Film& film, int done, const Setup& su, SamplerKind sampler, Image& mean, Image& var) {
+  if (su.replica_error) sampler = SamplerKind::kSobol;
   if (su.map) {
     const std::vector<std::uint32_t> n = su.map->counts(std::uint64_t(done));
     mean = film.mean(n);
@@ -159,18 +168,39 @@ void image_of(const Film& film, int done, const Setup& su, SamplerKind sampler, 
   }
 }
 
+// Bidirectional path tracing: its kernel over the whole depth (no effect restrictions: it refuses
+// them), with a splat film for its connections to the camera.
+Setup make_bdpt_setup(const Scene& scene, const RenderSettings& st, Setup su) {
+  if (st.adaptive) throw std::invalid_argument("render(): --integrator bdpt does not do adaptive sampling");
+  if (st.general_kernel || !st.effects.shadows || st.effects.continue_lobes != EffectLimits{}.continue_lobes)
+    throw std::invalid_argument("render(): --integrator bdpt renders every effect: no --effects or --general-kernel");
+  su.kernel = bdpt_kernel;
+  su.kp.seed = st.seed;
+  su.kp.sampler = st.sampler;
+  su.kp.debug_nan = st.debug_nan;
+  su.kp.max_depth = depth_limit(st);
+  su.splats = std::make_unique<SplatFilm>(scene.camera.width, scene.camera.height);
+  su.kp.splats = su.splats.get();
+  su.kp.bdpt_broken = st.bdpt_broken;
+  su.replica_error = true;
+  return su;
+}
+
 // The plan and the kernel it selects, decided once per render. `local`: the local model of a kLocal
 // render (its kernel shades camera rays; no plan).
 Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel* local) {
   if (local) {
-    Setup su{EffectPlan{}, local_kernel(), {}};
+    Setup su;
+    su.kernel = local_kernel();
     su.kp.seed = st.seed;
     su.kp.sampler = st.sampler;
     su.kp.local = local;
     return su;
   }
   const EffectLimits& limits = st.effects;
-  Setup su{render_plan(scene, st), nullptr, {}};
+  Setup su;
+  su.plan = render_plan(scene, st);
+  if (st.integrator == IntegratorKind::kBdpt) return make_bdpt_setup(scene, st, std::move(su));
   su.kp.seed = st.seed;
   su.kp.sampler = st.sampler;
   su.kp.continue_lobes = su.plan.continue_lobes;
@@ -357,6 +387,7 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
   s.nan_samples = counts[2];
   s.clamped_samples = counts[3];
   s.first_nan = totals.first_nan;
+  if (st.integrator == IntegratorKind::kBdpt) s.path_vertex_bytes = bdpt_bytes_per_thread();
   s.estimated_rel_error = estimated_relative_rmse(res.image, res.variance);
   s.plan = std::move(su.plan);
   res.film = std::move(film);

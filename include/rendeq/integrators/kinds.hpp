@@ -13,7 +13,8 @@
 
 namespace rendeq {
 
-enum class IntegratorKind { kPath, kDirect, kLocal };  // kLocal: the classic local models (local.hpp)
+// kLocal: the classic local models (local.hpp); kBdpt: bidirectional path tracing (bdpt.hpp).
+enum class IntegratorKind { kPath, kDirect, kLocal, kBdpt };
 
 // How the path tracer finds light (docs/path-tracer.md, "Estimators"):
 //  kMis:  next-event estimation and BSDF sampling, combined by the power heuristic (default);
@@ -33,8 +34,10 @@ template <> struct NameTable<SamplerKind> {
       {{SamplerKind::kSobol, "sobol"}, {SamplerKind::kIndependent, "independent"}}};
 };
 template <> struct NameTable<IntegratorKind> {
-  static constexpr std::array<EnumName<IntegratorKind>, 3> kNames{
-      {{IntegratorKind::kPath, "path"}, {IntegratorKind::kDirect, "direct"}, {IntegratorKind::kLocal, "local"}}};
+  static constexpr std::array<EnumName<IntegratorKind>, 4> kNames{{{IntegratorKind::kPath, "path"},
+                                                                    {IntegratorKind::kDirect, "direct"},
+                                                                    {IntegratorKind::kLocal, "local"},
+                                                                    {IntegratorKind::kBdpt, "bdpt"}}};
 };
 template <> struct NameTable<Estimator> {
   static constexpr std::array<EnumName<Estimator>, 3> kNames{

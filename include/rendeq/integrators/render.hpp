@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 #include "rendeq/film/film.hpp"
+#include "rendeq/film/splat.hpp"
 #include "rendeq/integrators/effects.hpp"
 #include "rendeq/integrators/kinds.hpp"
 #include "rendeq/integrators/local_settings.hpp"
@@ -27,6 +28,11 @@ class SampleShare {
   virtual void reduce_sum(std::uint64_t* v, int n) = 0;  // to rank 0
   virtual std::vector<double> gather(double v) = 0;      // on rank 0: every rank's value
 };
+
+// Deliberately broken variants of bdpt, for the tests that must catch them (tests/test_bdpt.cpp):
+// the connection's geometry term without the light-side cosine, or the connection to the camera
+// without the area-to-solid-angle Jacobian cos/d^2.
+enum class BdptBroken { kNone, kNoConnectionCosine, kNoCameraJacobian };
 
 struct RenderSettings {
   IntegratorKind integrator = IntegratorKind::kPath;
@@ -56,6 +62,7 @@ struct RenderSettings {
   double checkpoint_every = 0;
   SampleShare* share = nullptr;  // several processes render disjoint parts of every pass (MPI)
   bool debug_nan = false;     // record where the first NaN/Inf sample arose
+  BdptBroken bdpt_broken = BdptBroken::kNone;  // tests only
   int threads = 0;            // 0: all cores
   bool progress = false;      // progress bar with ETA on stderr
 };
@@ -77,6 +84,7 @@ struct RenderStats {
   std::uint64_t primary_rays = 0, extension_rays = 0, shadow_rays = 0;
   std::uint64_t nan_samples = 0;      // NaN/Inf/negative samples, dropped (counted as zero)
   std::uint64_t clamped_samples = 0;  // samples above Film::kMaxSample
+  std::uint64_t path_vertex_bytes = 0;  // bdpt: subpath vertex storage per thread (0: none)
   double estimated_rel_error = 0.0;   // estimated relative RMSE (docs/local-models.md, "Comparing images")
   // Adaptive sampling: the pilot's samples per pixel (0: not adaptive) and seconds, and the fewest
   // and most samples a pixel got.
@@ -121,9 +129,12 @@ struct KernelParams {
   unsigned continue_lobes = kDiffuse | kGlossy | kSpecular;
   bool debug_nan = false;
   const LocalModel* local = nullptr;  // IntegratorKind::kLocal: the model the kernel shades with
+  SplatFilm* splats = nullptr;        // IntegratorKind::kBdpt: where connections to the camera land
+  BdptBroken bdpt_broken = BdptBroken::kNone;
 };
 struct PathCounters {
   std::uint64_t extension_rays = 0, shadow_rays = 0;
+  std::uint64_t dropped_splats = 0, clamped_splats = 0;  // bdpt: NaN/Inf/negative splats; clamped ones
   int nan_vertex = -1;
 };
 using PathKernel = Color (*)(const Scene&, const KernelParams&, std::uint64_t pixel, std::uint64_t sample,

@@ -1,0 +1,13 @@
+#pragma once
+// Bidirectional path tracing (--integrator bdpt; docs/bdpt.md): the kernel the render loop runs per
+// camera sample. Its light-tracing connections go to kp.splats, which the loop folds into the film.
+#include "rendeq/integrators/render.hpp"
+
+namespace rendeq {
+
+Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std::uint64_t sample,
+                  const Ray& camera_ray, PathCounters& counters);
+// The subpath vertex storage of one thread (the stats' path-vertex memory).
+std::size_t bdpt_bytes_per_thread();
+
+}  // namespace rendeq

@@ -1,0 +1,186 @@
+// Bidirectional path tracing [Veach & Guibas 1995; Veach 1997, ch. 10], organised as pbrt-v3's
+// BDPTIntegrator (sec. 16.3): a camera and a light subpath per sample, every connection (s, t) of
+// their prefixes weighted by the balance heuristic (bdpt_mis.cpp), light-tracing connections to the
+// camera (t = 1) splatted into the film's exact sums (film/splat.hpp). docs/bdpt.md describes it.
+#include "rendeq/integrators/bdpt.hpp"
+#include <variant>
+#include <vector>
+#include "bdpt_walk.hpp"
+#include "rendeq/math/rng.hpp"
+#include "rendeq/math/warp.hpp"
+#include "rendeq/scene/lights.hpp"
+
+namespace rendeq {
+
+namespace bdpt {
+namespace {
+
+// Balance heuristic for two strategies [Veach 1997, eq. 9.10].
+float balance(float pa, float pb) { return pa + pb > 0.f ? pa / (pa + pb) : 0.f; }
+
+// Whether the segment between two vertices is free (each end offset out of its surface's error box).
+bool unoccluded(const Scene& scene, const Vertex& a, const Vertex& b, PathCounters& counters) {
+  ++counters.shadow_rays;
+  const Vec3 d = b.p - a.p;
+  const Vec3 oa = a.on_surface() ? offset_ray_origin(a.p, a.p_err, a.ng, d) : a.p;
+  const Vec3 ob = b.on_surface() ? offset_ray_origin(b.p, b.p_err, b.ng, -d) : b.p;
+  return !occluded(scene, oa, ob - oa, 1.f - kShadowEpsilon);
+}
+
+class Connector {
+ public:
+  Connector(const WalkContext& c, Vertex* light, int nl, Vertex* camera, int nc)
+      : c_(c), scene_(c.scene), light_(light), nl_(nl), camera_(camera), nc_(nc) {}
+
+  // s = 0: the camera subpath's last vertex lies on a light.
+  Color emitted(int t) {
+    const Vertex& pt = camera_[t - 1];
+    if (pt.kind != Vertex::Kind::kSurface || pt.light < 0) return Color(0.f);
+    const Color Le = area_emission(scene_.lights[pt.light], pt.ng_front, pt.wo);
+    if (is_black(Le)) return Color(0.f);
+    return pt.beta * Le * mis_weight(scene_, light_, 0, camera_, t, Vertex{});
+  }
+
+  // s = 1: a light sampled from the camera subpath's last vertex (next-event estimation).
+  Color next_event(int t) {
+    const Vertex& pt = camera_[t - 1];
+    if (pt.kind != Vertex::Kind::kSurface || !pt.connectible()) return Color(0.f);
+    const BounceSampler rng(c_.kp.sampler, c_.kp.seed, c_.pixel, c_.sample, std::uint32_t(t - 2));
+    const int li = scene_.lights.size() == 1 ? 0 : scene_.pick_light(rng.get(kDimLightPick));
+    LightSample ls;
+    if (!sample_light(scene_, li, pt.p, rng.get2(kDimLightU), ls)) return Color(0.f);
+    const Color f = surface_f(scene_, pt, ls.wi, TransportMode::kRadiance);
+    if (is_black(f)) return Color(0.f);
+    const float pmf = scene_.light_pmf(li);
+    const Color L = pt.beta * f * (std::fabs(glm::dot(ls.wi, pt.frame.z)) / (pmf * ls.pdf)) * ls.Li;
+    if (ls.infinite) {
+      ++c_.counters.shadow_rays;
+      if (occluded(scene_, offset_ray_origin(pt.p, pt.p_err, pt.ng, ls.wi), ls.wi, kInf)) return Color(0.f);
+      // Directional: the only strategy; environment: against the escaping BSDF sample (s = 0).
+      return ls.delta ? L : L * balance(pmf * ls.pdf, bsdf_pdf(pt, ls.wi));
+    }
+    Vertex q;
+    q.kind = Vertex::Kind::kLight;
+    q.p = ls.p, q.p_err = ls.p_err, q.ng = ls.delta ? Vec3(0.f) : ls.n;
+    q.light = li;
+    q.pdf_fwd = light_origin_pdf(scene_, li);
+    if (!unoccluded(scene_, pt, q, c_.counters)) return Color(0.f);
+    return L * mis_weight(scene_, light_, 1, camera_, t, q);
+  }
+
+  // s >= 2, t >= 2: the two subpaths' last vertices joined by a segment.
+  Color join(int s, int t) {
+    const Vertex &qs = light_[s - 1], &pt = camera_[t - 1];
+    if (!qs.connectible() || !pt.connectible()) return Color(0.f);
+    const Vec3 d = qs.p - pt.p;
+    const float d2 = glm::dot(d, d);
+    if (!(d2 > 0.f)) return Color(0.f);
+    const Vec3 w = d / std::sqrt(d2);
+    const Color f = surface_f(scene_, pt, w, TransportMode::kRadiance) * surface_f(scene_, qs, -w, TransportMode::kImportance);
+    if (is_black(f)) return Color(0.f);
+    // The geometry term |cos_pt| |cos_qs| / d^2 [Veach 1997, eq. 8.3], shading cosines as pbrt-v3's G.
+    const float cos_qs = c_.kp.bdpt_broken == BdptBroken::kNoConnectionCosine ? 1.f : std::fabs(glm::dot(w, qs.frame.z));
+    const float G = std::fabs(glm::dot(w, pt.frame.z)) * cos_qs / d2;
+    const Color L = qs.beta * f * pt.beta * G;
+    if (is_black(L) || !is_finite(L) || !unoccluded(scene_, pt, qs, c_.counters)) return Color(0.f);
+    return L * mis_weight(scene_, light_, s, camera_, t, Vertex{});
+  }
+
+  // t = 1: the light subpath's last vertex seen by the camera; returns the splat and its pixel.
+  Color to_camera(int s, std::size_t& pixel) {
+    const Vertex& qs = light_[s - 1];
+    if (!qs.connectible() || qs.kind != Vertex::Kind::kSurface) return Color(0.f);
+    const Camera& cam = scene_.camera;
+    CameraHit ch;
+    if (!camera_hit(cam, qs.p, ch)) return Color(0.f);
+    const Color f = surface_f(scene_, qs, ch.wi, TransportMode::kImportance);
+    if (is_black(f)) return Color(0.f);
+    if (c_.kp.bdpt_broken == BdptBroken::kNoCameraJacobian) ch.importance *= ch.dist * ch.dist / std::fabs(glm::dot(ch.wi, cam.forward));
+    const Color L = qs.beta * f * (std::fabs(glm::dot(ch.wi, qs.frame.z)) * ch.importance);
+    Vertex cv;
+    cv.kind = Vertex::Kind::kCamera;
+    cv.p = cam.position;
+    cv.pdf_fwd = 1.f;
+    if (is_black(L) || !unoccluded(scene_, qs, cv, c_.counters)) return Color(0.f);
+    const int x = std::min(int(ch.fx), cam.width - 1), y = std::min(int(ch.fy), cam.height - 1);
+    pixel = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
+    return L * mis_weight(scene_, light_, s, camera_, 1, cv);
+  }
+
+  // The environment seen by an escaping camera subpath, against NEE of the environment (s = 1).
+  Color environment(const Escape& e) const {
+    if (!e.escaped || scene_.environment < 0) return Color(0.f);
+    const Light& env = scene_.lights[scene_.environment];
+    float w = 1.f;
+    if (nc_ > 1 && e.pdf > 0.f)
+      w = balance(e.pdf, scene_.light_pmf(scene_.environment) * warp::uniform_sphere_pdf());
+    return e.beta * env.value * w;
+  }
+
+ private:
+  float bsdf_pdf(const Vertex& v, const Vec3& wi) const {
+    if (glm::dot(wi, v.ng) <= 0.f) return 0.f;
+    const Vec3 wo_l = v.frame.to_local(v.wo), wi_l = v.frame.to_local(wi);
+    if (wo_l.z <= 0.f || wi_l.z <= 0.f) return 0.f;
+    return std::visit([&](const auto& b) { return b.pdf(wo_l, wi_l); }, scene_.materials[v.material].bsdf);
+  }
+
+  const WalkContext& c_;
+  const Scene& scene_;
+  Vertex* light_;
+  int nl_;
+  Vertex* camera_;
+  int nc_;
+};
+
+// The subpaths' storage, one pair per thread, reused by every sample (memory per thread, not per pixel).
+struct Storage {
+  std::vector<Vertex> camera = std::vector<Vertex>(kMaxVertices), light = std::vector<Vertex>(kMaxVertices);
+};
+
+bool valid(const Color& c) { return is_finite(c) && c.x >= 0.f && c.y >= 0.f && c.z >= 0.f; }
+
+}  // namespace
+}  // namespace bdpt
+
+std::size_t bdpt_bytes_per_thread() { return 2 * bdpt::kMaxVertices * sizeof(bdpt::Vertex); }
+
+Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std::uint64_t sample,
+                  const Ray& camera_ray, PathCounters& counters) {
+  using namespace bdpt;
+  thread_local Storage st;
+  const WalkContext c{scene, kp, pixel, sample, counters};
+  const int depth = kp.max_depth;
+  const int max_cam = depth < 0 ? kMaxVertices : std::min(depth + 2, kMaxVertices);
+  const int max_light = depth < 0 ? kMaxVertices : std::min(depth + 1, kMaxVertices);
+  Escape escape;
+  const int nc = camera_subpath(c, camera_ray, st.camera.data(), max_cam, escape);
+  const int nl = scene.lights.empty() ? 0 : light_subpath(c, st.light.data(), max_light);
+  Connector con(c, st.light.data(), nl, st.camera.data(), nc);
+  Color L = con.environment(escape);
+  for (int t = 1; t <= nc; ++t) {
+    for (int s = 0; s <= std::max(nl, 1); ++s) {
+      const int d = s + t - 2;
+      if ((s == 1 && t == 1) || d < 0 || (depth >= 0 && d > depth)) continue;
+      if (s == 0) {
+        if (t >= 2) L += con.emitted(t);
+      } else if (s == 1) {
+        if (!scene.lights.empty()) L += con.next_event(t);
+      } else if (s > nl) {
+        continue;
+      } else if (t == 1) {
+        std::size_t px = 0;
+        const Color splat = con.to_camera(s, px);
+        if (is_black(splat) || !kp.splats) continue;
+        if (!valid(splat)) ++counters.dropped_splats;
+        else counters.clamped_splats += kp.splats->add(px, splat, sample);
+      } else {
+        L += con.join(s, t);
+      }
+    }
+  }
+  if (kp.debug_nan && counters.nan_vertex < 0 && !is_finite(L)) counters.nan_vertex = nc - 1;
+  return L;
+}
+
+}  // namespace rendeq
