@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <sstream>
+#include "../src/integrators/bdpt_walk.hpp"
 #include "bdpt_support.hpp"
+#include "rendeq/scene/lights.hpp"
 
 using namespace rendeq;
 using namespace rendeq::test;
@@ -113,4 +115,162 @@ TEST_CASE("broken bdpt variants are caught by the agreement test", "[bdpt][broke
     INFO("variant " << int(broken) << ": smallest p " << w.p_min << " level " << level);
     CHECK(w.p_min < level);
   }
+}
+
+namespace {
+
+// A point light at height h = 1 over a Lambert floor (albedo 0.5), under a mirror ceiling at H = 2
+// (reflectance 0.8); a pinhole at height 1.5 looks straight down at the floor. At depth <= 2 the floor
+// receives the light directly and from its mirror image at height 2H - h = 3:
+// E = I h / (h^2 + r^2)^(3/2) + R I h' / (h'^2 + r^2)^(3/2) [the inverse-square law with the cosine,
+// pbrt-v4, sec. 12.1; the virtual source of a planar mirror], L = rho / pi E.
+const char* kMirrorImage = R"({
+    "camera": {"position": [0,1.5,0], "look_at": [0,0,0], "up": [0,0,1], "fov": 60, "resolution": [16,16]},
+    "materials": {"floor": {"type": "lambert", "albedo": 0.5}, "mirror": {"type": "mirror", "reflectance": 0.8}},
+    "shapes": [{"type": "quad", "vertices": [[-10,0,-10],[-10,0,10],[10,0,10],[10,0,-10]], "material": "floor"},
+               {"type": "quad", "vertices": [[-10,2,-10],[10,2,-10],[10,2,10],[-10,2,10]], "material": "mirror"}],
+    "lights": [{"type": "point", "position": [0,1,0], "intensity": 10}]})";
+
+// The image's mean radiance by the formula above, averaged over each pixel (the box filter) with a
+// 32 x 32 midpoint rule; `mirror` false: the direct term alone.
+double mirror_image_expected(const Camera& cam, bool mirror) {
+  const double rho = 0.5, I = 10, R = 0.8, h = 1, hv = 3;
+  double sum = 0;
+  const int q = 32;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x)
+      for (int j = 0; j < q; ++j)
+        for (int i = 0; i < q; ++i) {
+          const Ray ray = cam.generate(float(x) + (i + 0.5f) / q, float(y) + (j + 0.5f) / q);
+          const double t = -double(ray.o.y) / double(ray.d.y);
+          const double px = ray.o.x + t * ray.d.x, pz = ray.o.z + t * ray.d.z, r2 = px * px + pz * pz;
+          double E = I * h / std::pow(h * h + r2, 1.5);
+          if (mirror) E += R * I * hv / std::pow(hv * hv + r2, 1.5);
+          sum += rho / kPi * E;
+        }
+  return sum / (double(cam.width) * cam.height * q * q);
+}
+
+}  // namespace
+
+TEST_CASE("point light over a mirror: bdpt renders the floor lit by the mirror image, path cannot", "[bdpt][oracle]") {
+  auto scene = load_small(kMirrorImage, 16, 16);
+  const double with_mirror = mirror_image_expected(scene->camera, true);
+  const double direct = mirror_image_expected(scene->camera, false);
+  const double level = 0.01 / 3.0;  // Bonferroni over the three checks
+  RenderSettings st = settings(IntegratorKind::kBdpt, 64, 17);
+  st.max_depth = 2;
+  const ReplicaBlocks b = replica_blocks(*scene, st, 4, 16);
+  const double pb = t_two_sided_p((b.mean[1] - with_mirror) / b.se[1], b.dof);
+  INFO("bdpt " << b.mean[1] << " +- " << b.se[1] << ", expected " << with_mirror << " (direct alone " << direct << ")");
+  CHECK(pb > level);
+  // The path tracer finds the point light by NEE only: the mirror term is out of its reach.
+  st.integrator = IntegratorKind::kPath;
+  const ReplicaBlocks p = replica_blocks(*scene, st, 4, 16);
+  INFO("path " << p.mean[1] << " +- " << p.se[1]);
+  CHECK(t_two_sided_p((p.mean[1] - with_mirror) / p.se[1], p.dof) < level);
+  CHECK(t_two_sided_p((p.mean[1] - direct) / p.se[1], p.dof) > level);
+}
+
+namespace {
+
+using bdpt::Vertex;
+
+// A full path x_0 (camera) .. x_k (on a light), from a camera subpath and a light point sampled from
+// its last vertex; false if that connection carries nothing.
+bool full_path(const Scene& scene, std::uint64_t pixel, std::uint64_t sample, std::vector<Vertex>& X) {
+  KernelParams kp;
+  kp.seed = 99;
+  PathCounters counters;
+  const bdpt::WalkContext c{scene, kp, pixel, sample, counters};
+  std::vector<Vertex> cam(bdpt::kMaxVertices);
+  bdpt::Escape esc;
+  const Camera& cm = scene.camera;
+  const int px = int(pixel % std::uint64_t(cm.width)), py = int(pixel / std::uint64_t(cm.width));
+  const int n = bdpt::camera_subpath(c, cm.generate(px + 0.5f, py + 0.5f), cam.data(), 6, esc);
+  const Vertex& last = cam[n - 1];
+  if (n < 2 || last.delta) return false;
+  LightSample ls;
+  const Vec2 u(float((sample * 7919) % 1000) / 1000.f, float((sample * 104729) % 997) / 997.f);
+  if (!sample_light(scene, 0, last.p, u, ls) || is_black(bdpt::surface_f(scene, last, ls.wi, TransportMode::kRadiance)))
+    return false;
+  X.assign(cam.begin(), cam.begin() + n);
+  Vertex l;
+  l.kind = Vertex::Kind::kLight;
+  l.p = ls.p, l.ng = ls.delta ? Vec3(0.f) : ls.n, l.light = 0;
+  X.push_back(l);
+  return true;
+}
+
+// The sum over the strategies (s, t), s + t = k + 1, that can sample the path of their MIS weights.
+// `broken`: the camera subpath's reverse densities left per unit solid angle, without the
+// area-to-solid-angle Jacobian cos / d^2 (the broken case).
+double weight_sum(const Scene& scene, const std::vector<Vertex>& X, bool broken = false) {
+  const int N = int(X.size());
+  double sum = 0;
+  for (int s = 0; s < N; ++s) {
+    const int t = N - s;
+    std::vector<Vertex> C(X.begin(), X.begin() + t), L;
+    if (s == 0) {  // the light point as a camera-subpath vertex on the emitter
+      if (scene.lights[0].is_delta()) continue;
+      Vertex& e = C[t - 1];
+      e.kind = Vertex::Kind::kSurface, e.light = 0, e.ng_front = X[N - 1].ng, e.delta = false;
+      e.wo = glm::normalize(C[t - 2].p - e.p);
+      e.ng = glm::dot(e.ng_front, e.wo) > 0.f ? e.ng_front : -e.ng_front;
+    }
+    for (int j = 0; j < s; ++j) {
+      Vertex v = X[N - 1 - j];
+      if (j > 0) v.wo = glm::normalize(L[j - 1].p - v.p);
+      L.push_back(v);
+    }
+    for (int i = 1; i < t; ++i) C[i].pdf_fwd = bdpt::pdf(scene, i >= 2 ? &C[i - 2] : nullptr, C[i - 1], C[i]);
+    for (int i = 0; i + 2 < t; ++i) {
+      C[i].pdf_rev = bdpt::pdf(scene, &C[i + 2], C[i + 1], C[i]);
+      const Vec3 d = C[i].p - C[i + 1].p;
+      if (broken && C[i].on_surface()) C[i].pdf_rev *= glm::dot(d, d) / std::fabs(glm::dot(C[i].ng, glm::normalize(d)));
+    }
+    if (s > 0) L[0].pdf_fwd = bdpt::light_origin_pdf(scene, 0);
+    for (int j = 1; j < s; ++j) L[j].pdf_fwd = bdpt::pdf(scene, j >= 2 ? &L[j - 2] : nullptr, L[j - 1], L[j]);
+    for (int j = 0; j + 2 < s; ++j) L[j].pdf_rev = bdpt::pdf(scene, &L[j + 2], L[j + 1], L[j]);
+    if ((s == 1 && t == 1) || (t == 1 && !bdpt::camera_is_pinhole(scene.camera))) continue;
+    if ((t > 0 && C[t - 1].kind == Vertex::Kind::kSurface && C[t - 1].delta) || (s > 1 && L[s - 1].delta)) continue;
+    L.resize(std::max(s, 1));
+    const Vertex sampled = s == 1 ? L[0] : C[0];
+    sum += bdpt::mis_weight(scene, L.data(), s, C.data(), t, sampled);
+  }
+  return sum;
+}
+
+}  // namespace
+
+TEST_CASE("MIS: the weights of all strategies that can sample a path sum to 1", "[bdpt][mis]") {
+  for (const char* json : {kMirrorImage, kPointInSphere}) {
+    auto scene = load_small(json, 16, 16);
+    int paths = 0;
+    double worst = 0;
+    for (std::uint64_t k = 0; k < 400; ++k) {
+      std::vector<Vertex> X;
+      if (!full_path(*scene, (k * 37) % 256, k, X)) continue;
+      ++paths;
+      worst = std::max(worst, std::fabs(weight_sum(*scene, X) - 1.0));
+    }
+    INFO(paths << " paths, largest |sum - 1| " << worst);
+    CHECK(paths > 100);
+    CHECK(worst < 1e-4);
+  }
+  auto box = load_small(read_text(source_path("scenes/cornell-box-spheres.json")), 32, 32);
+  int paths = 0;
+  double worst = 0, skewed = 0;
+  for (std::uint64_t k = 0; k < 400; ++k) {
+    std::vector<Vertex> X;
+    if (!full_path(*box, (k * 131) % 1024, k, X)) continue;
+    ++paths;
+    worst = std::max(worst, std::fabs(weight_sum(*box, X) - 1.0));
+    skewed = std::max(skewed, std::fabs(weight_sum(*box, X, true) - 1.0));
+  }
+  INFO("box with spheres: " << paths << " paths, largest |sum - 1| " << worst << ", without the Jacobian " << skewed);
+  CHECK(paths > 100);
+  CHECK(worst < 1e-4);
+  // The broken case: reverse densities without the area-to-solid-angle Jacobian no longer sum to 1.
+  CHECK(skewed > 0.05);
 }
