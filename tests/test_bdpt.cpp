@@ -274,3 +274,34 @@ TEST_CASE("MIS: the weights of all strategies that can sample a path sum to 1", 
   // The broken case: reverse densities without the area-to-solid-angle Jacobian no longer sum to 1.
   CHECK(skewed > 0.05);
 }
+
+TEST_CASE("bdpt images are bit-identical for any thread count and sample split", "[bdpt][determinism]") {
+  auto scene = load_small(read_text(source_path("scenes/cornell-box-spheres.json")), 24, 24);
+  for (SamplerKind sampler : {SamplerKind::kSobol, SamplerKind::kIndependent}) {
+    RenderSettings st = settings(IntegratorKind::kBdpt, 8, 3);
+    st.sampler = sampler;
+    st.threads = 1;
+    const RenderResult one = render(*scene, st);
+    st.threads = 2;
+    const RenderResult two = render(*scene, st);
+    st.spp = 3;
+    const RenderResult a = render(*scene, st);
+    st.sample_begin = 3, st.spp = 5;
+    Film merged = a.film;
+    merged.add_sums(render(*scene, st).film);
+    int same_threads = 0, same_split = 0;
+    for (std::size_t i = 0; i < one.film.size(); ++i) {
+      const PixelSums &p = one.film.sums(i), &q = two.film.sums(i), &m = merged.sums(i);
+      bool t = true, s = true;
+      for (int c = 0; c < 3; ++c) {
+        t = t && p.s[c] == q.s[c] && p.odd[c] == q.odd[c] && p.s2[c] == q.s2[c];
+        s = s && p.s[c] == m.s[c] && p.odd[c] == m.odd[c] && p.s2[c] == m.s2[c];
+      }
+      same_threads += t, same_split += s;
+    }
+    INFO("sampler " << sampler_name(sampler));
+    CHECK(same_threads == int(one.film.size()));
+    CHECK(same_split == int(one.film.size()));
+    CHECK(one.stats.path_vertex_bytes > 0);
+  }
+}
