@@ -1,4 +1,5 @@
 #include "rendeq/io/stats.hpp"
+#include "rendeq/film/film.hpp"
 #include "rendeq/io/output.hpp"
 
 namespace rendeq {
@@ -51,6 +52,17 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   j["resolution"] = {scene.camera.width, scene.camera.height};
   j["scene"] = scene.path;
   j["version"] = RENDEQ_VERSION;
+  // docs/rendering.md, "Stats JSON": what the scene cost to load and holds in memory.
+  const SceneCost& c = scene.cost;
+  const std::uint64_t film = std::uint64_t(scene.camera.width) * std::uint64_t(scene.camera.height) * sizeof(PixelSums);
+  j["scene_load"] = {{"triangles", c.triangles}, {"vertices", c.vertices}, {"load_seconds", c.load_seconds},
+                {"bvh_build_seconds", c.bvh_build_seconds},
+                {"bvh_quality", scene.bvh.quality == BvhOptions::Quality::kLow      ? "low"
+                                : scene.bvh.quality == BvhOptions::Quality::kMedium ? "medium"
+                                                                                    : "high"},
+                {"compact_bvh", scene.bvh.compact},
+                {"memory", {{"geometry_bytes", c.geometry_bytes}, {"embree_bytes", c.embree_bytes},
+                            {"embree_peak_bytes", c.embree_peak_bytes}, {"film_bytes", film}}}};
   j["warnings"] = scene.warnings;  // docs/robustness.md, "Warnings": [] when there is nothing to say
   make_utf8(j);  // the scene path and names from OBJ/MTL files are bytes
   return j;

@@ -39,12 +39,14 @@ std::string bytes_text(std::uint64_t n) {
 
 struct Fd {
   int fd;
-  ~Fd() { ::close(fd); }
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
 };
 
 }  // namespace
 
-std::string read_input_file(const std::string& path, std::uint64_t max_bytes, const char* kind) {
+InputFile::InputFile(const std::string& path, std::uint64_t max_bytes, const char* kind) : max_(max_bytes), kind_(kind) {
   // stat() first: a FIFO or a device is never opened (opening a FIFO blocks until a writer comes).
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) throw InputFileError(errno_problem(errno));
@@ -52,28 +54,44 @@ std::string read_input_file(const std::string& path, std::uint64_t max_bytes, co
   if (std::uint64_t(st.st_size) > max_bytes) too_big(std::uint64_t(st.st_size), false, max_bytes, kind);
   // O_NONBLOCK: should the name have become a FIFO since the stat(), open() still returns at once,
   // and fstat() below refuses it.
-  int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) throw InputFileError(errno_problem(errno));
-  Fd guard{fd};
-  if (::fstat(fd, &st) != 0) throw InputFileError(errno_problem(errno));
+  fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd_ < 0) throw InputFileError(errno_problem(errno));
+  Fd guard{fd_};
+  if (::fstat(fd_, &st) != 0) throw InputFileError(errno_problem(errno));
   if (std::string p = type_problem(st.st_mode); !p.empty()) throw InputFileError(p);
   if (std::uint64_t(st.st_size) > max_bytes) too_big(std::uint64_t(st.st_size), false, max_bytes, kind);
+  size_ = std::uint64_t(st.st_size);
+  guard.fd = -1;  // kept open
+}
+
+InputFile::~InputFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::size_t InputFile::read(char* buf, std::size_t n) {
+  // The file may have grown since the fstat(): read on, but not more than one byte past the limit.
+  n = std::size_t(std::min<std::uint64_t>(n, max_ + 1 - got_));
+  for (;;) {
+    ssize_t r = ::read(fd_, buf, n);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw InputFileError(errno_problem(errno));
+    got_ += std::uint64_t(r);
+    if (got_ > max_) too_big(got_, true, max_, kind_);
+    return std::size_t(r);
+  }
+}
+
+std::string read_input_file(const std::string& path, std::uint64_t max_bytes, const char* kind) {
+  InputFile f(path, max_bytes, kind);
   std::string text;
-  text.resize(std::size_t(st.st_size));
+  text.resize(std::size_t(f.size_at_open()));
   std::size_t got = 0;
   for (;;) {
-    if (got == text.size()) {
-      // The file may have grown since the fstat(): go on reading, within the limit.
-      if (got > max_bytes) too_big(got, true, max_bytes, kind);
-      text.resize(got + std::min<std::size_t>(1 << 20, std::size_t(max_bytes - got) + 1));
-    }
-    ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw InputFileError(errno_problem(errno));
+    if (got == text.size()) text.resize(got + (1 << 20));  // grown since the fstat()
+    std::size_t n = f.read(text.data() + got, text.size() - got);
     if (n == 0) break;
-    got += std::size_t(n);
+    got += n;
   }
-  if (got > max_bytes) too_big(got, true, max_bytes, kind);
   text.resize(got);
   return text;
 }

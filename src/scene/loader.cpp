@@ -2,6 +2,7 @@
 // pointer or line:column) and the problem; unknown keys get the closest valid one; duplicate keys and
 // non-finite numbers are refused. The parts: json_node (values and their places), scene_builder
 // (materials, shapes, lights, camera), mesh_shape and obj_text (OBJ and MTL), input (file reading).
+#include <chrono>
 #include <filesystem>
 #include "fail.hpp"
 #include "json_node.hpp"
@@ -16,7 +17,24 @@ namespace fs = std::filesystem;
 using detail::Loader;
 using detail::Node;
 
+namespace {
+
+// "bvh_quality" and "compact_bvh" (docs/scene-format.md, "BVH options").
+void parse_bvh_options(const Node& r, BvhOptions& bvh) {
+  if (r.has("bvh_quality")) {
+    const std::string q = r["bvh_quality"].string();
+    if (q == "low") bvh.quality = BvhOptions::Quality::kLow;
+    else if (q == "medium") bvh.quality = BvhOptions::Quality::kMedium;
+    else if (q == "high") bvh.quality = BvhOptions::Quality::kHigh;
+    else r["bvh_quality"].error(detail::unknown_type("BVH quality", q, {"low", "medium", "high"}));
+  }
+  if (r.has("compact_bvh")) bvh.compact = r["compact_bvh"].boolean();
+}
+
+}  // namespace
+
 std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std::string& path, const LoadOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
   const detail::json root = detail::parse_scene_json(text, path);
   auto scene = std::make_unique<Scene>();
   scene->path = path;
@@ -24,7 +42,8 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
   Loader ld{path, fs::path(path).parent_path(), *scene, {}, {}};
   Node r{root, "", path};
   if (!root.is_object()) r.error("a scene is a JSON object");
-  r.expect_object({"camera", "materials", "shapes", "lights", "local", "comment"});
+  r.expect_object({"camera", "materials", "shapes", "lights", "local", "bvh_quality", "compact_bvh", "comment"});
+  parse_bvh_options(r, scene->bvh);
   if (r.has("local")) {
     Node l = r["local"];
     l.expect_object({"ambient"});
@@ -48,6 +67,7 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
   }
   scene->camera.finalize();
   if (std::string dark = dark_scene_reason(*scene); !dark.empty()) scene->warnings.push_back(path + ": " + dark);
+  scene->cost.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (opt.commit) scene->commit();
   return scene;
 }

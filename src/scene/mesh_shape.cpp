@@ -1,6 +1,7 @@
 // A mesh shape: an OBJ file with its MTL materials (docs/scene-format.md, "OBJ and MTL").
-#include <map>
+#include <algorithm>
 #include <sstream>
+#include <unordered_map>
 #include "obj_text.hpp"
 #include "scene_builder.hpp"
 
@@ -61,17 +62,59 @@ MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::ve
   return out;
 }
 
+// The mesh vertex of each (position, normal) index pair, numbered in the order of first use: the
+// first normal of each position in a flat table, the rare others in a hash map.
+class VertexIds {
+ public:
+  explicit VertexIds(std::size_t positions) : first_(positions, kNone), first_n_(positions, 0) {}
+  // The id of (v, n), or kNone with the id it would get reserved (the caller adds the vertex).
+  std::uint32_t find_or_add(int v, int n, std::uint32_t next) {
+    if (first_[std::size_t(v)] == kNone) {
+      first_[std::size_t(v)] = next, first_n_[std::size_t(v)] = n;
+      return kNone;
+    }
+    if (first_n_[std::size_t(v)] == n) return first_[std::size_t(v)];
+    auto [it, added] = more_.emplace((std::uint64_t(std::uint32_t(v)) << 32) | std::uint32_t(n), next);
+    return added ? kNone : it->second;
+  }
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+
+ private:
+  std::vector<std::uint32_t> first_;
+  std::vector<int> first_n_;
+  std::unordered_map<std::uint64_t, std::uint32_t> more_;
+};
+
+// The vertex of (position, normal) index pair `id` under `tr`; its normal in *normals (0: the face's).
+void add_vertex(const ObjData& data, const tinyobj::index_t& id, const Transform& tr, Mesh& mesh,
+                std::vector<Vec3>& normals) {
+  const float* v = &data.attrib.vertices[3 * std::size_t(id.vertex_index)];
+  mesh.p.push_back(tr.point(Vec3(v[0], v[1], v[2])));
+  if (id.normal_index < 0) return normals.push_back(Vec3(0.f));
+  const float* n = &data.attrib.normals[3 * std::size_t(id.normal_index)];
+  Vec3 nw = data.nan_normals.count(id.normal_index) ? Vec3(0.f) : tr.normal(Vec3(n[0], n[1], n[2]));
+  float len = glm::length(nw);
+  normals.push_back(len > 0.f && std::isfinite(len) ? nw / len : Vec3(0.f));  // zero/NaN: face normal
+}
+
 // The faces of every shape of the OBJ file as one mesh: vertices shared by (position, normal) index,
 // per-vertex normals only when every face has them, each face's material (the shape's override, its
-// MTL material or `fallback`) and emission (the shape's, else its MTL material's) in *tri_em.
+// MTL material or `fallback`) and emission (the shape's, else its MTL material's) in *tri_em: one entry
+// for the whole mesh when that is the same for every face.
 Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, const MtlMaterials& mtl,
               const std::optional<std::uint32_t>& override_mat, std::uint32_t fallback,
               const std::optional<Emission>& em, std::vector<std::optional<Emission>>& tri_em) {
   const auto& attrib = data.attrib;
   Mesh mesh;
   const std::size_t nv = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3;
+  std::size_t nt = 0;
+  for (const auto& sh : data.shapes) nt += sh.mesh.num_face_vertices.size();
+  mesh.idx.reserve(3 * nt);
+  mesh.material.reserve(nt);
+  const bool uniform_em = em || std::none_of(mtl.emission.begin(), mtl.emission.end(), [](auto& e) { return bool(e); });
+  if (uniform_em) tri_em.assign(1, em);
   bool all_normals = true;
-  std::map<std::pair<int, int>, std::uint32_t> remap;
+  VertexIds ids(nv);
   std::vector<Vec3> normals;
   for (const auto& sh : data.shapes) {
     for (std::size_t f = 0; f < sh.mesh.num_face_vertices.size(); ++f) {
@@ -83,29 +126,16 @@ Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, 
         if (id.normal_index >= 0 && std::size_t(id.normal_index) >= nn)
           fail(obj, "shape '" + shown(sh.name) + "' face " + std::to_string(f + 1), "normal index out of range");
         if (id.normal_index < 0) all_normals = false;
-        auto key = std::make_pair(id.vertex_index, id.normal_index);
-        auto it = remap.find(key);
-        if (it == remap.end()) {
-          it = remap.emplace(key, std::uint32_t(mesh.p.size())).first;
-          const float* v = &attrib.vertices[3 * std::size_t(id.vertex_index)];
-          mesh.p.push_back(tr.point(Vec3(v[0], v[1], v[2])));
-          if (id.normal_index >= 0) {
-            const float* n = &attrib.normals[3 * std::size_t(id.normal_index)];
-            Vec3 nw = data.nan_normals.count(id.normal_index) ? Vec3(0.f) : tr.normal(Vec3(n[0], n[1], n[2]));
-            float len = glm::length(nw);
-            normals.push_back(len > 0.f && std::isfinite(len) ? nw / len : Vec3(0.f));  // zero/NaN: face normal
-          } else {
-            normals.push_back(Vec3(0.f));
-          }
-        }
-        mesh.idx.push_back(it->second);
+        std::uint32_t v = ids.find_or_add(id.vertex_index, id.normal_index, std::uint32_t(mesh.p.size()));
+        if (v == VertexIds::kNone) v = std::uint32_t(mesh.p.size()), add_vertex(data, id, tr, mesh, normals);
+        mesh.idx.push_back(v);
       }
       int mid = sh.mesh.material_ids.empty() ? -1 : sh.mesh.material_ids[f];
       bool from_mtl = !override_mat && mid >= 0 && std::size_t(mid) < mtl.ids.size();
       mesh.material.push_back(from_mtl ? mtl.ids[std::size_t(mid)] : fallback);
-      tri_em.push_back(em ? em
-                          : (mid >= 0 && std::size_t(mid) < mtl.emission.size() ? mtl.emission[std::size_t(mid)]
-                                                                                 : std::nullopt));
+      if (!uniform_em)
+        tri_em.push_back(mid >= 0 && std::size_t(mid) < mtl.emission.size() ? mtl.emission[std::size_t(mid)]
+                                                                             : std::nullopt);
     }
   }
   if (all_normals) mesh.n = std::move(normals);
@@ -118,14 +148,12 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
                         const std::optional<Emission>& em) {
   std::string rel = s.require("file").string();
   fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
-  std::string obj_text;
+  detail::ObjData data;
   try {
-    obj_text = read_input_file(p.string(), kMaxObjBytes, "an OBJ file");
+    data = detail::parse_obj(p, scene.inputs);
   } catch (const InputFileError& e) {
     s["file"].error("mesh file '" + p.string() + "' " + e.what());
   }
-  const detail::ObjData data = detail::parse_obj(p, obj_text, scene.inputs);
-  obj_text = std::string();  // the text is parsed: free it before the mesh is built
   const bool renormalize = s.has("renormalize") && s["renormalize"].boolean();
   const std::string obj = p.string();
 
@@ -137,6 +165,7 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
 
   std::vector<std::optional<Emission>> tri_em;
   Mesh mesh = obj_mesh(obj, data, tr, mtl, override_mat, fallback, em, tri_em);
+  data = detail::ObjData();  // tinyobjloader's arrays are consumed: free them before the mesh's normals
   mesh.name = rel;
   if (mesh.idx.empty()) s["file"].error("mesh file '" + obj + "' has no faces");
   if (tri_em.empty()) tri_em.push_back(std::nullopt);

@@ -70,7 +70,7 @@ struct MtlWarnings {
   }
 };
 
-void check_mtl_brdf(const std::function<void(const std::string&)>& err, const std::vector<std::string>& t) {
+void check_mtl_brdf(const std::function<void(const std::string&)>& err, const Tokens& t) {
   const std::vector<std::string> types = mtl_bsdf_names();
   std::string list;
   for (const auto& n : types) list += (list.empty() ? "" : ", ") + n;
@@ -93,10 +93,10 @@ void check_mtl_text(const std::string& file, const std::string& text, std::vecto
     if (!illum.second.empty() && !brdf) warn.add(illum.first, illum.second);
     illum = {}, brdf = false;
   };
-  for_each_line(text, [&](int ln, const std::vector<std::string>& t) {
+  for_each_line(text, [&](int ln, const Tokens& t) {
     auto err = [&](const std::string& what) { fail_plain(file + ":" + std::to_string(ln), what); };
     if (t.empty()) return;
-    const std::string& k = t[0];
+    const std::string k(t[0]);
     if (k == "newmtl") {
       if (t.size() < 2) err("newmtl without a name");
       return end_material();
@@ -119,10 +119,10 @@ void check_mtl_text(const std::string& file, const std::string& text, std::vecto
     for (std::size_t i = 1; i < t.size(); ++i) {
       double v;
       if (!parse_real(t[i], v)) err("'" + k + "' value '" + shown(t[i]) + "' is not a finite number");
-      if (v < 0.0) err("'" + k + "' value " + t[i] + " is negative");
-      if (k == "illum" && v != std::floor(v)) err("'illum' must be an integer, got " + t[i]);
+      if (v < 0.0) err("'" + k + "' value " + std::string(t[i]) + " is negative");
+      if (k == "illum" && v != std::floor(v)) err("'illum' must be an integer, got " + std::string(t[i]));
       if (k == "Ke" && v > kMaxEmission)
-        err("'Ke' value " + t[i] + " is above the limit of 1e30 for emitted radiance (every sample would overflow)");
+        err("'Ke' value " + std::string(t[i]) + " is above the limit of 1e30 for emitted radiance (every sample would overflow)");
       values.push_back(v);
     }
     const std::string why = mtl_ignored(k, values);

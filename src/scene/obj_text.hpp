@@ -1,7 +1,7 @@
 #pragma once
 // Reading an OBJ mesh and its MTL files for the scene loader (internal to src/scene/). What
-// tinyobjloader lets through is checked on the text first (docs/robustness.md, "Errors and exit codes");
-// every file is read once, by read_input_file, and tinyobjloader parses the text already read.
+// tinyobjloader lets through is checked on the text (docs/robustness.md, "Errors and exit codes"), in the
+// same pass: every file is read once, the OBJ in pieces that are checked before tinyobjloader parses them.
 #include <tiny_obj_loader.h>
 #include <filesystem>
 #include <set>
@@ -19,8 +19,9 @@ struct ObjData {
   std::vector<std::string> warnings;      // tinyobjloader's other warnings, "FILE: ..."
 };
 
-// Checks and parses the OBJ text read from `obj` and the MTL files it names (read here, resolved
-// against its directory), appending `obj` and every MTL to `inputs`. Throws SceneError.
-ObjData parse_obj(const std::filesystem::path& obj, const std::string& text, std::vector<std::string>& inputs);
+// Reads, checks and parses the OBJ file `obj` in one streaming pass, and the MTL files it names (resolved
+// against its directory), appending `obj` and every MTL to `inputs`. Throws SceneError, or
+// InputFileError when `obj` itself cannot be read.
+ObjData parse_obj(const std::filesystem::path& obj, std::vector<std::string>& inputs);
 
 }  // namespace rendeq::detail

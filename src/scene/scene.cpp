@@ -1,5 +1,6 @@
 // Embree scene construction, sphere user geometry, ray queries and the light distribution.
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include "rendeq/scene/intersect.hpp"
 
@@ -103,28 +104,29 @@ Scene::~Scene() {
   if (device_) rtcReleaseDevice(device_);
 }
 
-void Scene::commit() {
-  if (!device_) {
-    device_ = rtcNewDevice("threads=0");
-    if (!device_) throw std::runtime_error("Embree: cannot create a device");
-    rtcSetDeviceErrorFunction(device_, embree_error, nullptr);
+bool Scene::embree_memory(void* self, ssize_t bytes, bool /*post*/) {
+  // Embree reports each allocation (bytes > 0) and release (bytes < 0) of the device.
+  Scene& s = *static_cast<Scene*>(self);
+  const std::int64_t now = s.embree_now_ += std::int64_t(bytes);
+  for (std::int64_t peak = s.embree_peak_; now > peak && !s.embree_peak_.compare_exchange_weak(peak, now);) {
   }
-  if (rtc_scene_) rtcReleaseScene(rtc_scene_);
-  rtc_scene_ = rtcNewScene(device_);
-  rtcSetSceneFlags(rtc_scene_, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(rtc_scene_, RTC_BUILD_QUALITY_HIGH);
-  geoms_.clear();
+  return true;
+}
+
+// Each mesh as an Embree triangle geometry reading rendeq's own positions and indices (no copies).
+void Scene::commit_meshes() {
+  static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(std::uint32_t) == sizeof(unsigned));
   for (std::uint32_t m = 0; m < meshes.size(); ++m) {
     Mesh& mesh = meshes[m];
     if (mesh.idx.empty()) continue;
+    // Embree reads the last vertex with a 16-byte load: 4 bytes past the positions must be ours
+    // [Embree 3 API, rtcSetSharedGeometryBuffer].
+    if (mesh.p.capacity() == mesh.p.size()) mesh.p.reserve(mesh.p.size() + 1);
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                           3 * sizeof(float), mesh.p.size()));
-    for (std::size_t i = 0; i < mesh.p.size(); ++i)
-      for (int k = 0; k < 3; ++k) vb[3 * i + k] = mesh.p[i][k];
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                              3 * sizeof(unsigned), mesh.idx.size() / 3));
-    std::copy(mesh.idx.begin(), mesh.idx.end(), ib);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.p.data(), 0, sizeof(Vec3),
+                               mesh.p.size());
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.idx.data(), 0,
+                               3 * sizeof(std::uint32_t), mesh.idx.size() / 3);
     rtcCommitGeometry(g);
     unsigned id = rtcAttachGeometry(rtc_scene_, g);
     rtcReleaseGeometry(g);
@@ -132,6 +134,24 @@ void Scene::commit() {
     geoms_.push_back({GeomRef::Kind::kMesh, m});
     for (const Vec3& v : mesh.p) bounds_min = glm::min(bounds_min, v), bounds_max = glm::max(bounds_max, v);
   }
+}
+
+void Scene::commit() {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!device_) {
+    device_ = rtcNewDevice("threads=0");
+    if (!device_) throw std::runtime_error("Embree: cannot create a device");
+    rtcSetDeviceErrorFunction(device_, embree_error, nullptr);
+    rtcSetDeviceMemoryMonitorFunction(device_, embree_memory, this);
+  }
+  if (rtc_scene_) rtcReleaseScene(rtc_scene_);
+  rtc_scene_ = rtcNewScene(device_);
+  rtcSetSceneFlags(rtc_scene_, bvh.compact ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(rtc_scene_, bvh.quality == BvhOptions::Quality::kLow      ? RTC_BUILD_QUALITY_LOW
+                                      : bvh.quality == BvhOptions::Quality::kMedium ? RTC_BUILD_QUALITY_MEDIUM
+                                                                                    : RTC_BUILD_QUALITY_HIGH);
+  geoms_.clear();
+  commit_meshes();
   if (!spheres.empty()) {
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
     rtcSetGeometryUserPrimitiveCount(g, unsigned(spheres.size()));
@@ -149,6 +169,7 @@ void Scene::commit() {
       bounds_max = glm::max(bounds_max, Vec3(s.center + s.radius));
     }
   }
+  embree_peak_ = embree_now_.load();
   rtcCommitScene(rtc_scene_);
   if (bounds_min.x > bounds_max.x) bounds_min = bounds_max = Vec3(0.f);
   bsphere_radius = std::max(0.5f * glm::length(bounds_max - bounds_min), 1e-30f);
@@ -160,6 +181,20 @@ void Scene::commit() {
   for (std::size_t i = 0; i <= lights.size(); ++i)
     light_cdf[i] = total > 0.0 ? float(acc[i] / total) : float(i) / float(std::max<std::size_t>(1, lights.size()));
   if (!lights.empty()) light_cdf.back() = 1.f;
+  measure_cost(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+void Scene::measure_cost(double build_seconds) {
+  cost.bvh_build_seconds = build_seconds;
+  cost.embree_bytes = std::uint64_t(std::max<std::int64_t>(0, embree_now_));
+  cost.embree_peak_bytes = std::uint64_t(std::max<std::int64_t>(0, embree_peak_));
+  auto bytes = [](const auto& v) { return std::uint64_t(v.capacity() * sizeof(v[0])); };
+  cost.triangles = cost.vertices = 0;
+  cost.geometry_bytes = bytes(spheres) + bytes(meshes);
+  for (const Mesh& m : meshes) {
+    cost.triangles += m.idx.size() / 3, cost.vertices += m.p.size();
+    cost.geometry_bytes += bytes(m.p) + bytes(m.n) + bytes(m.idx) + bytes(m.ng) + bytes(m.material) + bytes(m.light);
+  }
 }
 
 int Scene::pick_light(float u) const {

@@ -2,14 +2,17 @@
 // The lines of an OBJ or MTL text (internal to src/scene/). What tinyobjloader lets through is
 // checked on the text first: it reads "nan" (and any other non-number) as 0, skips faces with
 // out-of-range indices with only a warning, and warns about a missing MTL file. Errors read
-// "FILE:LINE: problem".
+// "FILE:LINE: problem". The scanner streams: it takes the text in pieces of any size and hands each
+// logical line to its callback as tokens viewing the text (no copy, except of a line cut by a piece's
+// end or continued by a backslash).
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <istream>
-#include <sstream>
 #include <streambuf>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace rendeq::detail {
@@ -22,53 +25,113 @@ struct TextBuf : std::streambuf {
   }
 };
 
-inline std::vector<std::string> split_ws(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream is(line);
-  for (std::string t; is >> t;) out.push_back(t);
-  return out;
-}
+using Tokens = std::vector<std::string_view>;
 
-// A finite number that fits single precision, the whole token consumed (strtod would take "1x").
-inline bool parse_real(const std::string& tok, double& v) {
+// A finite number that fits single precision, the whole token consumed, as strtod reads it (strtod
+// would take "1x"). from_chars settles the plain decimal case; anything else (a sign '+', hex, inf,
+// overflow, subnormals) goes to strtod, so the accepted set is strtod's.
+inline bool parse_real(std::string_view tok, double& v) {
   if (tok.empty()) return false;
-  char* end = nullptr;
+  auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+  if (ec == std::errc() && end == tok.data() + tok.size() && (v == 0.0 || std::isnormal(v)) && std::fabs(v) <= 3.0e38)
+    return true;  // (strtod's ERANGE for a subnormal result is strtod's to give)
+  const std::string s(tok);
+  char* e = nullptr;
   errno = 0;
-  v = std::strtod(tok.c_str(), &end);
-  return end == tok.c_str() + tok.size() && errno != ERANGE && std::isfinite(v) && std::fabs(v) <= 3.0e38;
+  v = std::strtod(s.c_str(), &e);
+  return e == s.c_str() + s.size() && errno != ERANGE && std::isfinite(v) && std::fabs(v) <= 3.0e38;
 }
 
-inline bool parse_int(const std::string& tok, long& v) {
+// An integer in (-2^30, 2^30), the whole token consumed, as strtol reads it.
+inline bool parse_int(std::string_view tok, long& v) {
   if (tok.empty()) return false;
-  char* end = nullptr;
+  auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+  if (ec == std::errc() && end == tok.data() + tok.size()) return v > -(1L << 30) && v < (1L << 30);
+  const std::string s(tok);
+  char* e = nullptr;
   errno = 0;
-  v = std::strtol(tok.c_str(), &end, 10);
-  return end == tok.c_str() + tok.size() && errno != ERANGE && v > -(1L << 30) && v < (1L << 30);
+  v = std::strtol(s.c_str(), &e, 10);
+  return e == s.c_str() + s.size() && errno != ERANGE && v > -(1L << 30) && v < (1L << 30);
 }
 
-// Logical lines (a trailing backslash continues a line, as tinyobjloader reads them) with their
-// 1-based number.
-template <class F> void for_each_line(const std::string& text, F&& f) {
-  TextBuf buf(text);
-  std::istream in(&buf);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    int first = n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    while (!line.empty() && line.back() == '\\') {
-      line.pop_back();
-      std::string more;
-      if (!std::getline(in, more)) break;
-      ++n;
-      if (!more.empty() && more.back() == '\r') more.pop_back();
-      line += more;
+// Logical lines with their 1-based number: lines end at '\n' (a last line without one counts), one
+// trailing '\r' is dropped, a trailing backslash continues a line (as tinyobjloader reads them), '#'
+// starts a comment, tokens are separated by the C locale's white space. `F` is called as f(line, tokens).
+template <class F> class LineScanner {
+ public:
+  explicit LineScanner(F f) : f_(std::forward<F>(f)) {}
+
+  // The next piece of the text.
+  void feed(std::string_view s) {
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t nl = s.find('\n', start);
+      if (nl == std::string_view::npos) break;
+      if (cut_.empty()) {
+        physical(s.substr(start, nl - start));
+      } else {
+        cut_.append(s.substr(start, nl - start));
+        physical(cut_);
+        cut_.clear();
+      }
+      start = nl + 1;
     }
-    auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    f(first, split_ws(line));
+    cut_.append(s.substr(start));
   }
+
+  // The end of the text.
+  void finish() {
+    if (!cut_.empty()) {
+      std::string last = std::move(cut_);
+      cut_.clear();
+      physical(last);
+    }
+    if (cont_) cont_ = false, logical(first_, joined_);
+  }
+
+ private:
+  void physical(std::string_view v) {
+    ++n_;
+    if (!v.empty() && v.back() == '\r') v.remove_suffix(1);
+    if (!cont_) {
+      first_ = n_;
+      if (v.empty() || v.back() != '\\') return logical(first_, v);
+      joined_.assign(v.substr(0, v.size() - 1));
+      cont_ = true;
+      return;
+    }
+    joined_.append(v);
+    if (!joined_.empty() && joined_.back() == '\\') return joined_.pop_back();
+    cont_ = false;
+    logical(first_, joined_);
+  }
+
+  void logical(int line, std::string_view v) {
+    if (std::size_t hash = v.find('#'); hash != std::string_view::npos) v = v.substr(0, hash);
+    toks_.clear();
+    constexpr std::string_view ws = " \t\n\v\f\r";
+    for (std::size_t i = v.find_first_not_of(ws); i != std::string_view::npos; i = v.find_first_not_of(ws, i)) {
+      std::size_t e = v.find_first_of(ws, i);
+      if (e == std::string_view::npos) e = v.size();
+      toks_.push_back(v.substr(i, e - i));
+      i = e;
+    }
+    f_(line, static_cast<const Tokens&>(toks_));
+  }
+
+  F f_;
+  std::string cut_;     // a line cut by the end of a piece
+  std::string joined_;  // a line continued by a backslash
+  bool cont_ = false;
+  int n_ = 0, first_ = 0;
+  Tokens toks_;
+};
+
+// Every logical line of a whole text.
+template <class F> void for_each_line(std::string_view text, F&& f) {
+  LineScanner<F&> scan(f);
+  scan.feed(text);
+  scan.finish();
 }
 
 }  // namespace rendeq::detail

@@ -30,6 +30,24 @@ inline constexpr std::uint64_t kMaxObjBytes = 8ull << 30;     // 8 GiB
 // Throws InputFileError.
 std::string read_input_file(const std::string& path, std::uint64_t max_bytes, const char* kind);
 
+// The same file read in pieces, with the same checks (an OBJ streams to its parser without ever being
+// whole in memory). Throws InputFileError.
+class InputFile {
+ public:
+  InputFile(const std::string& path, std::uint64_t max_bytes, const char* kind);
+  ~InputFile();
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
+  std::uint64_t size_at_open() const { return size_; }
+  // Up to n bytes into buf; 0 at the end. More than max_bytes in all is an error.
+  std::size_t read(char* buf, std::size_t n);
+
+ private:
+  int fd_ = -1;
+  std::uint64_t size_ = 0, got_ = 0, max_;
+  const char* kind_;
+};
+
 // `s` with every control byte (< 0x20, 0x7f) and every byte that is not part of valid UTF-8 written
 // as \xNN, so that a message stays one line and sends nothing to the terminal.
 std::string printable(std::string_view s);

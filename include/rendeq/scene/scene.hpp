@@ -1,6 +1,7 @@
 #pragma once
 // The scene after loading: geometry (in Embree), materials, lights and camera.
 #include <embree3/rtcore.h>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -59,6 +60,24 @@ struct Light {
   bool is_delta() const { return type == Type::kPoint || type == Type::kDirectional; }
 };
 
+// Scene options of the acceleration structure (docs/scene-format.md, "BVH options"): Embree's build
+// quality and its compact layout (less memory, slower rays).
+struct BvhOptions {
+  enum class Quality { kLow, kMedium, kHigh } quality = Quality::kHigh;
+  bool compact = false;
+};
+
+// What the scene cost to load and keeps in memory (the "scene_load" block of docs/rendering.md,
+// "Stats JSON").
+struct SceneCost {
+  double load_seconds = 0.0;       // reading and checking the files, building the meshes and lights
+  double bvh_build_seconds = 0.0;  // Scene::commit: Embree's build and the light distribution
+  std::uint64_t triangles = 0, vertices = 0;
+  std::uint64_t geometry_bytes = 0;      // rendeq's arrays of the meshes and spheres (shared with Embree)
+  std::uint64_t embree_bytes = 0;        // held by Embree after the build (BVH), from its memory monitor
+  std::uint64_t embree_peak_bytes = 0;   // the most Embree held during the build
+};
+
 struct GeomRef {
   enum class Kind { kMesh, kSphere } kind;
   std::uint32_t index;
@@ -85,8 +104,11 @@ class Scene {
   Color local_ambient{0.f};      // l_a * c_a of the classic local models ("local": {"ambient": ...})
   Vec3 bounds_min{kInf}, bounds_max{-kInf};
   float bsphere_radius = 0.f;
+  BvhOptions bvh;
+  SceneCost cost;
 
-  // Builds the Embree scene and the light distribution; call after the arrays are filled.
+  // Builds the Embree scene and the light distribution; call after the arrays are filled. Embree reads
+  // the meshes' positions and indices in place (shared buffers): they must not change afterwards.
   void commit();
 
   RTCScene rtc() const { return rtc_scene_; }
@@ -96,6 +118,10 @@ class Scene {
   int pick_light(float u) const;
 
  private:
+  void commit_meshes();
+  void measure_cost(double build_seconds);
+  static bool embree_memory(void* self, ssize_t bytes, bool post);
+  std::atomic<std::int64_t> embree_now_{0}, embree_peak_{0};
   RTCDevice device_ = nullptr;
   RTCScene rtc_scene_ = nullptr;
   std::vector<GeomRef> geoms_;
