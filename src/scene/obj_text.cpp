@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <future>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include "fail.hpp"
 #include "mtl_text.hpp"
@@ -22,12 +24,41 @@ namespace {
 
 // tinyobjloader asks for each `mtllib` name; it gets the text read (and checked) before, or, for a
 // name the check did not see (tinyobjloader splits `mtllib` differently), the file read and checked
-// now. tinyobjloader never opens a file itself.
+// now. tinyobjloader never opens a file itself. Thread-safe (the check runs on a worker).
 class MtlTexts : public tinyobj::MaterialReader {
  public:
   MtlTexts(const fs::path& obj, std::vector<std::string>& inputs, std::vector<std::string>& warnings)
       : obj_(obj), inputs_(inputs), warnings_(warnings) {}
-  // Reads, checks and keeps the MTL at `p` (once).
+  // The MTLs the checked lines name (from the check's worker): the first error is kept, not thrown,
+  // since the OBJ's own errors come first.
+  void add_named(const fs::path& p) { add_or_keep(p, named_error); }
+  bool has_named_error() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return bool(named_error);
+  }
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* map, std::string* warn, std::string* err) override {
+    const std::string* text = add_or_keep(obj_.parent_path() / name, late_error);
+    if (!text) return false;
+    TextBuf buf(*text);  // a std::map's element stays where it is while others are added
+    std::istream in(&buf);
+    tinyobj::LoadMtl(map, materials, &in, warn, err);
+    return true;
+  }
+  std::exception_ptr named_error;  // an MTL the OBJ names (mtllib, as the check splits it)
+  std::exception_ptr late_error;   // an MTL only tinyobjloader's split of mtllib names
+
+ private:
+  // Reads, checks and keeps the MTL at `p` (once); the first error in `slot` instead of thrown.
+  const std::string* add_or_keep(const fs::path& p, std::exception_ptr& slot) {
+    std::lock_guard<std::mutex> lock(mutex_);  // the check's worker and tinyobjloader both ask
+    try {
+      return &add(p);
+    } catch (const SceneError&) {
+      if (!slot) slot = std::current_exception();
+      return nullptr;
+    }
+  }
   const std::string& add(const fs::path& p) {
     auto it = texts_.find(p.string());
     if (it != texts_.end()) return it->second;
@@ -41,32 +72,12 @@ class MtlTexts : public tinyobj::MaterialReader {
     check_mtl_text(p.string(), text, warnings_);
     return texts_.emplace(p.string(), std::move(text)).first->second;
   }
-  // add(), an error kept in `slot` (the first one) instead of thrown: the OBJ's own errors come first.
-  const std::string* add_or_keep(const fs::path& p, std::exception_ptr& slot) {
-    try {
-      return &add(p);
-    } catch (const SceneError&) {
-      if (!slot) slot = std::current_exception();
-      return nullptr;
-    }
-  }
-  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
-                  std::map<std::string, int>* map, std::string* warn, std::string* err) override {
-    const std::string* text = add_or_keep(obj_.parent_path() / name, late_error);
-    if (!text) return false;
-    TextBuf buf(*text);
-    std::istream in(&buf);
-    tinyobj::LoadMtl(map, materials, &in, warn, err);
-    return true;
-  }
-  std::exception_ptr named_error;  // an MTL the OBJ names (mtllib, as the check splits it)
-  std::exception_ptr late_error;   // an MTL only tinyobjloader's split of mtllib names
 
- private:
   fs::path obj_;
   std::vector<std::string>& inputs_;
   std::vector<std::string>& warnings_;
   std::map<std::string, std::string> texts_;
+  std::mutex mutex_;
 };
 
 // Every usemtl names a material of the MTL files: else an error with the OBJ line, the MTL files
@@ -93,13 +104,15 @@ void check_usemtl(const std::string& obj, const ObjCheck& checked, const std::ve
 
 // The OBJ file as an istream for tinyobjloader, read in pieces of 1 MiB; each piece goes through the
 // line checks before tinyobjloader sees it (the check is never behind the parser), and the MTL files
-// the checked lines name are read and checked as they appear. An error stops the stream (tinyobjloader
+// the checked lines name are read and checked as they appear. The next piece is read and checked on a
+// second thread while tinyobjloader parses the current one. An error stops the stream (tinyobjloader
 // then sees the end of the file) and is kept in `error` for parse_obj, which throws it: exceptions do
 // not cross the istream, which would swallow them.
 class CheckedObj : public std::streambuf {
  public:
   CheckedObj(InputFile& f, ObjChecker check, MtlTexts& mtls)
-      : file_(f), check_(std::move(check)), scan_(Line{&check_}), mtls_(mtls), buf_(1 << 20) {}
+      : file_(f), check_(std::move(check)), scan_(Line{&check_}), mtls_(mtls), bufs_{std::vector<char>(1 << 20),
+                                                                                       std::vector<char>(1 << 20)} {}
   std::exception_ptr error;
   // Reads and checks what tinyobjloader left unread.
   void drain() {
@@ -118,39 +131,51 @@ class CheckedObj : public std::streambuf {
     ObjChecker* c;
     void operator()(int ln, const Tokens& t) const { c->line(ln, t); }
   };
-  void next() {
-    try {
-      const std::size_t n = file_.read(buf_.data(), buf_.size());
-      if (n == 0) {
-        done_ = true;
-        scan_.finish();
-        add_mtls();
-        result_ = check_.finish();
-        setg(buf_.data(), buf_.data(), buf_.data());
-        return;
-      }
-      scan_.feed(std::string_view(buf_.data(), n));
+  // On the worker: the next piece into b, checked; 0 at the end of the file (then the final checks).
+  std::size_t read_checked(std::vector<char>& b) {
+    const std::size_t n = file_.read(b.data(), b.size());
+    if (n == 0) {
+      scan_.finish();
       add_mtls();
-      setg(buf_.data(), buf_.data(), buf_.data() + n);
+      result_ = check_.finish();
+      return 0;
+    }
+    scan_.feed(std::string_view(b.data(), n));
+    add_mtls();
+    return n;
+  }
+  void start(std::vector<char>& b) {
+    ahead_ = std::async(std::launch::async, [this, &b] { return read_checked(b); });
+  }
+  void next() {
+    if (!ahead_.valid()) start(bufs_[1 - cur_]);
+    std::size_t n = 0;
+    try {
+      n = ahead_.get();
     } catch (...) {
       error = std::current_exception();
-      done_ = true;
-      setg(buf_.data(), buf_.data(), buf_.data());
     }
+    cur_ = 1 - cur_;
+    char* p = bufs_[cur_].data();
+    setg(p, p, p + n);
+    if (n == 0) done_ = true;
+    else start(bufs_[1 - cur_]);  // tinyobjloader is done with that one
   }
   void add_mtls() {
     const auto& names = check_.so_far().mtls;
-    for (; added_ < names.size() && !mtls_.named_error; ++added_) mtls_.add_or_keep(names[added_], mtls_.named_error);
+    for (; added_ < names.size() && !mtls_.has_named_error(); ++added_) mtls_.add_named(names[added_]);
   }
 
   InputFile& file_;
   ObjChecker check_;
   LineScanner<Line> scan_;
   MtlTexts& mtls_;
-  std::vector<char> buf_;
+  std::vector<char> bufs_[2];
+  int cur_ = 0;
   bool done_ = false;
   std::size_t added_ = 0;
   ObjCheck result_;
+  std::future<std::size_t> ahead_;  // last: destroyed (waited for) before what the worker uses
 };
 
 }  // namespace

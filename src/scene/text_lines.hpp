@@ -109,12 +109,15 @@ template <class F> class LineScanner {
   void logical(int line, std::string_view v) {
     if (std::size_t hash = v.find('#'); hash != std::string_view::npos) v = v.substr(0, hash);
     toks_.clear();
-    constexpr std::string_view ws = " \t\n\v\f\r";
-    for (std::size_t i = v.find_first_not_of(ws); i != std::string_view::npos; i = v.find_first_not_of(ws, i)) {
-      std::size_t e = v.find_first_of(ws, i);
-      if (e == std::string_view::npos) e = v.size();
-      toks_.push_back(v.substr(i, e - i));
-      i = e;
+    // The C locale's white space: ' ', '\t', '\n', '\v', '\f', '\r' (10 to 13).
+    auto ws = [](char c) { return c == ' ' || c == '\t' || (c >= '\n' && c <= '\r'); };
+    const char *p = v.data(), *end = p + v.size();
+    for (;;) {
+      while (p < end && ws(*p)) ++p;
+      if (p == end) break;
+      const char* b = p;
+      while (p < end && !ws(*p)) ++p;
+      toks_.emplace_back(b, std::size_t(p - b));
     }
     f_(line, static_cast<const Tokens&>(toks_));
   }
