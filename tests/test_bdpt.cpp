@@ -108,6 +108,28 @@ TEST_CASE("bdpt and path agree on the Cornell box and the box with spheres", "[b
   }
 }
 
+TEST_CASE("bdpt and path agree with an orthographic camera, GGX, Phong, a mirror and every light type", "[bdpt][estimators]") {
+  // No t = 1 strategy (the orthographic camera's direction is a delta); the directional light is
+  // reached by s = 1 only, the environment by s <= 1, the point and the quad light by every strategy.
+  const std::string json = R"({
+    "camera": {"type": "orthographic", "position": [0,3,3], "look_at": [0,0,0], "height": 4, "resolution": [24,24]},
+    "materials": {"floor": {"type": "lambert", "albedo": 0.6}, "ggx": {"type": "ggx", "roughness": 0.2},
+                  "phong": {"type": "phong", "kd": 0.3, "ks": 0.5, "shininess": 50}, "mirror": {"type": "mirror"}},
+    "shapes": [{"type": "quad", "vertices": [[-4,0,-4],[-4,0,4],[4,0,4],[4,0,-4]], "material": "floor"},
+               {"type": "sphere", "center": [-0.8,0.6,0], "radius": 0.6, "material": "ggx"},
+               {"type": "sphere", "center": [0.8,0.6,0], "radius": 0.6, "material": "phong"},
+               {"type": "quad", "vertices": [[-2,0,-1.5],[-2,1.5,-1.5],[2,1.5,-1.5],[2,0,-1.5]], "material": "mirror"},
+               {"type": "quad", "vertices": [[-0.5,2.5,-0.5],[0.5,2.5,-0.5],[0.5,2.5,0.5],[-0.5,2.5,0.5]], "material": "floor",
+                "emission": {"radiance": 8}}],
+    "lights": [{"type": "point", "position": [1.5,1.5,1.5], "intensity": 3},
+               {"type": "directional", "direction": [0.3,-1,-0.2], "irradiance": 0.5},
+               {"type": "environment", "radiance": 0.1}]})";
+  auto scene = load_small(json, 24, 24);
+  const auto [w, level] = compare(*scene, 32, 64, 8, 8);
+  INFO("smallest p " << w.p_min << " (t " << w.t << ", block*3+c " << w.where << ") of " << w.tests << " tests, level " << level);
+  CHECK(w.p_min > level);
+}
+
 TEST_CASE("broken bdpt variants are caught by the agreement test", "[bdpt][broken]") {
   auto scene = load_small(read_text(source_path("scenes/cornell-box.json")), 32, 32);
   for (BdptBroken broken : {BdptBroken::kNoConnectionCosine, BdptBroken::kNoCameraJacobian}) {
