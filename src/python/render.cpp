@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -23,10 +24,13 @@ template <class E> E enum_arg(const char* option, const std::string& name) {
   throw py::value_error(std::string(option) + ": unknown value '" + name + "' (one of " + all + ")");
 }
 
-void check_finite_range(const char* option, double v, double lo, double hi) {
-  if (!std::isfinite(v) || v < lo || v > hi)
-    throw py::value_error(std::string(option) + " must be a finite number in [" + std::to_string(lo) + ", " +
-                          std::to_string(hi) + "], got " + std::to_string(v));
+// `what` says the range, e.g. "a finite number of seconds >= 0".
+void check_finite_range(const char* option, double v, double lo, double hi, const char* what) {
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", v);
+    throw py::value_error(std::string(option) + " must be " + what + ", got " + got);
+  }
 }
 
 LocalSettings local_settings(const RenderOptions& o) {
@@ -52,9 +56,10 @@ RenderSettings make_settings(const RenderOptions& o) {
   st.sampler = enum_arg<SamplerKind>("sampler", o.sampler);
   if (o.spp && (*o.spp < 1 || *o.spp > (1 << 24)))
     throw py::value_error("spp must be in [1, 2^24], got " + std::to_string(*o.spp));
-  check_finite_range("time", o.time, 0, 1e12);
-  check_finite_range("target_error", o.target_error, 0, 10);
-  if (o.target_error != 0 && o.target_error < 1e-9) throw py::value_error("target_error must be >= 1e-9 (or 0: none)");
+  check_finite_range("time", o.time, 0, 1e12, "a finite number of seconds >= 0 (0: no time budget)");
+  check_finite_range("target_error", o.target_error, 0, 10, "a finite number in [1e-9, 10] (0: none)");
+  if (o.target_error != 0 && o.target_error < 1e-9) check_finite_range("target_error", o.target_error, 1e-9, 10,
+                                                                       "a finite number in [1e-9, 10] (0: none)");
   if (o.max_depth < -1) throw py::value_error("max_depth must be >= -1 (-1: unlimited)");
   if (o.threads < 0 || o.threads > 4096) throw py::value_error("threads must be in [0, 4096] (0: all cores)");
   if (o.kernel != "planned" && o.kernel != "general")
