@@ -13,10 +13,14 @@ namespace rendeq {
 
 namespace {
 
-// Russian roulette from the second vertex on: survival probability from the throughput, capped so
-// that even albedo-1 surfaces end their paths; dividing by it keeps the estimator unbiased
-// [pbrt-v4, sec. 13.4.4]. The first continuation ray is never cut, so direct lighting is not noisier.
+// Russian roulette from the second vertex on: survival probability kRouletteScale times the
+// throughput, capped so that even albedo-1 surfaces end their paths; dividing by it keeps the
+// estimator unbiased [pbrt-v4, sec. 13.4.4]. The first continuation ray is never cut, so direct
+// lighting is not noisier. Survival = throughput (pbrt-v4's rule) cuts paths whose expected
+// contribution is still worth their cost [Rath et al. 2022, "EARS: Efficiency-Aware Russian Roulette
+// and Splitting", sec. 3]; the factor 2 was measured (docs/path-tracer.md, "Russian roulette").
 constexpr float kMaxSurvival = 0.95f;
+constexpr float kRouletteScale = 2.f;
 constexpr int kRouletteStartVertex = 1;
 
 // The shading frame of a hit (z the shading normal, x along the surface tangent dp/du), flipped to
@@ -171,7 +175,7 @@ class PathTracer {
 
   // From beta_le, not beta: a ray traced only for its emission (beta 0) must survive too.
   bool survives_roulette(BounceSampler& rng) {
-    const float q = std::min(max_component(beta_le_), kMaxSurvival);
+    const float q = std::min(kRouletteScale * max_component(beta_le_), kMaxSurvival);
     if (!(rng.get(kDimRoulette) < q)) return false;
     beta_ /= q;
     beta_le_ /= q;
