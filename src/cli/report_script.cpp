@@ -63,7 +63,8 @@ function paint(canvas, a, b, split) {
       out.data[o + 2] = srgb8(p[i + 2] * scale); out.data[o + 3] = 255;
     }
   ctx.putImageData(out, 0, 0);
-  if (b && split > 0 && split < w) { ctx.fillStyle = "#fff"; ctx.fillRect(split, 0, 1, h); }
+  // The split as a 1-pixel line, on images wide enough that it stays thin on the page.
+  if (b && split > 0 && split < w && w >= 256) { ctx.fillStyle = "#fff"; ctx.fillRect(split, 0, 1, h); }
   canvas.dataset.drawn = "1";
 }
 function paintSwipe(fig) {

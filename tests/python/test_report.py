@@ -21,11 +21,11 @@ def srgb8(v):
     return np.round(255 * np.where(v <= 0.0031308, 12.92 * v, 1.055 * v ** (1 / 2.4) - 0.055)).astype(int)
 
 
-def browse(page, tmp_path, *flags):
-    """Chromium headless on file://page#selftest; returns (stdout, stderr)."""
+def browse(page, tmp_path, *flags, fragment="#selftest"):
+    """Chromium headless on file://page + fragment; returns (stdout, stderr)."""
     p = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
                         f"--user-data-dir={tmp_path / 'profile'}", "--enable-logging=stderr", "--v=0", *flags,
-                        f"file://{page}#selftest"], capture_output=True, text=True, timeout=120,
+                        f"file://{page}{fragment}"], capture_output=True, text=True, timeout=120,
                        env={**os.environ, "HOME": str(tmp_path)})
     return p.stdout, p.stderr
 
@@ -37,6 +37,9 @@ def make_outputs(d):
             "-o", d / "local.exr")
     run_cli("compare", d / "local.exr", d / "path.exr", "-q", "--heatmap", d / "local-vs-path.png",
             "--json", d / "local-vs-path.json")
+    run_cli("ladder", scene, "--ref", d / "path.exr", "--resolution", "48x48", "--spp", "1", "-o", d / "ladder")
+    run_cli("converge", scene, "--ref", d / "path.exr", "--resolution", "48x48", "--max-spp", "2", "--max-time", "1",
+            "--local-spp", "1", "--estimators", "mis", "-o", d / "converge")
 
 
 def selftest(page, tmp_path):
@@ -68,12 +71,17 @@ def test_report_in_chromium(tmp_path):
     run_cli("report", d, "-o", page)
     html = page.read_text()
     assert "http://" not in html and "https://" not in html  # self-contained
+    for section in ("<h2>Comparisons</h2>", "<h2>Images</h2>", "<h2>Effect ladder: ", "<h2>Convergence: ",
+                    "colour bar from 0 to ", "<td>7. full</td>"):
+        assert section in html
     rec, console_errors = selftest(page, tmp_path)
-    names = {"local.exr", "path.exr"}
-    assert rec["probe"]["image"] in names
-    check_record(rec, console_errors, d / rec["probe"]["image"])
+    # <img>: the heat map, 7 rung error maps, the ladder strip, the convergence plot; canvases: 9 EXRs + the swipe
+    assert rec["images"] == 10 and rec["canvases"] == 10
+    probed = sorted(d.rglob(rec["probe"]["image"]))  # the first image of the page (a file name)
+    assert len(probed) == 1
+    check_record(rec, console_errors, probed[0])
     shot = tmp_path / "report.png"
-    browse(page, tmp_path, "--window-size=1200,1400", f"--screenshot={shot}")
+    browse(page, tmp_path, "--window-size=1200,1400", f"--screenshot={shot}", fragment="")
     assert shot.stat().st_size > 10000
     artifacts = os.environ.get("RENDEQ_ARTIFACT_DIR")
     if artifacts:
@@ -86,7 +94,7 @@ def test_report_in_chromium(tmp_path):
                                    'addEventListener("input", e => 0)'))
     rec, console_errors = selftest(broken, tmp_path)
     with pytest.raises(AssertionError):
-        check_record(rec, console_errors, d / rec["probe"]["image"])
+        check_record(rec, console_errors, probed[0])
 
 
 def test_report_bad_input(tmp_path):
