@@ -98,23 +98,27 @@ struct Progress {
   int pass_spp = -1;  // the latest pass's sample count not yet reported, or -1
 };
 
-// The stats JSON of the CLI's write_image (src/cli/cmd_render.cpp).
-std::string stats_text(const RenderResult& res, const RenderSettings& st, const Scene& scene) {
-  auto js = stats_json(res.stats, st, scene);
+// The CLI's warning for a black image the scene's warnings did not foresee (docs/robustness.md, "Warnings"),
+// or "".
+std::string black_warning(const std::string& name, const Scene& scene, const RenderResult& res) {
+  bool black = !res.image.px.empty();
+  for (const Color& c : res.image.px) black = black && c.x == 0.f && c.y == 0.f && c.z == 0.f;
+  if (res.stats.spp > 0 && black && dark_scene_reason(scene).empty())
+    return name + ": the image is black (every pixel is 0), with an estimated error of 0";
+  return "";
+}
+
+// The stats JSON of the CLI's write_image (src/cli/cmd_render.cpp). The black-image warning goes into
+// this render's stats only (the CLI adds it to the scene, which it renders once).
+std::string stats_text(const RenderResult& res, const RenderSettings& st, const SceneHandle& s) {
+  auto js = stats_json(res.stats, st, *s.scene);
+  if (const std::string w = black_warning(s.name, *s.scene, res); !w.empty()) js["warnings"].push_back(w);
   js["resumed_spp"] = res.stats.resumed_spp;
   if (st.integrator == IntegratorKind::kLocal)
     js["local"] = {{"lighting", enum_name(st.local.lighting)}, {"shading", enum_name(st.local.shading)},
                    {"tessellation", st.local.tessellation}, {"ambient", enum_name(st.local.ambient)},
                    {"specular", st.local.normalized_specular ? "normalized" : "classic"}};
   return js.dump();
-}
-
-// The CLI's warning for a black image the scene's warnings did not foresee (docs/robustness.md, "Warnings").
-void warn_if_black(const std::string& name, Scene& scene, const RenderResult& res) {
-  bool black = !res.image.px.empty();
-  for (const Color& c : res.image.px) black = black && c.x == 0.f && c.y == 0.f && c.z == 0.f;
-  if (res.stats.spp > 0 && black && dark_scene_reason(scene).empty())
-    scene.warnings.push_back(name + ": the image is black (every pixel is 0), with an estimated error of 0");
 }
 
 }  // namespace
@@ -176,8 +180,7 @@ py::dict render_scene(SceneHandle& s, const RenderOptions& o, py::object progres
   out["raised"] = raised;
   out["spp"] = res.stats.spp;
   if (res.stats.spp == 0) return out;  // interrupted before the first pass finished: nothing
-  warn_if_black(s.name, *s.scene, res);
-  out["stats"] = stats_text(res, st, *s.scene);
+  out["stats"] = stats_text(res, st, s);
   out["max_depth"] = depth_limit(st);
   out["image"] = to_numpy(std::move(res.image));
   out["variance"] = to_numpy(std::move(res.variance));

@@ -72,3 +72,17 @@ def test_exr_outputs_checked(tmp_path, box_dict):
     with pytest.raises(ValueError, match="different sizes"):
         rendeq.compare(r.image, r.image[:4])
     assert list(tmp_path.iterdir()) == []
+
+
+def test_warnings_are_said(box_dict):
+    """No silent failure: the loader's warnings and the black-image one are Python warnings and in the stats."""
+    del box_dict["lights"]
+    with pytest.warns(rendeq.RenderWarning, match=r"<dict>: the scene has no lights"):
+        scene = rendeq.load_dict(box_dict)
+    assert any("no lights" in w for w in rendeq.render(scene, spp=1).stats["warnings"])
+    box_dict["lights"] = [{"type": "point", "position": [0, -2, 0], "intensity": [5, 5, 5]}]  # under the floor
+    scene = rendeq.load_dict(box_dict)
+    for _ in range(2):  # said for each render, once
+        with pytest.warns(rendeq.RenderWarning, match=r"the image is black"):
+            r = rendeq.render(scene, spp=1)
+        assert r.stats["warnings"] == ["<dict>: the image is black (every pixel is 0), with an estimated error of 0"]
