@@ -39,8 +39,9 @@ RenderSettings settings(IntegratorKind k, int spp, std::uint64_t seed) {
 
 // The smallest Welch p-value between bdpt and path over the blocks, and the Bonferroni level.
 std::pair<WelchResult, double> compare(const Scene& scene, int spp_bdpt, int spp_path, int R, int block,
-                                       BdptBroken broken = BdptBroken::kNone) {
-  RenderSettings b = settings(IntegratorKind::kBdpt, spp_bdpt, 101);
+                                       BdptBroken broken = BdptBroken::kNone,
+                                       IntegratorKind kind = IntegratorKind::kBdpt) {
+  RenderSettings b = settings(kind, spp_bdpt, 101);
   b.bdpt_broken = broken;
   const ReplicaBlocks rb = replica_blocks(scene, b, R, block);
   const ReplicaBlocks rp = replica_blocks(scene, settings(IntegratorKind::kPath, spp_path, 202), R, block);
@@ -194,6 +195,20 @@ TEST_CASE("point light over a mirror: bdpt renders the floor lit by the mirror i
   CHECK(t_two_sided_p((p.mean[1] - direct) / p.se[1], p.dof) > level);
 }
 
+TEST_CASE("lighttrace: agrees with path on the Cornell box and renders the mirror image", "[bdpt][lighttrace]") {
+  auto box = load_small(read_text(source_path("scenes/cornell-box.json")), 32, 32);
+  const auto [w, level] = compare(*box, 64, 64, 8, 8, BdptBroken::kNone, IntegratorKind::kLightTrace);
+  INFO("Cornell box: smallest p " << w.p_min << " of " << w.tests << " tests, level " << level);
+  CHECK(w.p_min > level);
+  auto scene = load_small(kMirrorImage, 16, 16);
+  RenderSettings st = settings(IntegratorKind::kLightTrace, 64, 23);
+  st.max_depth = 2;
+  const ReplicaBlocks b = replica_blocks(*scene, st, 4, 16);
+  const double expect = mirror_image_expected(scene->camera, true);
+  INFO("lighttrace " << b.mean[1] << " +- " << b.se[1] << ", expected " << expect);
+  CHECK(t_two_sided_p((b.mean[1] - expect) / b.se[1], b.dof) > 0.01);
+}
+
 namespace {
 
 using bdpt::Vertex;
@@ -297,10 +312,12 @@ TEST_CASE("MIS: the weights of all strategies that can sample a path sum to 1", 
   CHECK(skewed > 0.05);
 }
 
-TEST_CASE("bdpt images are bit-identical for any thread count and sample split", "[bdpt][determinism]") {
+TEST_CASE("bdpt and lighttrace images are bit-identical for any thread count and sample split", "[bdpt][determinism]") {
   auto scene = load_small(read_text(source_path("scenes/cornell-box-spheres.json")), 24, 24);
-  for (SamplerKind sampler : {SamplerKind::kSobol, SamplerKind::kIndependent}) {
-    RenderSettings st = settings(IntegratorKind::kBdpt, 8, 3);
+  for (int run = 0; run < 3; ++run) {
+    // bdpt with both samplers, then lighttrace (every contribution a splat) with sobol.
+    const SamplerKind sampler = run == 1 ? SamplerKind::kIndependent : SamplerKind::kSobol;
+    RenderSettings st = settings(run == 2 ? IntegratorKind::kLightTrace : IntegratorKind::kBdpt, 8, 3);
     st.sampler = sampler;
     st.threads = 1;
     const RenderResult one = render(*scene, st);
@@ -321,7 +338,7 @@ TEST_CASE("bdpt images are bit-identical for any thread count and sample split",
       }
       same_threads += t, same_split += s;
     }
-    INFO("sampler " << sampler_name(sampler));
+    INFO("run " << run << " sampler " << sampler_name(sampler));
     CHECK(same_threads == int(one.film.size()));
     CHECK(same_split == int(one.film.size()));
     CHECK(one.stats.path_vertex_bytes > 0);

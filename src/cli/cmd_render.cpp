@@ -8,6 +8,7 @@
 #include "cli/render_args.hpp"
 #include "cli/signals.hpp"
 #include "cli/values.hpp"
+#include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/io/output.hpp"
@@ -184,6 +185,8 @@ void warn_if_black(const RenderArgs& a, Scene& scene, const RenderResult& res) {
 int run(const RenderArgs& a) {
   const bool local = enum_from_name<IntegratorKind>(a.integrator) == IntegratorKind::kLocal;
   auto scene = prepare(a, local);
+  for (std::string& w : integrator_warnings(*scene, enum_from_name<IntegratorKind>(a.integrator).value_or(IntegratorKind::kPath)))
+    scene->warnings.push_back(std::move(w));
   print_warnings(scene->warnings);  // docs/robustness.md, "Warnings": also in the stats JSON
   RenderSettings st = make_settings(a);
   const std::uint64_t range_end = parse_sample_range(a, st);
@@ -258,10 +261,10 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
   c->add_option("--estimator", a->estimator, "mis (default), nee (light sampling only) or bsdf (BSDF sampling only)")
       ->check(CLI::IsMember(enum_names<Estimator>()));
-  c->add_option("--integrator", a->integrator, "path (default), direct, local (the classic local models) or bdpt (bidirectional, docs/bdpt.md)")
+  c->add_option("--integrator", a->integrator, "path (default), direct, local (the classic local models), bdpt (bidirectional) or lighttrace (docs/bdpt.md)")
       ->check(CLI::IsMember(enum_names<IntegratorKind>()));
   a->local_opts = {
-      c->add_option("--lighting", a->lighting, "local: material (each BRDF's own), phong or blinn-phong")
+      c->add_option("--lighting", a->lighting, "local: material (each BRDF's own), phong, blinn-phong or cook-torrance")
           ->check(CLI::IsMember(enum_names<LocalLighting>())),
       c->add_option("--shading", a->shading, "local: flat, gouraud or phong (default)")
           ->check(CLI::IsMember(enum_names<LocalShading>())),

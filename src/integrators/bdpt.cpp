@@ -87,16 +87,20 @@ class Connector {
   }
 
   // t = 1: the light subpath's last vertex seen by the camera; returns the splat and its pixel.
-  Color to_camera(int s, std::size_t& pixel) {
+  // `alone`: light tracing only (weight 1), where s = 1, the light itself seen, is a strategy too.
+  Color to_camera(int s, std::size_t& pixel, bool alone = false) {
     const Vertex& qs = light_[s - 1];
-    if (!qs.connectible() || qs.kind != Vertex::Kind::kSurface) return Color(0.f);
+    if (!qs.connectible() || (qs.kind != Vertex::Kind::kSurface && !alone)) return Color(0.f);
     const Camera& cam = scene_.camera;
     CameraHit ch;
     if (!camera_hit(cam, qs.p, ch)) return Color(0.f);
-    const Color f = surface_f(scene_, qs, ch.wi, TransportMode::kImportance);
+    Color f(1.f);  // a point light's vertex: beta is already I / p
+    if (qs.kind == Vertex::Kind::kSurface) f = surface_f(scene_, qs, ch.wi, TransportMode::kImportance);
+    else if (qs.on_surface() && is_black(area_emission(scene_.lights[qs.light], qs.ng, ch.wi))) return Color(0.f);
     if (is_black(f)) return Color(0.f);
     if (c_.kp.bdpt_broken == BdptBroken::kNoCameraJacobian) ch.importance *= ch.dist * ch.dist / std::fabs(glm::dot(ch.wi, cam.forward));
-    const Color L = qs.beta * f * (std::fabs(glm::dot(ch.wi, qs.frame.z)) * ch.importance);
+    const float cos_q = qs.kind == Vertex::Kind::kSurface ? glm::dot(ch.wi, qs.frame.z) : qs.on_surface() ? glm::dot(ch.wi, qs.ng) : 1.f;
+    const Color L = qs.beta * f * (std::fabs(cos_q) * ch.importance);
     Vertex cv;
     cv.kind = Vertex::Kind::kCamera;
     cv.p = cam.position;
@@ -104,7 +108,7 @@ class Connector {
     if (is_black(L) || !unoccluded(scene_, qs, cv, c_.counters)) return Color(0.f);
     const int x = std::min(int(ch.fx), cam.width - 1), y = std::min(int(ch.fy), cam.height - 1);
     pixel = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
-    return L * mis_weight(scene_, light_, s, camera_, 1, cv);
+    return alone ? L : L * mis_weight(scene_, light_, s, camera_, 1, cv);
   }
 
   // The environment seen by an escaping camera subpath, against NEE of the environment (s = 1).
@@ -145,11 +149,47 @@ bool valid(const Color& c) { return is_finite(c) && c.x >= 0.f && c.y >= 0.f && 
 
 std::size_t bdpt_bytes_per_thread() { return 2 * bdpt::kMaxVertices * sizeof(bdpt::Vertex); }
 
+std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k) {
+  std::vector<std::string> w;
+  if (k != IntegratorKind::kLightTrace) return w;
+  for (const Material& m : scene.materials) {
+    const unsigned flags = std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf);
+    if (flags & kSpecular)
+      w.push_back(scene.path + ": material '" + m.name + "' has a delta BSDF: --integrator lighttrace renders it " +
+                  "black where the camera sees it (no light path connects to it; docs/bdpt.md, \"Light tracing\")");
+  }
+  return w;
+}
+
+namespace {
+// Light tracing [Veach 1997, sec. 10.2, the t = 1 strategies alone; Arvo 1986]: the light subpath's
+// every vertex splatted to the camera with weight 1; the camera ray is not traced.
+void light_trace(const bdpt::WalkContext& c, bdpt::Storage& st, std::uint64_t sample) {
+  using namespace bdpt;
+  const int depth = c.kp.max_depth;
+  const int nl = light_subpath(c, st.light.data(), depth < 0 ? kMaxVertices : std::min(depth + 1, kMaxVertices));
+  Connector con(c, st.light.data(), nl, st.camera.data(), 0);
+  // A point light itself is not seen (as for camera rays, which never hit it): from s = 2 on.
+  const int s0 = nl > 0 && c.scene.lights[st.light[0].light].is_delta() ? 2 : 1;
+  for (int s = s0; s <= nl; ++s) {
+    std::size_t px = 0;
+    const Color splat = con.to_camera(s, px, true);
+    if (is_black(splat)) continue;
+    if (!valid(splat)) ++c.counters.dropped_splats;
+    else c.counters.clamped_splats += c.kp.splats->add(px, splat, sample);
+  }
+}
+}  // namespace
+
 Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std::uint64_t sample,
                   const Ray& camera_ray, PathCounters& counters) {
   using namespace bdpt;
   thread_local Storage st;
   const WalkContext c{scene, kp, pixel, sample, counters};
+  if (kp.light_only) {
+    if (kp.splats && !scene.lights.empty()) light_trace(c, st, sample);
+    return Color(0.f);
+  }
   const int depth = kp.max_depth;
   const int max_cam = depth < 0 ? kMaxVertices : std::min(depth + 2, kMaxVertices);
   const int max_light = depth < 0 ? kMaxVertices : std::min(depth + 1, kMaxVertices);

@@ -1,6 +1,8 @@
 #pragma once
 // Bidirectional path tracing (--integrator bdpt; docs/bdpt.md): the kernel the render loop runs per
 // camera sample. Its light-tracing connections go to kp.splats, which the loop folds into the film.
+#include <string>
+#include <vector>
 #include "rendeq/integrators/render.hpp"
 
 namespace rendeq {
@@ -9,5 +11,8 @@ Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixe
                   const Ray& camera_ray, PathCounters& counters);
 // The subpath vertex storage of one thread (the stats' path-vertex memory).
 std::size_t bdpt_bytes_per_thread();
+// What the integrator cannot render in the scene, as warnings "SCENE: ..." (docs/robustness.md,
+// "Warnings"): lighttrace and surfaces with a delta BSDF, which no light path connects to the camera.
+std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k);
 
 }  // namespace rendeq

@@ -13,8 +13,9 @@
 
 namespace rendeq {
 
-// kLocal: the classic local models (local.hpp); kBdpt: bidirectional path tracing (bdpt.hpp).
-enum class IntegratorKind { kPath, kDirect, kLocal, kBdpt };
+// kLocal: the classic local models (local.hpp); kBdpt: bidirectional path tracing, kLightTrace:
+// its light-tracing strategy alone (bdpt.hpp).
+enum class IntegratorKind { kPath, kDirect, kLocal, kBdpt, kLightTrace };
 
 // How the path tracer finds light (docs/path-tracer.md, "Estimators"):
 //  kMis:  next-event estimation and BSDF sampling, combined by the power heuristic (default);
@@ -34,19 +35,21 @@ template <> struct NameTable<SamplerKind> {
       {{SamplerKind::kSobol, "sobol"}, {SamplerKind::kIndependent, "independent"}}};
 };
 template <> struct NameTable<IntegratorKind> {
-  static constexpr std::array<EnumName<IntegratorKind>, 4> kNames{{{IntegratorKind::kPath, "path"},
+  static constexpr std::array<EnumName<IntegratorKind>, 5> kNames{{{IntegratorKind::kPath, "path"},
                                                                     {IntegratorKind::kDirect, "direct"},
                                                                     {IntegratorKind::kLocal, "local"},
-                                                                    {IntegratorKind::kBdpt, "bdpt"}}};
+                                                                    {IntegratorKind::kBdpt, "bdpt"},
+                                                                    {IntegratorKind::kLightTrace, "lighttrace"}}};
 };
 template <> struct NameTable<Estimator> {
   static constexpr std::array<EnumName<Estimator>, 3> kNames{
       {{Estimator::kMis, "mis"}, {Estimator::kNee, "nee"}, {Estimator::kBsdf, "bsdf"}}};
 };
 template <> struct NameTable<LocalLighting> {
-  static constexpr std::array<EnumName<LocalLighting>, 3> kNames{{{LocalLighting::kMaterial, "material"},
+  static constexpr std::array<EnumName<LocalLighting>, 4> kNames{{{LocalLighting::kMaterial, "material"},
                                                                    {LocalLighting::kPhong, "phong"},
-                                                                   {LocalLighting::kBlinnPhong, "blinn-phong"}}};
+                                                                   {LocalLighting::kBlinnPhong, "blinn-phong"},
+                                                                   {LocalLighting::kCookTorrance, "cook-torrance"}}};
 };
 template <> struct NameTable<LocalShading> {
   static constexpr std::array<EnumName<LocalShading>, 3> kNames{

@@ -131,6 +131,7 @@ struct KernelParams {
   const LocalModel* local = nullptr;  // IntegratorKind::kLocal: the model the kernel shades with
   SplatFilm* splats = nullptr;        // IntegratorKind::kBdpt: where connections to the camera land
   BdptBroken bdpt_broken = BdptBroken::kNone;
+  bool light_only = false;  // IntegratorKind::kLightTrace: light subpaths and their t = 1 splats only
 };
 struct PathCounters {
   std::uint64_t extension_rays = 0, shadow_rays = 0;
