@@ -4,8 +4,11 @@
 #include "rendeq/integrators/local.hpp"
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <stdexcept>
+#include "rendeq/math/frame.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/scene/intersect.hpp"
 #include "rendeq/scene/lights.hpp"
@@ -92,9 +95,31 @@ float lobe_norm(float sigma, bool blinn) {
   return float(blinn ? BlinnPhong::normalization(sigma) : Phong::normalization(sigma));
 }
 
+// GGX's alpha for a Phong or Blinn-Phong exponent: Phong's n is about the half-vector exponent 4n
+// (the angle to the mirror direction is twice the half vector's angle to the normal near the peak)
+// [Fisher & Woo 1994, "R.E versus N.H Specular Highlights", Graphics Gems IV], then the inverse of
+// n = 2 / alpha^2 - 2 [Walter et al. 2007, sec. 5.2], clamped to GGX's range.
+float alpha_of_shininess(float sigma, bool blinn) {
+  const double n = blinn ? double(sigma) : 4.0 * double(sigma);
+  return float(std::clamp(std::sqrt(2.0 / (n + 2.0)), 1e-4, 1.0));
+}
+
 LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {
   LocalCoefficients c = std::visit([](const auto& b) { return b.local(); }, bsdf);
   LocalMaterial m;
+  // Cook-Torrance: chosen for every BRDF, or a GGX material's own model (unless the lecture's classic
+  // unnormalized specular is asked for: then its Blinn-Phong counterpart).
+  if (set.lighting == LocalLighting::kCookTorrance ||
+      (set.lighting == LocalLighting::kMaterial && c.cook_torrance && set.normalized_specular)) {
+    m.cook_torrance = true;
+    m.ct.alpha = c.cook_torrance ? c.alpha : alpha_of_shininess(c.shininess, c.blinn);
+    m.ct.f0 = glm::clamp(c.ks, Color(0.f), Color(1.f));
+    m.cs = m.ct.f0;
+    m.cd = c.kd * kInvPi;
+    m.ca = c.kd;
+    m.shininess = c.shininess;
+    return m;
+  }
   m.blinn = set.lighting == LocalLighting::kMaterial ? c.blinn : set.lighting == LocalLighting::kBlinnPhong;
   m.shininess = c.shininess;
   m.cd = c.kd * kInvPi;  // Lambert's f = kd/pi [pbrt-v4, sec. 9.2]: the diffuse term is the BRDF
@@ -117,6 +142,9 @@ Vec3 corner_normal(const Mesh& m, std::uint32_t v, const Vec3& ng) {
 
 LocalModel::LocalModel(const Scene& scene, const LocalSettings& settings) : scene_(scene), set_(settings) {
   if (set_.tessellation < 0) throw std::invalid_argument("local model: tessellation must be >= 0");
+  if (set_.lighting == LocalLighting::kCookTorrance && !set_.normalized_specular)
+    throw std::invalid_argument(
+        "local model: Cook-Torrance lighting has no classic (unnormalized) specular: drop --classic-specular");
   if (set_.tessellation == 1) throw std::invalid_argument("local model: a sphere needs at least 2 latitude bands");
   geo_ = &scene_;
   const bool tessellate = set_.shading != LocalShading::kPhong || set_.tessellation > 0;
@@ -218,7 +246,12 @@ Color LocalModel::lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Ve
     if (cos_l <= 0.f) continue;  // max(l.n, 0); no highlight from behind [Foley et al. 1990, sec. 16.1.4]
     // Diffuse max(l.n,0) c_d l_d [Phong 1975, eq. 1; lecture, "Diffuse / Lambertian Reflectance"].
     Color c = (m.cd * cos_l) * E;
-    if (spec) {
+    if (spec && m.cook_torrance) {
+      // Cook-Torrance D F G / (4 (n.l)(n.v)) times (n.l) E [Cook & Torrance 1982, "A Reflectance
+      // Model for Computer Graphics", eq. 3; the 4 of Walter et al. 2007, eq. 20]: GGX's own eval.
+      const Frame fr = Frame::from_z(n);
+      c += m.ct.eval(fr.to_local(v), fr.to_local(l)) * (cos_l * E);
+    } else if (spec) {
       float cs = 0.f;
       if (m.blinn) {
         // Blinn-Phong max(n.h,0)^sigma, h = (l+v)/|l+v| [Blinn 1977, eq. 4 with the halfway vector].

@@ -67,6 +67,10 @@ struct LocalCoefficients {
   Color ks{0.f};          // c_s: specular colour
   float shininess = 1.f;  // sigma
   bool blinn = false;     // its own model is Blinn-Phong (half vector) rather than Phong
+  // Its own model is Cook-Torrance with GGX roughness alpha and F0 = ks (local.hpp); shininess and
+  // blinn are then its Blinn-Phong counterpart, used under --lighting phong / blinn-phong.
+  bool cook_torrance = false;
+  float alpha = 1.f;
 };
 
 enum class ParamKind { kColor, kScalar };

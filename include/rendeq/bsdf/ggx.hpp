@@ -95,7 +95,7 @@ struct Ggx {
   // (alpha = 1 gives 0, a constant lobe).
   LocalCoefficients local() const {
     const double a = alpha;
-    return {Color(0.f), f0, float(std::max(0.0, 2.0 / (a * a) - 2.0)), true};
+    return {Color(0.f), f0, float(std::max(0.0, 2.0 / (a * a) - 2.0)), true, true, alpha};
   }
   // Tester hook (bsdf/testing.hpp): the lobe is sampled through the half vector; histogram h around
   // the normal (where D peaks), with d(omega_i) = 4 |wo.h| d(omega_h).

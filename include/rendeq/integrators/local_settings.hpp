@@ -4,7 +4,8 @@
 
 namespace rendeq {
 
-enum class LocalLighting { kMaterial, kPhong, kBlinnPhong };  // kMaterial: each BRDF's own model
+// kMaterial: each BRDF's own model; kCookTorrance: the microfacet model of bsdf/ggx.hpp for every BRDF.
+enum class LocalLighting { kMaterial, kPhong, kBlinnPhong, kCookTorrance };
 enum class LocalShading { kFlat, kGouraud, kPhong };
 enum class LocalAmbient { kScene, kEnvironment };  // l_a from "local": {"ambient"} or the environment
 
