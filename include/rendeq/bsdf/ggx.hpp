@@ -89,7 +89,8 @@ struct Ggx {
     return s;
   }
 
-  // The classic local model [docs/local-models.md]: no diffuse term, c_s = F0, and a Blinn-Phong
+  // The local model (docs/local-models.md, "The lighting models"): Cook-Torrance with this alpha and
+  // F0 (its own); under Phong/Blinn-Phong lighting no diffuse term, c_s = F0, and a Blinn-Phong
   // (half-vector) exponent from the Beckmann/Phong correspondence n = 2 / alpha^2 - 2 [Walter et al.
   // 2007, sec. 5.2] (GGX and Beckmann agree near the peak for the same alpha), clamped to n >= 0
   // (alpha = 1 gives 0, a constant lobe).
