@@ -17,12 +17,13 @@
 // directions below the horizon are rejected. The weight f cos(theta_i) / p is F G2 / G1(wo) <= F.
 // Everything is computed in double from the float directions: at roughness 1e-3, D reaches 3e5 and
 // the terms (1 - hz^2)/ax^2 and Lambda at grazing angles would lose their digits in float.
-// Single scattering loses energy at high roughness (no multiple-scattering compensation), so the
-// tester has no reference albedo for it. A black reflectance is a black surface (flags() = kNone,
-// f = 0), not Schlick's grazing reflection of F0 = 0.
+// Single scattering loses energy at high roughness (no multiple-scattering compensation); the
+// tester's reference albedo is exact at roughness 1 (reference_albedo). A black reflectance is a
+// black surface (flags() = kNone, f = 0), not Schlick's grazing reflection of F0 = 0.
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include "rendeq/bsdf/common.hpp"
 
@@ -101,6 +102,18 @@ struct Ggx {
   // Tester hook (bsdf/testing.hpp): the lobe is sampled through the half vector; histogram h around
   // the normal (where D peaks), with d(omega_i) = 4 |wo.h| d(omega_h).
   static constexpr bool kHalfVectorLobe = true;
+  // Tester hook: the exact directional albedo at roughness 1, where D = 1/pi [Walter et al. 2007,
+  // eq. 33] and Lambda(w) = (1/cos - 1)/2 [Heitz 2014, eq. 86], so G2 = 2 mu_o mu_i / (mu_o + mu_i)
+  // [eq. 99] and f cos_i = F(wo.h) mu_i / (2 pi (mu_o + mu_i)). With Schlick's F the albedo is
+  // F0 A + (1 - F0) B: A = 1 - mu_o ln((1 + mu_o) / mu_o), the integral in closed form, and B that of
+  // (1 - wo.h)^5 mu_i / (2 pi (mu_o + mu_i)) by quadrature (albedo_b). An uncorrelated G or a
+  // wrong Fresnel term changes it (tests/test_bsdf_broken.cpp).
+  std::optional<Color> reference_albedo(const Vec3& wo) const {
+    if (alpha != 1.f || !(wo.z > 0.f)) return std::nullopt;
+    const double mu = std::min(1.0, double(wo.z));
+    const double a = 1.0 - mu * std::log((1.0 + mu) / mu), b = albedo_b(mu);
+    return Color(f0) * float(a) + (Color(1.f) - f0) * float(b);
+  }
 
  private:
   struct Terms {
@@ -141,6 +154,33 @@ struct Ggx {
     t.lambda_o = lambda(o);
     t.g2 = 1.0 / (1.0 + t.lambda_o + lambda(i));
     return std::isfinite(t.d) && t.d > 0.0;
+  }
+  // B(mu_o) above: tensor 8-point Gauss-Legendre [Abramowitz & Stegun, table 25.4] on 8 equal
+  // pieces of phi in [0, pi] (twice: the integrand is even in phi) and pieces of mu_i that double in
+  // length from mu_o / 16 (the integrand's scale near mu_i = 0 is mu_o). Relative error < 1e-7
+  // against adaptive quadrature at every tested angle (tests/test_bsdf_broken.cpp).
+  static double albedo_b(double mu_o) {
+    static constexpr double x[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+    static constexpr double w[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+    const double sin_o = std::sqrt(std::max(0.0, 1.0 - mu_o * mu_o));
+    auto g = [&](double mu_i, double phi) {
+      const double sin_i = std::sqrt(std::max(0.0, 1.0 - mu_i * mu_i));
+      const double c = std::sqrt(std::max(0.0, 0.5 * (1.0 + sin_o * sin_i * std::cos(phi) + mu_o * mu_i)));
+      const double m = 1.0 - c, m2 = m * m;
+      return m2 * m2 * m * mu_i / (2.0 * M_PI * (mu_o + mu_i));
+    };
+    double sum = 0.0;
+    for (double m0 = 0.0, m1 = mu_o / 16.0; m0 < 1.0; m0 = m1, m1 = std::min(1.0, 2.0 * m1))
+      for (int p = 0; p < 8; ++p) {
+        const double p0 = M_PI * p / 8.0, hp = M_PI / 16.0, cp = p0 + hp, hm = 0.5 * (m1 - m0), cm = 0.5 * (m0 + m1);
+        for (int i = 0; i < 8; ++i)
+          for (int j = 0; j < 8; ++j) {
+            const double xi = i < 4 ? -x[3 - i] : x[i - 4], wi = i < 4 ? w[3 - i] : w[i - 4];
+            const double xj = j < 4 ? -x[3 - j] : x[j - 4], wj = j < 4 ? w[3 - j] : w[j - 4];
+            sum += wi * wj * hm * hp * g(cm + hm * xi, cp + hp * xj);
+          }
+      }
+    return 2.0 * sum;
   }
   // A visible normal for wo (wo.z > 0) [Heitz 2018, listing 1]: stretch wo to the hemisphere
   // configuration, sample a point on the projected hemisphere, unstretch.
