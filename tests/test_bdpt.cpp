@@ -7,6 +7,7 @@
 #include <sstream>
 #include "../src/integrators/bdpt_walk.hpp"
 #include "bdpt_support.hpp"
+#include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/scene/lights.hpp"
 
 using namespace rendeq;
@@ -343,4 +344,20 @@ TEST_CASE("bdpt and lighttrace images are bit-identical for any thread count and
     CHECK(same_split == int(one.film.size()));
     CHECK(one.stats.path_vertex_bytes > 0);
   }
+}
+
+TEST_CASE("--integrator auto picks bdpt only for delta or small lights seen through sharp surfaces", "[bdpt][auto]") {
+  auto pick = [](const std::string& json) { return choose_integrator(*load_small(json, 8, 8)).kind; };
+  CHECK(pick(read_text(source_path("scenes/cornell-box.json"))) == IntegratorKind::kPath);  // diffuse only
+  CHECK(pick(read_text(source_path("scenes/cornell-box-spheres.json"))) == IntegratorKind::kBdpt);  // small light, mirror
+  CHECK(pick(kMirrorImage) == IntegratorKind::kBdpt);   // point light, mirror
+  CHECK(pick(kPointInSphere) == IntegratorKind::kPath);  // point light, Lambert only
+  CHECK(pick(kFurnace) == IntegratorKind::kPath);        // the environment
+  // render() resolves auto itself: the same film as the integrator it picks.
+  auto scene = load_small(kMirrorImage, 8, 8);
+  RenderSettings st = settings(IntegratorKind::kAuto, 4, 1);
+  const RenderResult a = render(*scene, st);
+  st.integrator = IntegratorKind::kBdpt;
+  const RenderResult b = render(*scene, st);
+  CHECK(a.image.px == b.image.px);
 }

@@ -10,6 +10,7 @@
 #include "cli/converge_report.hpp"
 #include "cli/values.hpp"
 #include "rendeq/analysis/convergence.hpp"
+#include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/stats.hpp"
@@ -23,6 +24,7 @@ namespace {
 
 struct ConvergeArgs {
   std::string scene, ref, out_dir, estimators = "bsdf,nee,mis", samplers = "sobol", resolution;
+  std::string integrators = "path";  // path: the --estimators; bdpt, lighttrace: one series each
   double max_time = 20.0;
   double ref_error = 0.005;
   bool local = true;
@@ -34,6 +36,12 @@ struct ConvergeArgs {
 Estimator parse_estimator(const std::string& s) {
   if (auto e = enum_from_name<Estimator>(s)) return *e;
   throw CLI::ValidationError("--estimators", "unknown estimator '" + s + "' (known: bsdf, nee, mis)");
+}
+
+IntegratorKind parse_integrator(const std::string& s) {
+  const auto k = enum_from_name<IntegratorKind>(s);
+  if (k == IntegratorKind::kPath || k == IntegratorKind::kBdpt || k == IntegratorKind::kLightTrace) return *k;
+  throw CLI::ValidationError("--integrators", "unknown integrator '" + s + "' (known: path, bdpt, lighttrace)");
 }
 
 // A sampler, optionally with adaptive sampling: "sobol", "independent", "sobol+adaptive", ...
@@ -155,6 +163,7 @@ void run_series(const ConvergeArgs& a, const Scene& scene, const Image& ref, con
       any = true;
       RenderSettings st;
       st.estimator = s.est;
+      st.integrator = s.integrator;
       st.sampler = s.kind;
       st.adaptive = is_adaptive(s.sampler);
       st.spp = spp;
@@ -181,15 +190,27 @@ void run_series(const ConvergeArgs& a, const Scene& scene, const Image& ref, con
 // Series in table order: by estimator, then by sampler as listed. With one sampler a series is
 // named after its estimator alone, as before samplers were compared. The seed index of estimator e
 // with the s-th sampler is s * (number of estimators) + e, so a single-sampler study keeps its seeds.
-std::vector<Series> make_series(const std::vector<std::string>& names, const std::vector<std::string>& samplers) {
+// The bidirectional integrators follow the estimators, one series per sampler each (docs/bdpt.md).
+std::vector<Series> make_series(std::vector<std::string> names, const std::vector<std::string>& samplers,
+                                const std::vector<std::string>& integrators) {
   std::vector<Series> series;
+  if (std::find(integrators.begin(), integrators.end(), "path") == integrators.end()) names.clear();
+  for (const std::string& in : integrators)
+    if (in != "path") names.push_back(in);
   for (std::size_t ei = 0; ei < names.size(); ++ei)
     for (std::size_t si = 0; si < samplers.size(); ++si) {
       Series s;
       s.estimator = names[ei];
       s.sampler = samplers[si];
       s.name = samplers.size() == 1 ? s.estimator : s.estimator + "/" + s.sampler;
-      s.est = parse_estimator(s.estimator);
+      const auto k = enum_from_name<IntegratorKind>(s.estimator);
+      if (k == IntegratorKind::kBdpt || k == IntegratorKind::kLightTrace) {
+        if (is_adaptive(s.sampler))
+          throw CLI::ValidationError("--integrators", s.estimator + " does not do adaptive sampling (--samplers " + s.sampler + ")");
+        s.integrator = *k;
+      } else {
+        s.est = parse_estimator(s.estimator);
+      }
       s.kind = parse_sampler(s.sampler);
       s.index = si * names.size() + ei;
       series.push_back(s);
@@ -228,6 +249,7 @@ int run(const ConvergeArgs& a) {
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
   const std::vector<std::string> names = parse_list(a.estimators, "--estimators", parse_estimator);
   const std::vector<std::string> samplers = parse_list(a.samplers, "--samplers", parse_sampler);
+  const std::vector<std::string> integrators = parse_list(a.integrators, "--integrators", parse_integrator);
   fs::create_directories(a.out_dir);
   const fs::path dir(a.out_dir);
   const std::vector<std::string> outputs{(dir / "convergence.csv").string(), (dir / "convergence.md").string(),
@@ -245,11 +267,15 @@ int run(const ConvergeArgs& a) {
   const double ref_err = ref_var.px.empty() ? 0.0 : estimated_relative_rmse(ref, ref_var);
   if (ref_err > 0) std::fprintf(stderr, "converge: reference's estimated relative RMSE %.4g\n", ref_err);
 
-  std::vector<Series> series = make_series(names, samplers);
+  std::vector<Series> series = make_series(names, samplers, integrators);
   run_series(a, *scene, ref, ref_var, ref_err, series);
   std::vector<EstimatorSummary> sums;
   for (const Series& s : series) {
-    EstimatorSummary sum = summarize(s.name, s.pts, estimator_misses(*scene, s.est));
+    const std::vector<std::string> cannot = integrator_warnings(*scene, s.integrator);
+    const std::string misses = s.integrator == IntegratorKind::kPath ? estimator_misses(*scene, s.est)
+                               : cannot.empty()                     ? std::string()
+                                                                    : cannot.front();
+    EstimatorSummary sum = summarize(s.name, s.pts, misses);
     sum.sampler = s.sampler;
     sums.push_back(sum);
   }
@@ -278,6 +304,8 @@ Command add_converge_command(CLI::App& app) {
   c->add_option("-o,--output", a->out_dir, "output directory")->required();
   c->add_option("--ref", a->ref, "reference EXR (default: reference/NAME.exr, else a cached high-spp render)");
   c->add_option("--estimators", a->estimators, "comma-separated: bsdf, nee, mis");
+  c->add_option("--integrators", a->integrators,
+                "comma-separated: path (default: the --estimators), bdpt, lighttrace (one series each per sampler)");
   c->add_option("--samplers", a->samplers,
                 "comma-separated: sobol (default), independent, sobol+adaptive, independent+adaptive; each "
                 "(estimator, sampler) pair is one series");

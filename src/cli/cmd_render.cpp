@@ -189,6 +189,11 @@ int run(const RenderArgs& a) {
     scene->warnings.push_back(std::move(w));
   print_warnings(scene->warnings);  // docs/robustness.md, "Warnings": also in the stats JSON
   RenderSettings st = make_settings(a);
+  if (st.integrator == IntegratorKind::kAuto) {  // docs/bdpt.md, "Choosing the integrator"
+    const IntegratorChoice c = choose_integrator(*scene);
+    st.integrator = c.kind;
+    if (a.explain) std::cerr << "integrator auto: " << enum_name(c.kind) << ": " << c.reason << "\n";
+  }
   const std::uint64_t range_end = parse_sample_range(a, st);
   if (a.explain)
     std::cerr << render_plan(*scene, st).explain();
@@ -261,7 +266,7 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
   c->add_option("--estimator", a->estimator, "mis (default), nee (light sampling only) or bsdf (BSDF sampling only)")
       ->check(CLI::IsMember(enum_names<Estimator>()));
-  c->add_option("--integrator", a->integrator, "path (default), direct, local (the classic local models), bdpt (bidirectional) or lighttrace (docs/bdpt.md)")
+  c->add_option("--integrator", a->integrator, "path (default), direct, local (the classic local models), bdpt (bidirectional), lighttrace or auto (bdpt where the scene needs it; docs/bdpt.md)")
       ->check(CLI::IsMember(enum_names<IntegratorKind>()));
   a->local_opts = {
       c->add_option("--lighting", a->lighting, "local: material (each BRDF's own), phong, blinn-phong or cook-torrance")

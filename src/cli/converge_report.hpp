@@ -14,6 +14,7 @@ namespace rendeq::cli {
 struct Series {
   std::string name, estimator, sampler;
   Estimator est = Estimator::kMis;
+  IntegratorKind integrator = IntegratorKind::kPath;  // bdpt, lighttrace: one series each (--integrators)
   SamplerKind kind = SamplerKind::kSobol;
   std::uint64_t index = 0;  // seeds: independent per point and series
   std::vector<ConvergencePoint> pts;

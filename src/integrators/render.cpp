@@ -348,6 +348,11 @@ LoopResult run_passes(const Scene& scene, const RenderSettings& st, const Setup&
 }  // namespace
 
 RenderResult render(const Scene& scene, const RenderSettings& st) {
+  if (st.integrator == IntegratorKind::kAuto) {  // the choice (bdpt.hpp, choose_integrator), then that render
+    RenderSettings chosen = st;
+    chosen.integrator = choose_integrator(scene).kind;
+    return render(scene, chosen);
+  }
   const Camera& cam = scene.camera;
   const int W = cam.width, H = cam.height;
   if (st.resume && (st.resume->width() != W || st.resume->height() != H || st.resume_spp < 0))

@@ -15,4 +15,12 @@ std::size_t bdpt_bytes_per_thread();
 // "Warnings"): lighttrace and surfaces with a delta BSDF, which no light path connects to the camera.
 std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k);
 
+// --integrator auto: bdpt when the scene has light that unidirectional sampling reaches poorly (a
+// delta or small light, and a specular or sharply glossy surface), path otherwise, and why.
+struct IntegratorChoice {
+  IntegratorKind kind;
+  std::string reason;
+};
+IntegratorChoice choose_integrator(const Scene& scene);
+
 }  // namespace rendeq

@@ -14,8 +14,8 @@
 namespace rendeq {
 
 // kLocal: the classic local models (local.hpp); kBdpt: bidirectional path tracing, kLightTrace:
-// its light-tracing strategy alone (bdpt.hpp).
-enum class IntegratorKind { kPath, kDirect, kLocal, kBdpt, kLightTrace };
+// its light-tracing strategy alone, kAuto: bdpt or path as the scene needs (bdpt.hpp).
+enum class IntegratorKind { kPath, kDirect, kLocal, kBdpt, kLightTrace, kAuto };
 
 // How the path tracer finds light (docs/path-tracer.md, "Estimators"):
 //  kMis:  next-event estimation and BSDF sampling, combined by the power heuristic (default);
@@ -35,11 +35,12 @@ template <> struct NameTable<SamplerKind> {
       {{SamplerKind::kSobol, "sobol"}, {SamplerKind::kIndependent, "independent"}}};
 };
 template <> struct NameTable<IntegratorKind> {
-  static constexpr std::array<EnumName<IntegratorKind>, 5> kNames{{{IntegratorKind::kPath, "path"},
+  static constexpr std::array<EnumName<IntegratorKind>, 6> kNames{{{IntegratorKind::kPath, "path"},
                                                                     {IntegratorKind::kDirect, "direct"},
                                                                     {IntegratorKind::kLocal, "local"},
                                                                     {IntegratorKind::kBdpt, "bdpt"},
-                                                                    {IntegratorKind::kLightTrace, "lighttrace"}}};
+                                                                    {IntegratorKind::kLightTrace, "lighttrace"},
+                                                                    {IntegratorKind::kAuto, "auto"}}};
 };
 template <> struct NameTable<Estimator> {
   static constexpr std::array<EnumName<Estimator>, 3> kNames{
