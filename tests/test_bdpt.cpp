@@ -346,7 +346,7 @@ TEST_CASE("bdpt and lighttrace images are bit-identical for any thread count and
   }
 }
 
-TEST_CASE("--integrator auto picks bdpt only for delta or small lights seen through sharp surfaces", "[bdpt][auto]") {
+TEST_CASE("integrator auto picks bdpt only for delta or small lights seen through sharp surfaces", "[bdpt][auto]") {
   auto pick = [](const std::string& json) { return choose_integrator(*load_small(json, 8, 8)).kind; };
   CHECK(pick(read_text(source_path("scenes/cornell-box.json"))) == IntegratorKind::kPath);  // diffuse only
   CHECK(pick(read_text(source_path("scenes/cornell-box-spheres.json"))) == IntegratorKind::kBdpt);  // small light, mirror
