@@ -9,8 +9,9 @@ namespace rendeq::bdpt {
 
 namespace {
 
-// Russian roulette as the path tracer's (path.cpp): from the second bounce, survival probability
-// the subpath's scattering throughput capped at 0.95, dividing by it [pbrt-v4, sec. 13.4.4].
+// Russian roulette from the second bounce: survival probability the subpath's scattering throughput
+// capped at 0.95, dividing by it [pbrt-v4, sec. 13.4.4] (the path tracer's older rule; path.cpp now
+// survives with min(2 x throughput, 0.95), not yet measured for bdpt).
 constexpr float kMaxSurvival = 0.95f;
 constexpr int kRouletteStartBounce = 1;
 
