@@ -78,7 +78,7 @@ TEST_CASE("local Cook-Torrance equals the unshadowed direct path tracer on GGX",
   CHECK(max_rel_diff(local_image(*s, LocalLighting::kBlinnPhong), pt, 1e-4) > 0.1);
 }
 
-TEST_CASE("--lighting cook-torrance maps Phong and Blinn-Phong exponents to GGX roughness", "[local][cook-torrance]") {
+TEST_CASE("Cook-Torrance lighting of any BRDF maps Phong and Blinn-Phong exponents to GGX roughness", "[local][cook-torrance]") {
   // alpha = sqrt(2 / (sigma' + 2)) with sigma' = sigma (Blinn-Phong) or 4 sigma (Phong): 30 and 7.5
   // both give alpha = 0.25 exactly, the GGX material below.
   const std::string ggx = R"({"type": "ggx", "roughness": 0.25, "reflectance": 0.8})";
