@@ -111,7 +111,7 @@ struct Ggx {
   std::optional<Color> reference_albedo(const Vec3& wo) const {
     if (alpha != 1.f || !(wo.z > 0.f)) return std::nullopt;
     const double mu = std::min(1.0, double(wo.z));
-    const double a = 1.0 - mu * std::log((1.0 + mu) / mu), b = albedo_b(mu);
+    const double a = 1.0 - mu * std::log((1.0 + mu) / mu), b = f0 == Color(1.f) ? 0.0 : albedo_b(mu);
     return Color(f0) * float(a) + (Color(1.f) - f0) * float(b);
   }
 
