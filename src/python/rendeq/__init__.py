@@ -12,7 +12,9 @@ from ._scene import Scene, load, load_dict
 from ._render import Interrupted, RenderResult, render
 from ._scene import RenderWarning
 from ._tools import brdf_names, brdf_test, compare, read_exr, write_exr
+from ._converge import ConvergeResult, converge
 
 __version__ = version
 __all__ = ["Scene", "SceneError", "load", "load_dict", "render", "RenderResult", "Interrupted",
-           "RenderWarning", "write_exr", "read_exr", "compare", "brdf_test", "brdf_names"]
+           "RenderWarning", "write_exr", "read_exr", "compare", "brdf_test", "brdf_names", "converge",
+           "ConvergeResult"]
