@@ -8,6 +8,7 @@
 #include "../src/integrators/bdpt_walk.hpp"
 #include "bdpt_support.hpp"
 #include "rendeq/integrators/bdpt.hpp"
+#include "rendeq/io/stats.hpp"
 #include "rendeq/scene/lights.hpp"
 
 using namespace rendeq;
@@ -343,6 +344,7 @@ TEST_CASE("bdpt and lighttrace images are bit-identical for any thread count and
     CHECK(same_threads == int(one.film.size()));
     CHECK(same_split == int(one.film.size()));
     CHECK(one.stats.path_vertex_bytes > 0);
+    CHECK(stats_json(one.stats, st, *scene).value("path_vertex_bytes", 0) == one.stats.path_vertex_bytes);
   }
 }
 

@@ -31,6 +31,7 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
                {"total", s.rays()}};
   j["nan_samples"] = s.nan_samples;
   j["clamped_samples"] = s.clamped_samples;
+  if (s.path_vertex_bytes) j["path_vertex_bytes"] = s.path_vertex_bytes;  // bdpt (docs/bdpt.md)
   j["passes"] = s.passes;
   j["stop_reason"] = s.stop_reason;
   j["estimated_relative_rmse"] = s.estimated_rel_error;
