@@ -3,6 +3,7 @@
 // their prefixes weighted by the balance heuristic (bdpt_mis.cpp), light-tracing connections to the
 // camera (t = 1) splatted into the film's exact sums (film/splat.hpp). docs/bdpt.md describes it.
 #include "rendeq/integrators/bdpt.hpp"
+#include <stdexcept>
 #include <variant>
 #include <vector>
 #include "bdpt_walk.hpp"
@@ -159,6 +160,34 @@ std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind 
                   "black where the camera sees it (no light path connects to it; docs/bdpt.md, \"Light tracing\")");
   }
   return w;
+}
+
+namespace {
+// Light tracing reaches the camera by t = 1 connections only: a pinhole camera, and lights that
+// light subpaths start from (docs/bdpt.md, "Light tracing").
+void check_light_traceable(const Scene& scene) {
+  if (scene.camera.type != Camera::Type::kPinhole)
+    throw std::invalid_argument(scene.path + ": --integrator lighttrace needs a pinhole camera (an orthographic "
+                                "camera's direction is a delta that no light path can hit)");
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+    const Light::Type t = scene.lights[i].type;
+    if (t == Light::Type::kDirectional || t == Light::Type::kEnvironment)
+      throw std::invalid_argument(scene.path + ": light " + std::to_string(i) + " is " +
+                                  (t == Light::Type::kDirectional ? "directional" : "the environment") +
+                                  ": --integrator lighttrace starts paths on point and area lights only");
+  }
+}
+
+}  // namespace
+
+void check_bdpt_settings(const Scene& scene, const RenderSettings& st) {
+  const std::string name = std::string("render(): --integrator ") + enum_name(st.integrator);
+  if (st.adaptive) throw std::invalid_argument(name + " does not do adaptive sampling");
+  if (st.general_kernel || !st.effects.shadows || st.effects.continue_lobes != EffectLimits{}.continue_lobes)
+    throw std::invalid_argument(name + " renders every effect: no --effects or --kernel general");
+  if (st.estimator != Estimator::kMis)
+    throw std::invalid_argument(name + " weighs its own strategies: --estimator does not apply");
+  if (st.integrator == IntegratorKind::kLightTrace) check_light_traceable(scene);
 }
 
 namespace {

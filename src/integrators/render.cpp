@@ -168,32 +168,11 @@ void image_of(const Film& film, int done, const Setup& su, SamplerKind sampler, 
   }
 }
 
-// Light tracing reaches the camera by t = 1 connections only: a pinhole camera, and lights that
-// light subpaths start from (docs/bdpt.md, "Light tracing").
-void check_light_traceable(const Scene& scene) {
-  if (scene.camera.type != Camera::Type::kPinhole)
-    throw std::invalid_argument(scene.path + ": --integrator lighttrace needs a pinhole camera (an orthographic "
-                                "camera's direction is a delta that no light path can hit)");
-  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
-    const Light::Type t = scene.lights[i].type;
-    if (t == Light::Type::kDirectional || t == Light::Type::kEnvironment)
-      throw std::invalid_argument(scene.path + ": light " + std::to_string(i) + " is " +
-                                  (t == Light::Type::kDirectional ? "directional" : "the environment") +
-                                  ": --integrator lighttrace starts paths on point and area lights only");
-  }
-}
-
 // Bidirectional path tracing: its kernel over the whole depth (no effect restrictions: it refuses
 // them), with a splat film for its connections to the camera.
 Setup make_bdpt_setup(const Scene& scene, const RenderSettings& st, Setup su) {
-  const std::string name = std::string("render(): --integrator ") + enum_name(st.integrator);
-  if (st.adaptive) throw std::invalid_argument(name + " does not do adaptive sampling");
-  if (st.general_kernel || !st.effects.shadows || st.effects.continue_lobes != EffectLimits{}.continue_lobes)
-    throw std::invalid_argument(name + " renders every effect: no --effects or --kernel general");
-  if (st.estimator != Estimator::kMis)
-    throw std::invalid_argument(name + " weighs its own strategies: --estimator does not apply");
+  check_bdpt_settings(scene, st);
   su.kp.light_only = st.integrator == IntegratorKind::kLightTrace;
-  if (su.kp.light_only) check_light_traceable(scene);
   su.kernel = bdpt_kernel;
   su.kp.seed = st.seed;
   su.kp.sampler = st.sampler;

@@ -9,6 +9,10 @@ namespace rendeq {
 
 Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std::uint64_t sample,
                   const Ray& camera_ray, PathCounters& counters);
+// The settings bdpt and lighttrace refuse (adaptive sampling, effect restrictions, another
+// estimator) and, for lighttrace, scenes it cannot render (not a pinhole camera; directional or
+// environment lights): std::invalid_argument naming the scene and the reason.
+void check_bdpt_settings(const Scene& scene, const RenderSettings& st);
 // The subpath vertex storage of one thread (the stats' path-vertex memory).
 std::size_t bdpt_bytes_per_thread();
 // What the integrator cannot render in the scene, as warnings "SCENE: ..." (docs/robustness.md,
