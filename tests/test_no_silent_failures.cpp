@@ -217,8 +217,41 @@ TEST_CASE("silent: an MTL selects its BRDF with rendeq_brdf; illum maps to mirro
   CHECK(bsdf_of("newmtl red\nKs 0.9\nillum 7\n").second.find(":3: illum 7 (refraction and Fresnel reflection) is "
                                                              "rendered as a mirror") != std::string::npos);
   write_mesh(t, "newmtl red\nrendeq_brdf blin_phong\n");
-  CHECK(load_error(t) == t.path("m.mtl") + ":2: 'rendeq_brdf' must be one of lambert, phong, blinn_phong, mirror, got "
-                                           "'blin_phong' (did you mean 'blinn_phong'?)");
+  CHECK(load_error(t) == t.path("m.mtl") + ":2: 'rendeq_brdf' must be one of lambert, phong, blinn_phong, mirror, ggx, "
+                                           "got 'blin_phong' (did you mean 'blinn_phong'?)");
+}
+
+TEST_CASE("silent: an MTL metal of the PBR extension (Pm, Pr) is a GGX conductor; what is not rendered warns", "[silent]") {
+  TempDir t("silent-mtl-pbr");
+  auto red = [&](const std::string& mtl) {
+    write_mesh(t, mtl);
+    auto scene = load(t);
+    for (const Material& m : scene->materials)
+      if (m.name == "red") return std::pair(m.bsdf, joined(scene->warnings));
+    FAIL("no material red");
+    return std::pair(scene->materials.at(0).bsdf, std::string());
+  };
+  // Pm 1: ggx, reflectance Kd (the base colour), alpha = Pr^2 [Burley 2012]; no warning.
+  auto [metal, w] = red("newmtl red\nKd 0.9 0.6 0.5\nKs 0.04\nPr 0.5\nPm 1\n");
+  REQUIRE(std::holds_alternative<Ggx>(metal));
+  CHECK(std::get<Ggx>(metal).alpha == 0.25f);
+  CHECK(std::get<Ggx>(metal).f0 == Color(0.9f, 0.6f, 0.5f));
+  CHECK(w.empty());
+  // Pr 0: the smallest roughness, not a division by zero.
+  CHECK(std::get<Ggx>(red("newmtl red\nKd 0.9\nPm 1\n").first).alpha == 1e-3f);
+  // Pm between 0 and 1 is taken as a metal, and says so with its line.
+  auto [half, wh] = red("newmtl red\nKd 0.9\nPr 0.3\nPm 0.5\n");
+  CHECK(std::holds_alternative<Ggx>(half));
+  CHECK(wh.find(t.path("m.mtl") + ":4: 'Pm 0.5' is taken as 1") != std::string::npos);
+  // Pr without Pm is not rendered (a plastic stays phong): the warning names the material.
+  auto [plastic, wp] = red("newmtl red\nKd 0.5\nKs 0.3\nNs 40\nPr 0.3\n");
+  CHECK(std::holds_alternative<Phong>(plastic));
+  CHECK(wp.find("material 'red': 'Pr' is ignored: only a metal (Pm > 0) maps to a rough BRDF (ggx); this one is phong") !=
+        std::string::npos);
+  // rendeq_brdf overrides Pm.
+  CHECK(std::holds_alternative<Lambert>(red("newmtl red\nKd 0.5\nPm 1\nrendeq_brdf lambert\n").first));
+  // The other PBR keys still warn.
+  CHECK(red("newmtl red\nKd 0.9\nPm 1\nPs 0.2\n").second.find("'Ps' is ignored") != std::string::npos);
 }
 
 TEST_CASE("silent: a usemtl of a material no MTL defines names the OBJ line and the MTL file", "[silent]") {

@@ -12,8 +12,9 @@ namespace fs = std::filesystem;
 namespace {
 
 // The BRDF of an MTL material: the `rendeq_brdf` line if there is one (checked by mtl_text against
-// mtl_bsdf_names()), else the MTL format's own meaning: illum 3, 5 or 7 (ray-traced reflection) ->
-// mirror, Ks = 0 -> lambert, else phong [Wavefront MTL specification, "illum"].
+// mtl_bsdf_names()), else a metal of the PBR extension (Pm > 0) -> ggx, else the MTL format's own
+// meaning: illum 3, 5 or 7 (ray-traced reflection) -> mirror, Ks = 0 -> lambert, else phong
+// [Wavefront MTL specification, "illum"].
 std::string mtl_brdf(const tinyobj::material_t& m) {
   auto it = m.unknown_parameter.find("rendeq_brdf");
   if (it != m.unknown_parameter.end()) {
@@ -22,6 +23,7 @@ std::string mtl_brdf(const tinyobj::material_t& m) {
     is >> name;
     return name;
   }
+  if (m.metallic > 0.f) return "ggx";
   if (m.illum == 3 || m.illum == 5 || m.illum == 7) return "mirror";
   const bool no_ks = m.specular[0] == 0.f && m.specular[1] == 0.f && m.specular[2] == 0.f;
   return no_ks ? "lambert" : "phong";
@@ -31,7 +33,7 @@ std::string mtl_brdf(const tinyobj::material_t& m) {
 // Kd->kd, Ks->ks, Ns->shininess; docs/scene-format.md, "OBJ and MTL"), renormalized on request.
 Params mtl_params(const tinyobj::material_t& m, const std::string& type, bool renormalize) {
   MtlValues v{Color(m.diffuse[0], m.diffuse[1], m.diffuse[2]), Color(m.specular[0], m.specular[1], m.specular[2]),
-              m.shininess};
+              m.shininess, m.roughness, m.metallic};
   std::optional<Params> prm = bsdf_params_from_mtl(type, v);
   if (!prm) throw ParamError("BRDF '" + type + "' has no MTL mapping");  // not reached: obj_text checks the name
   if (renormalize) renormalize_bsdf_params(type, *prm);
@@ -42,6 +44,7 @@ Params mtl_params(const tinyobj::material_t& m, const std::string& type, bool re
 struct MtlMaterials {
   std::vector<std::uint32_t> ids;
   std::vector<std::optional<Emission>> emission;
+  std::vector<std::string> warnings;  // what of a material's PBR values is not rendered
 };
 MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::vector<tinyobj::material_t>& mtls,
                                bool renormalize) {
@@ -49,6 +52,9 @@ MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::ve
   for (const auto& m : mtls) {
     Color ke(m.emission[0], m.emission[1], m.emission[2]);
     const std::string type = mtl_brdf(m);
+    if (m.roughness != 0.f && type != "ggx")
+      out.warnings.push_back(printable(obj + ": material '" + shown(m.name) + "': 'Pr' is ignored: only a metal " +
+                                       "(Pm > 0) maps to a rough BRDF (ggx); this one is " + type));
     try {
       out.ids.push_back(ld.add_material(m.name, make_bsdf(type, mtl_params(m, type, renormalize))));
     } catch (const ParamError& e) {
@@ -161,6 +167,7 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
   if (!override_mat) scene.warnings.insert(scene.warnings.end(), data.mtl_warnings.begin(), data.mtl_warnings.end());
   scene.warnings.insert(scene.warnings.end(), data.warnings.begin(), data.warnings.end());
   const MtlMaterials mtl = add_mtl_materials(*this, obj, data.materials, renormalize);
+  if (!override_mat) scene.warnings.insert(scene.warnings.end(), mtl.warnings.begin(), mtl.warnings.end());
   const std::uint32_t fallback = override_mat ? *override_mat : default_material();
 
   std::vector<std::optional<Emission>> tri_em;

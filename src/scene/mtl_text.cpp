@@ -37,8 +37,12 @@ std::string mtl_ignored(const std::string& k, const std::vector<double>& v) {
     return "'" + k + " " + (std::ostringstream() << v[0]).str() +
            "' is ignored: no transparency (the material is rendered opaque)";
   if ((k == "Tf" || k == "Kt") && nonzero()) return "'" + k + "' is ignored: no transmission (the material is rendered opaque)";
-  if ((k == "Pr" || k == "Pm" || k == "Ps" || k == "Pc" || k == "Pcr" || k == "aniso" || k == "anisor") && nonzero())
-    return "'" + k + "' is ignored: the PBR extension of MTL is not supported";
+  // Pr and Pm: a metal (Pm > 0) is a ggx conductor (mesh_shape.cpp, which warns of a Pr it ignores).
+  if (k == "Pm" && v[0] > 0.0 && v[0] < 1.0)
+    return "'Pm " + (std::ostringstream() << v[0]).str() + "' is taken as 1: rendeq has no blend of metal and " +
+           "dielectric (the material is a ggx metal)";
+  if ((k == "Ps" || k == "Pc" || k == "Pcr" || k == "aniso" || k == "anisor") && nonzero())
+    return "'" + k + "' is ignored: only Pr and Pm of the PBR extension of MTL are rendered";
   if (k == "illum") {
     const int n = int(v[0]);
     static const char* what[11] = {"", "", "", "", "transparency", "Fresnel reflection", "refraction",

@@ -93,6 +93,7 @@ constexpr const ParamSpec& param_spec(const std::array<ParamSpec, N>& table, std
 struct MtlValues {
   Color Kd{0.f}, Ks{0.f};
   float Ns = 0.f;
+  float Pr = 0.f, Pm = 0.f;  // the PBR extension's roughness and metallic (0 when absent)
 };
 
 // Named parameter values of one BRDF instance, from a scene file or the command line. A colour

@@ -49,6 +49,12 @@ struct Ggx {
     return g;
   }
   Params params() const { return make_params({{"roughness", {alpha}}, {"reflectance", rgb(f0)}}); }
+  // MTL's PBR extension for a metal (Pm > 0; docs/scene-format.md, "OBJ and MTL"): reflectance = the
+  // base colour Kd, alpha = Pr^2 of the perceptual roughness Pr [Burley 2012, "Physically-Based Shading
+  // at Disney", sec. 5.4], at least 1e-3 (Pr = 0 would be a mirror).
+  static Params from_mtl(const MtlValues& m) {
+    return make_params({{"roughness", {std::clamp(double(m.Pr) * double(m.Pr), 1e-3, 1.0)}}, {"reflectance", rgb(m.Kd)}});
+  }
   // The parameter grid of the statistical tests (docs/brdf-tests.md): roughness from nearly a mirror
   // (1e-3) to the widest lobe (1), white (F = 1: only G2 loses energy) and copper-like F0.
   static std::vector<Params> test_grid() {
