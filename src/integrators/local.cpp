@@ -107,6 +107,9 @@ float alpha_of_shininess(float sigma, bool blinn) {
 LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {
   LocalCoefficients c = std::visit([](const auto& b) { return b.local(); }, bsdf);
   LocalMaterial m;
+  m.shininess = c.shininess;
+  m.cd = c.kd * kInvPi;  // Lambert's f = kd/pi [pbrt-v4, sec. 9.2]: the diffuse term is the BRDF
+  m.ca = c.kd;           // a uniform radiance l_a reflects kd l_a off a Lambertian surface
   // Cook-Torrance: chosen for every BRDF, or a GGX material's own model (unless the lecture's classic
   // unnormalized specular is asked for: then its Blinn-Phong counterpart).
   if (set.lighting == LocalLighting::kCookTorrance ||
@@ -115,15 +118,9 @@ LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {
     m.ct.alpha = c.cook_torrance ? c.alpha : alpha_of_shininess(c.shininess, c.blinn);
     m.ct.f0 = glm::clamp(c.ks, Color(0.f), Color(1.f));
     m.cs = m.ct.f0;
-    m.cd = c.kd * kInvPi;
-    m.ca = c.kd;
-    m.shininess = c.shininess;
     return m;
   }
   m.blinn = set.lighting == LocalLighting::kMaterial ? c.blinn : set.lighting == LocalLighting::kBlinnPhong;
-  m.shininess = c.shininess;
-  m.cd = c.kd * kInvPi;  // Lambert's f = kd/pi [pbrt-v4, sec. 9.2]: the diffuse term is the BRDF
-  m.ca = c.kd;           // a uniform radiance l_a reflects kd l_a off a Lambertian surface
   m.cs = set.normalized_specular ? c.ks * lobe_norm(c.shininess, m.blinn) : c.ks;
   return m;
 }
@@ -226,6 +223,9 @@ Color LocalModel::lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Ve
   Color Lo = m.ca * l_a_;
   if (glm::dot(n, v) <= 0.f) return Lo;  // seen from below its shading normal: no direct reflection
   const bool spec = !is_black(m.cs);
+  // Cook-Torrance evaluates GGX in the normal's frame: built once per point, not per light.
+  const Frame fr = m.cook_torrance ? Frame::from_z(n) : Frame{};
+  const Vec3 v_local = fr.to_local(v);
   for (const LocalLight& L : lights_) {
     Vec3 l;
     Color E;
@@ -249,8 +249,7 @@ Color LocalModel::lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Ve
     if (spec && m.cook_torrance) {
       // Cook-Torrance D F G / (4 (n.l)(n.v)) times (n.l) E [Cook & Torrance 1982, "A Reflectance
       // Model for Computer Graphics", eq. 3; the 4 of Walter et al. 2007, eq. 20]: GGX's own eval.
-      const Frame fr = Frame::from_z(n);
-      c += m.ct.eval(fr.to_local(v), fr.to_local(l)) * (cos_l * E);
+      c += m.ct.eval(v_local, fr.to_local(l)) * (cos_l * E);
     } else if (spec) {
       float cs = 0.f;
       if (m.blinn) {

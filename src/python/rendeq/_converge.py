@@ -52,7 +52,7 @@ class ConvergeResult:
         self.output = output
 
     def __repr__(self):
-        return f"rendeq.ConvergeResult({len(self.rows)} points, series {[s for s in self.summary.get('series', [])]})"
+        return f"rendeq.ConvergeResult({len(self.rows)} points, series {list(self.summary.get('series', {}))})"
 
 
 def converge(scene, output=None, ref=None, estimators=None, integrators=None, samplers=None, max_time=None,
