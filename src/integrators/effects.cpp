@@ -65,6 +65,8 @@ void plan_scene_contents(const Scene& scene, EffectPlan& p) {
   for (const Mesh& m : scene.meshes)
     for (auto id : m.material) used[id] = true;
   for (const Sphere& s : scene.spheres) used[s.material] = true;
+  for (const Instance& in : scene.instances)
+    if (in.material) used[*in.material] = true;
   for (std::size_t i = 0; i < used.size(); ++i)
     if (used[i]) p.lobes |= std::visit([](const auto& b) { return unsigned(b.flags()); }, scene.materials[i].bsdf);
   p.reflects = p.lobes != 0;
@@ -141,7 +143,8 @@ void plan_convex_shadows(const Scene& scene, EffectPlan& p) {
 // Shadow rays: off when --effects says so, without NEE, or where nothing can occlude.
 void plan_shadows(const Scene& scene, const EffectLimits& limits, EffectPlan& p) {
   const bool single_convex = (scene.meshes.empty() && scene.spheres.size() == 1) ||
-                             (scene.spheres.empty() && scene.meshes.size() == 1 && scene.meshes[0].convex);
+                             (scene.spheres.empty() && scene.meshes.size() == 1 && scene.meshes[0].convex &&
+                              scene.instances.size() <= 1 && (scene.instances.empty() || scene.instances[0].identity));
   p.shadows = limits.shadows;
   if (!limits.shadows) {
     p.shadows_possible = true;

@@ -144,6 +144,9 @@ LocalModel::LocalModel(const Scene& scene, const LocalSettings& settings) : scen
         "local model: Cook-Torrance lighting has no classic (unnormalized) specular: drop --classic-specular");
   if (set_.tessellation == 1) throw std::invalid_argument("local model: a sphere needs at least 2 latitude bands");
   geo_ = &scene_;
+  // Their colour caches are per mesh, not per copy (docs/meshes.md, "Instances").
+  if (set_.shading != LocalShading::kPhong && !scene_.instances.empty())
+    throw std::invalid_argument("local model: flat and Gouraud shading do not support instances: use --shading phong");
   const bool tessellate = set_.shading != LocalShading::kPhong || set_.tessellation > 0;
   if (tessellate && !scene_.spheres.empty()) {
     bands_ = set_.tessellation > 0 ? set_.tessellation : LocalSettings::kDefaultTessellation;
@@ -153,6 +156,7 @@ LocalModel::LocalModel(const Scene& scene, const LocalSettings& settings) : scen
     g.camera = scene_.camera;
     g.materials = scene_.materials;
     g.meshes = scene_.meshes;
+    g.instances = scene_.instances;  // their mesh indices stay valid: the spheres' meshes come after
     g.lights = scene_.lights;
     g.environment = scene_.environment;
     g.local_ambient = scene_.local_ambient;

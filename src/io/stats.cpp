@@ -56,7 +56,8 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   // docs/rendering.md, "Stats JSON": what the scene cost to load and holds in memory.
   const SceneCost& c = scene.cost;
   const std::uint64_t film = std::uint64_t(scene.camera.width) * std::uint64_t(scene.camera.height) * sizeof(PixelSums);
-  j["scene_load"] = {{"triangles", c.triangles}, {"vertices", c.vertices}, {"load_seconds", c.load_seconds},
+  j["scene_load"] = {{"triangles", c.triangles}, {"vertices", c.vertices}, {"instances", c.instances},
+                {"instanced_triangles", c.instanced_triangles}, {"load_seconds", c.load_seconds},
                 {"bvh_build_seconds", c.bvh_build_seconds},
                 {"bvh_quality", scene.bvh.quality == BvhOptions::Quality::kLow      ? "low"
                                 : scene.bvh.quality == BvhOptions::Quality::kMedium ? "medium"

@@ -55,6 +55,7 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
     Node ss = r["shapes"];
     ss.array();
     for (std::size_t i = 0; i < ss.j.size(); ++i) ld.parse_shape(ss.at(i));
+    ld.parse_instances(ss);
   }
   if (r.has("lights")) {
     Node ls = r["lights"];

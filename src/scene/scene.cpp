@@ -101,6 +101,8 @@ Scene::Scene() = default;  // the Embree device is made by commit(), so loading 
 
 Scene::~Scene() {
   if (rtc_scene_) rtcReleaseScene(rtc_scene_);
+  for (RTCScene m : mesh_scenes_)
+    if (m) rtcReleaseScene(m);
   if (device_) rtcReleaseDevice(device_);
 }
 
@@ -113,12 +115,13 @@ bool Scene::embree_memory(void* self, ssize_t bytes, bool /*post*/) {
   return true;
 }
 
-// Each mesh as an Embree triangle geometry reading rendeq's own positions and indices (no copies).
+// Each visible mesh as an Embree triangle geometry reading rendeq's own positions and indices (no
+// copies); instanced meshes (they have an Embree scene of their own) are attached by commit_instances.
 void Scene::commit_meshes() {
   static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(std::uint32_t) == sizeof(unsigned));
   for (std::uint32_t m = 0; m < meshes.size(); ++m) {
     Mesh& mesh = meshes[m];
-    if (mesh.idx.empty()) continue;
+    if (mesh.idx.empty() || !mesh.visible || (m < mesh_scenes_.size() && mesh_scenes_[m])) continue;
     // Embree reads the last vertex with a 16-byte load: 4 bytes past the positions must be ours
     // [Embree 3 API, rtcSetSharedGeometryBuffer].
     if (mesh.p.capacity() == mesh.p.size()) mesh.p.reserve(mesh.p.size() + 1);
@@ -151,6 +154,7 @@ void Scene::commit() {
                                       : bvh.quality == BvhOptions::Quality::kMedium ? RTC_BUILD_QUALITY_MEDIUM
                                                                                     : RTC_BUILD_QUALITY_HIGH);
   geoms_.clear();
+  commit_instances();  // first: it makes the instanced meshes' own scenes, which commit_meshes skips
   commit_meshes();
   if (!spheres.empty()) {
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
@@ -189,7 +193,8 @@ void Scene::measure_cost(double build_seconds) {
   cost.embree_bytes = std::uint64_t(std::max<std::int64_t>(0, embree_now_));
   cost.embree_peak_bytes = std::uint64_t(std::max<std::int64_t>(0, embree_peak_));
   auto bytes = [](const auto& v) { return std::uint64_t(v.capacity() * sizeof(v[0])); };
-  cost.triangles = cost.vertices = 0;
+  cost.triangles = cost.vertices = cost.instances = cost.instanced_triangles = 0;
+  for (const Instance& in : instances) ++cost.instances, cost.instanced_triangles += meshes[in.mesh].idx.size() / 3;
   cost.geometry_bytes = bytes(spheres) + bytes(meshes);
   for (const Mesh& m : meshes) {
     cost.triangles += m.idx.size() / 3, cost.vertices += m.p.size();
@@ -202,6 +207,21 @@ int Scene::pick_light(float u) const {
   auto it = std::upper_bound(light_cdf.begin() + 1, light_cdf.end(), u);
   int i = int(it - light_cdf.begin()) - 1;
   return std::min(i, int(lights.size()) - 1);
+}
+
+void mesh_hit(const Mesh& m, std::uint32_t prim, const Vec2& uv, const Vec3& d, SurfaceHit& hit) {
+  const std::uint32_t* tri = &m.idx[3 * prim];
+  const Vec3 &p0 = m.p[tri[0]], &p1 = m.p[tri[1]], &p2 = m.p[tri[2]];
+  float b1 = uv.x, b2 = uv.y, b0 = 1.f - b1 - b2;
+  // Barycentric interpolation and its error bound [pbrt-v4, sec. 6.8.5, eq. 6.26].
+  hit.p = b0 * p0 + b1 * p1 + b2 * p2;
+  hit.p_err = interpolation_error(glm::abs(b0 * p0), glm::abs(b1 * p1), glm::abs(b2 * p2));
+  hit.ng = m.ng[prim];
+  hit.dpdu = p1 - p0;  // dp/db1 of p = p0 + b1 (p1 - p0) + b2 (p2 - p0): the triangle's own u (no UVs yet)
+  hit.ns = shading_normal(m, prim, b0, b1, b2, hit.ng);
+  if (!m.n.empty()) bend_shading_normal(hit, -d);
+  hit.material = m.material[prim];
+  hit.light = m.light[prim];
 }
 
 bool intersect(const Scene& s, const Ray& r, SurfaceHit& hit) {
@@ -220,43 +240,19 @@ bool intersect(const Scene& s, const Ray& r, SurfaceHit& hit) {
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(s.rtc(), &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  const GeomRef& g = s.geoms()[rh.hit.geomID];
   hit.t = rh.ray.tfar;
   hit.geom = rh.hit.geomID;
   hit.prim = rh.hit.primID;
   hit.uv = Vec2(rh.hit.u, rh.hit.v);
+  if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
+    // An instance: hit.geom is the instance's top-level geometry (rh.hit.geomID is 0, the mesh in its own scene).
+    hit.geom = rh.hit.instID[0];
+    instance_hit(s.meshes, s.instances[s.geoms()[hit.geom].index], hit.prim, hit.uv, r.d, hit);
+    return true;
+  }
+  const GeomRef& g = s.geoms()[rh.hit.geomID];
   if (g.kind == GeomRef::Kind::kMesh) {
-    const Mesh& m = s.meshes[g.index];
-    const std::uint32_t* tri = &m.idx[3 * rh.hit.primID];
-    const Vec3 &p0 = m.p[tri[0]], &p1 = m.p[tri[1]], &p2 = m.p[tri[2]];
-    float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1.f - b1 - b2;
-    // Barycentric interpolation and its error bound [pbrt-v4, sec. 6.8.5, eq. 6.26].
-    hit.p = b0 * p0 + b1 * p1 + b2 * p2;
-    hit.p_err = interpolation_error(glm::abs(b0 * p0), glm::abs(b1 * p1), glm::abs(b2 * p2));
-    hit.ng = m.ng[rh.hit.primID];
-    hit.dpdu = p1 - p0;  // dp/db1 of p = p0 + b1 (p1 - p0) + b2 (p2 - p0): the triangle's own u (no UVs yet)
-    hit.ns = shading_normal(m, rh.hit.primID, b0, b1, b2, hit.ng);
-    if (!m.n.empty()) {
-      // Shading-normal rule (docs/robustness.md, "Shading normals"): a view direction above the geometric
-      // surface but at or below the shading horizon would see a black seam, so the shading normal
-      // is bent towards the geometric one, n' = n + t g with t = (eta - n.wo)/(g.wo), just enough
-      // that wo lies above its horizon (n'.wo = eta = 1e-2 g.wo > 0); continuous in wo (t = 0 at
-      // n.wo = eta), and no change at all where n.wo >= eta [after the shading-normal adaptation of
-      // Keller et al. 2017, "The Iray Light Transport Simulation and Rendering System", arXiv:1705.01263].
-      const Vec3 wo = -r.d;
-      float side = glm::dot(hit.ng, wo);
-      if (side != 0.f && hit.ns != hit.ng) {
-        Vec3 g = side > 0.f ? hit.ng : -hit.ng, ns = side > 0.f ? hit.ns : -hit.ns;
-        float a = glm::dot(g, wo), b = glm::dot(ns, wo), eta = 1e-2f * a;
-        if (b < eta) {
-          Vec3 bent = ns + ((eta - b) / a) * g;
-          float bl = glm::length(bent);
-          if (bl > 0.f && std::isfinite(bl)) hit.ns = (side > 0.f ? 1.f : -1.f) * (bent / bl);
-        }
-      }
-    }
-    hit.material = m.material[rh.hit.primID];
-    hit.light = m.light[rh.hit.primID];
+    mesh_hit(s.meshes[g.index], rh.hit.primID, hit.uv, r.d, hit);
   } else {
     const Sphere& sp = s.spheres[rh.hit.primID];
     DVec3 ph = DVec3(r.o) + double(hit.t) * DVec3(r.d);

@@ -250,11 +250,12 @@ struct Loader {
   };
   static const std::map<std::string, ShapeType>& shape_types() {
     static const std::map<std::string, ShapeType> types = {
-        {"quad", {{"type", "name", "vertices", "material", "emission", "transform"}, &Loader::shape_quad}},
-        {"triangles", {{"type", "name", "vertices", "indices", "material", "emission", "transform"}, &Loader::shape_triangles}},
-        {"box", {{"type", "name", "material", "emission", "transform"}, &Loader::shape_box}},
+        {"quad", {{"type", "name", "vertices", "material", "emission", "transform", "visible"}, &Loader::shape_quad}},
+        {"triangles", {{"type", "name", "vertices", "indices", "material", "emission", "transform", "visible"}, &Loader::shape_triangles}},
+        {"box", {{"type", "name", "material", "emission", "transform", "visible"}, &Loader::shape_box}},
         {"sphere", {{"type", "name", "center", "radius", "material", "emission", "transform"}, &Loader::shape_sphere}},
-        {"mesh", {{"type", "name", "file", "material", "emission", "transform", "renormalize"}, nullptr}}};
+        {"mesh", {{"type", "name", "file", "material", "emission", "transform", "renormalize", "visible"}, nullptr}},
+        {"instance", {{"type", "name", "of", "transform", "material"}, nullptr}}};
     return types;
   }
 
@@ -268,6 +269,7 @@ struct Loader {
       s["type"].error(unknown_type("shape type", type, names));
     }
     s.expect_object(k->second.keys);
+    if (type == "instance") return name_shape(s, NamedShape::kInstance, 0);  // made by parse_instances
     Transform tr = s.has("transform") ? parse_transform(s["transform"]) : Transform{};
     auto em = parse_emission(s);
     if (k->second.make) {
@@ -278,9 +280,26 @@ struct Loader {
       shape_mesh(s, tr, mat, em);
     }
     // The shape's label (docs/scene-format.md, "Scene format") stays with the one mesh or sphere it made.
-    if (s.has("name"))
-      (k->second.make == &Loader::shape_sphere ? scene.spheres.back().name : scene.meshes.back().name) = s["name"].string();
+    const bool sphere = k->second.make == &Loader::shape_sphere;
+    if (s.has("name")) (sphere ? scene.spheres.back().name : scene.meshes.back().name) = s["name"].string();
+    name_shape(s, sphere ? NamedShape::kSphere : NamedShape::kMesh,
+               std::uint32_t(sphere ? scene.spheres.size() - 1 : scene.meshes.size() - 1));
+    if (s.has("visible")) set_visible(s);
   }
+
+  // Instances (src/scene/instance_shape.cpp; docs/meshes.md, "Instances"): the shapes' names, what
+  // "visible" says, and the instances, made after every other shape so "of" may name a later one.
+  struct NamedShape {
+    enum Kind { kMesh, kSphere, kInstance } kind;
+    std::uint32_t index;
+    std::string ptr;
+  };
+  std::multimap<std::string, NamedShape> named;
+  void name_shape(const Node& s, NamedShape::Kind kind, std::uint32_t index) {
+    if (s.has("name")) named.insert({s["name"].string(), NamedShape{kind, index, s.ptr}});
+  }
+  void set_visible(const Node& s);
+  void parse_instances(const Node& shapes);
 
   void parse_light(const Node& l) {
     if (!l.j.is_object()) l.error("a light is an object with a 'type'");

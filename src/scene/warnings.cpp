@@ -1,6 +1,7 @@
 // Scenes whose image is black by construction (include/rendeq/scene/warnings.hpp).
 #include "rendeq/scene/warnings.hpp"
 #include <algorithm>
+#include "rendeq/scene/instance.hpp"
 #include <variant>
 
 namespace rendeq {
@@ -15,6 +16,8 @@ bool some_surface_reflects(const Scene& scene) {
   };
   for (const Mesh& m : scene.meshes)
     if (std::any_of(m.material.begin(), m.material.end(), reflects)) return true;
+  for (const Instance& in : scene.instances)
+    if (in.material && reflects(*in.material)) return true;
   return std::any_of(scene.spheres.begin(), scene.spheres.end(), [&](const Sphere& s) { return reflects(s.material); });
 }
 
@@ -24,6 +27,9 @@ std::vector<DVec3> geometry_box(const Scene& scene) {
   for (const Mesh& m : scene.meshes)
     for (const Vec3& v : m.p) lo = glm::min(lo, DVec3(v)), hi = glm::max(hi, DVec3(v));
   for (const Sphere& s : scene.spheres) lo = glm::min(lo, s.center - s.radius), hi = glm::max(hi, s.center + s.radius);
+  DVec3 ilo, ihi;
+  instance_bounds(scene, ilo, ihi);  // the instances' boxes (docs/meshes.md, "Instances")
+  lo = glm::min(lo, ilo), hi = glm::max(hi, ihi);
   std::vector<DVec3> corners;
   if (lo.x > hi.x) return corners;
   for (int i = 0; i < 8; ++i) corners.push_back(DVec3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z));

@@ -45,6 +45,32 @@ inline Vec3 shading_normal(const Mesh& m, std::size_t tri, float b0, float b1, f
   return glm::dot(n, ng) < 0.f ? -n : n;
 }
 
+// Shading-normal rule (docs/robustness.md, "Shading normals"): a view direction above the geometric
+// surface but at or below the shading horizon would see a black seam, so the shading normal
+// is bent towards the geometric one, n' = n + t g with t = (eta - n.wo)/(g.wo), just enough
+// that wo lies above its horizon (n'.wo = eta = 1e-2 g.wo > 0); continuous in wo (t = 0 at
+// n.wo = eta), and no change at all where n.wo >= eta [after the shading-normal adaptation of
+// Keller et al. 2017, "The Iray Light Transport Simulation and Rendering System", arXiv:1705.01263].
+inline void bend_shading_normal(SurfaceHit& hit, const Vec3& wo) {
+  float side = glm::dot(hit.ng, wo);
+  if (side != 0.f && hit.ns != hit.ng) {
+    Vec3 g = side > 0.f ? hit.ng : -hit.ng, ns = side > 0.f ? hit.ns : -hit.ns;
+    float a = glm::dot(g, wo), b = glm::dot(ns, wo), eta = 1e-2f * a;
+    if (b < eta) {
+      Vec3 bent = ns + ((eta - b) / a) * g;
+      float bl = glm::length(bent);
+      if (bl > 0.f && std::isfinite(bl)) hit.ns = (side > 0.f ? 1.f : -1.f) * (bent / bl);
+    }
+  }
+}
+
+// The hit on triangle `prim` of mesh m at Embree's barycentrics uv = (b1, b2), seen along direction d:
+// point, error box, normals, tangent, material and light (not t, geom, prim, uv).
+void mesh_hit(const Mesh& m, std::uint32_t prim, const Vec2& uv, const Vec3& d, SurfaceHit& hit);
+// The same on an instance of a mesh, in world space (src/scene/instance.cpp; docs/meshes.md, "Instances").
+void instance_hit(const std::vector<Mesh>& meshes, const Instance& in, std::uint32_t prim, const Vec2& uv,
+                  const Vec3& d, SurfaceHit& hit);
+
 // The error box of a point computed from vertices v_k with weights b_k: gamma(7) sum |b_k v_k| per
 // axis [pbrt-v4, sec. 6.8.5, eq. 6.26], widened on every axis to gamma(7) times the largest
 // coordinate. The widening covers Embree's own single-precision intersection, whose error scales

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 #include "rendeq/bsdf/list.hpp"
@@ -33,6 +34,7 @@ struct Mesh {
   std::vector<std::int32_t> light;      // per triangle: index into Scene::lights, or -1
   std::string name;  // the shape's "name" (a mesh shape without one: its OBJ file as written)
   bool convex = false;  // a closed convex solid (a box shape under an affine transform)
+  bool visible = true;  // false: rendered only through its instances (docs/meshes.md, "Instances")
 };
 
 // An exact sphere (Embree user geometry, intersected in double precision). Faces outward.
@@ -72,15 +74,28 @@ struct BvhOptions {
 struct SceneCost {
   double load_seconds = 0.0;       // reading and checking the files, building the meshes and lights
   double bvh_build_seconds = 0.0;  // Scene::commit: Embree's build and the light distribution
-  std::uint64_t triangles = 0, vertices = 0;
+  std::uint64_t triangles = 0, vertices = 0;  // stored (an instanced mesh counts once)
+  std::uint64_t instances = 0, instanced_triangles = 0;  // copies and their triangles (docs/meshes.md, "Instances")
   std::uint64_t geometry_bytes = 0;      // rendeq's arrays of the meshes and spheres (shared with Embree)
   std::uint64_t embree_bytes = 0;        // held by Embree after the build (BVH), from its memory monitor
   std::uint64_t embree_peak_bytes = 0;   // the most Embree held during the build
 };
 
+// A copy of a mesh under an affine transform, traced through an Embree instance of the mesh's own
+// BVH (docs/meshes.md, "Instances"); the mesh's memory is paid once for all its instances.
+struct Instance {
+  std::uint32_t mesh = 0;               // index into Scene::meshes
+  glm::dmat4 to_world{1.0};             // affine: the mesh's (world-space) vertices to this copy's
+  glm::dmat3 inverse{1.0};              // the inverse of to_world's 3x3 part (normals: its transpose)
+  double cond = 1.0;                    // condition number of that 3x3 part (infinity norm)
+  std::optional<std::uint32_t> material;  // overrides every triangle's material
+  bool identity = false;                // the mesh itself, where it is visible and also instanced
+  std::string name;                     // the instance shape's "name"
+};
+
 struct GeomRef {
-  enum class Kind { kMesh, kSphere } kind;
-  std::uint32_t index;
+  enum class Kind { kMesh, kSphere, kInstance } kind;
+  std::uint32_t index;  // into meshes, spheres (0: all of them) or instances
 };
 
 class Scene {
@@ -98,6 +113,7 @@ class Scene {
   std::vector<Material> materials;
   std::vector<Mesh> meshes;
   std::vector<Sphere> spheres;
+  std::vector<Instance> instances;
   std::vector<Light> lights;
   std::vector<float> light_cdf;  // by power, size lights+1
   int environment = -1;          // index of the environment light, or -1
@@ -119,11 +135,13 @@ class Scene {
 
  private:
   void commit_meshes();
+  void commit_instances();  // src/scene/instance.cpp
   void measure_cost(double build_seconds);
   static bool embree_memory(void* self, ssize_t bytes, bool post);
   std::atomic<std::int64_t> embree_now_{0}, embree_peak_{0};
   RTCDevice device_ = nullptr;
   RTCScene rtc_scene_ = nullptr;
+  std::vector<RTCScene> mesh_scenes_;  // per mesh: its own Embree scene if it is instanced, else null
   std::vector<GeomRef> geoms_;
 };
 
