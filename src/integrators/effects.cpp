@@ -71,8 +71,11 @@ void plan_scene_contents(const Scene& scene, EffectPlan& p) {
     if (used[i]) p.lobes |= std::visit([](const auto& b) { return unsigned(b.flags()); }, scene.materials[i].bsdf);
   p.reflects = p.lobes != 0;
   std::ostringstream lights;
-  lights << (p.delta_lights ? "delta " : "") << (p.area_lights ? "area " : "") << (p.environment ? "environment" : "");
-  add_rule(p, "lights", lights.str().empty() ? "none" : lights.str(), "light types in the scene");
+  lights << (p.delta_lights ? "delta " : "") << (p.area_lights ? "area " : "")
+         << (!p.environment ? "" : scene.environment_map ? "environment-map" : "environment");
+  add_rule(p, "lights", lights.str().empty() ? "none" : lights.str(),
+           scene.environment_map ? "light types in the scene; the environment is an image, sampled by luminance x sin theta"
+                                 : "light types in the scene");
   std::ostringstream lobes;
   lobes << (p.lobes & kDiffuse ? "diffuse " : "") << (p.lobes & kGlossy ? "glossy " : "")
         << (p.lobes & kSpecular ? "specular" : "");

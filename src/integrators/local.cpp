@@ -294,7 +294,7 @@ Color LocalModel::shade_hit(const SurfaceHit& hit, const Vec3& wo) const {
 Color LocalModel::shade(const Ray& ray) const {
   SurfaceHit hit;
   if (!intersect(*geo_, ray, hit))
-    return scene_.environment >= 0 ? scene_.lights[scene_.environment].value : Color(0.f);
+    return environment_radiance(scene_, ray.d);  // the map, or the constant
   const Vec3 wo = -ray.d;
   Color L(0.f);
   // Emitters seen directly show their radiance (the path tracer's depth-0 term).

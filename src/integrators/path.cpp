@@ -118,9 +118,12 @@ class PathTracer {
   }
   void add_environment(int depth) {
     if (scene_.environment < 0) return;
-    const Light& env = scene_.lights[scene_.environment];
-    const float w = hit_weight(depth, [&] { return scene_.light_pmf(scene_.environment) * warp::uniform_sphere_pdf(); });
-    L_ += beta_le_ * env.value * w;
+    const Color Le = environment_radiance(scene_, ray_.d);
+    if (is_black(Le)) return;
+    const float w = hit_weight(depth, [&] {
+      return scene_.light_pmf(scene_.environment) * light_pdf(scene_, scene_.environment, prev_p_, ray_.d, kInf, Vec3(0.f));
+    });
+    L_ += beta_le_ * Le * w;
   }
   void add_emission(const SurfaceHit& hit, const Vec3& wo, int depth) {
     const Color Le = area_emission(scene_.lights[hit.light], hit.ng, wo);

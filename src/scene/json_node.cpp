@@ -18,6 +18,34 @@ std::pair<int, int> line_col(const std::string& text, std::size_t byte) {
 
 }  // namespace
 
+glm::dmat3 parse_rotation(const Node& r) {
+  glm::dmat3 R(1.0);
+  auto one = [&](const Node& n) {
+    n.expect_object({"axis", "angle"});
+    DVec3 axis(n.require("axis").vec3());
+    if (glm::length(axis) == 0.0) n["axis"].error("rotation axis must be non-zero");
+    axis = glm::normalize(axis);
+    double a = n.require("angle").number() * M_PI / 180.0;
+    // Rodrigues' rotation formula [Rodrigues 1840; pbrt-v4, sec. 3.10.3].
+    double c = std::cos(a), s = std::sin(a);
+    glm::dmat3 M(1.0);
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) {
+        double v = axis[i] * axis[k] * (1 - c) + (i == k ? c : 0.0);
+        int e = 3 - i - k;  // the remaining axis when i != k
+        if (i != k) v += ((i + 1) % 3 == k ? -1.0 : 1.0) * axis[e] * s;
+        M[k][i] = v;  // column k, row i
+      }
+    R = M * R;
+  };
+  if (r.j.is_array()) {
+    for (std::size_t i = 0; i < r.j.size(); ++i) one(r.at(i));
+  } else {
+    one(r);
+  }
+  return R;
+}
+
 Transform parse_transform(const Node& t) {
   t.expect_object({"scale", "rotate", "translate", "matrix"});
   Transform tr;
@@ -43,32 +71,7 @@ Transform parse_transform(const Node& t) {
       tr.uniform_scale = sc.x == sc.y && sc.y == sc.z;
       tr.scale = std::fabs(sc.x);
     }
-    if (t.has("rotate")) {
-      Node r = t["rotate"];
-      auto one = [&](const Node& n) {
-        n.expect_object({"axis", "angle"});
-        DVec3 axis(n.require("axis").vec3());
-        if (glm::length(axis) == 0.0) n["axis"].error("rotation axis must be non-zero");
-        axis = glm::normalize(axis);
-        double a = n.require("angle").number() * M_PI / 180.0;
-        // Rodrigues' rotation formula [Rodrigues 1840; pbrt-v4, sec. 3.10.3].
-        double c = std::cos(a), s = std::sin(a);
-        glm::dmat4 M(1.0);
-        for (int i = 0; i < 3; ++i)
-          for (int k = 0; k < 3; ++k) {
-            double v = axis[i] * axis[k] * (1 - c) + (i == k ? c : 0.0);
-            int e = 3 - i - k;  // the remaining axis when i != k
-            if (i != k) v += ((i + 1) % 3 == k ? -1.0 : 1.0) * axis[e] * s;
-            M[k][i] = v;  // column k, row i
-          }
-        R = M * R;
-      };
-      if (r.j.is_array()) {
-        for (std::size_t i = 0; i < r.j.size(); ++i) one(r.at(i));
-      } else {
-        one(r);
-      }
-    }
+    if (t.has("rotate")) R = glm::dmat4(parse_rotation(t["rotate"]));
     if (t.has("translate")) T = glm::translate(glm::dmat4(1.0), DVec3(t["translate"].vec3()));
     tr.m = T * R * S;
   }

@@ -142,6 +142,8 @@ struct Transform {
 };
 
 Transform parse_transform(const Node& t);
+// A "rotate" value: {axis, angle in degrees} or a list of them applied in order (docs/scene-format.md).
+glm::dmat3 parse_rotation(const Node& r);
 
 // The scene text parsed; malformed JSON (with line and column), numbers that overflow a double and
 // duplicate keys (with their JSON pointer) throw SceneError.

@@ -2,6 +2,7 @@
 #include "rendeq/math/frame.hpp"
 #include "rendeq/math/spherical.hpp"
 #include "rendeq/math/warp.hpp"
+#include "rendeq/scene/envmap.hpp"
 
 namespace rendeq {
 
@@ -141,10 +142,11 @@ bool sample_light(const Scene& s, int li, const Vec3& p_ref, Vec2 u, LightSample
       ls.delta = ls.infinite = true;
       return true;
     case Light::Type::kEnvironment:
+      ls.infinite = true;
+      if (s.environment_map) return s.environment_map->sample(u, ls.wi, ls.Li, ls.pdf);
       ls.wi = warp::uniform_sphere(u);
       ls.Li = l.value;
       ls.pdf = warp::uniform_sphere_pdf();
-      ls.infinite = true;
       return true;
     case Light::Type::kTriangle: return sample_triangle_light(l, p_ref, u, ls);
     case Light::Type::kQuad: return sample_quad_light(l, p_ref, u, ls);
@@ -193,7 +195,7 @@ float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float
   switch (l.type) {
     case Light::Type::kPoint:
     case Light::Type::kDirectional: return 0.f;
-    case Light::Type::kEnvironment: return warp::uniform_sphere_pdf();
+    case Light::Type::kEnvironment: return s.environment_map ? s.environment_map->pdf(wi) : warp::uniform_sphere_pdf();
     case Light::Type::kTriangle:
     case Light::Type::kQuad: {
       // The sampler's rule, decided at p_ref alone: uniform in solid angle, or by area.
@@ -211,6 +213,11 @@ float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float
     }
   }
   return 0.f;
+}
+
+Color environment_radiance(const Scene& s, const Vec3& w) {
+  if (s.environment < 0) return Color(0.f);
+  return s.environment_map ? s.environment_map->radiance(w) : s.lights[s.environment].value;
 }
 
 double light_solid_angle(const Light& l, const Vec3& p_ref) {

@@ -301,6 +301,10 @@ struct Loader {
   void set_visible(const Node& s);
   void parse_instances(const Node& shapes);
 
+  // The "file" of an environment light, its scale and rotation, into scene.environment_map; returns
+  // its mean radiance (the light's value).
+  Color parse_environment_map(const Node& l);
+
   void parse_light(const Node& l) {
     if (!l.j.is_object()) l.error("a light is an object with a 'type'");
     std::string type = l.require("type").string();
@@ -318,10 +322,13 @@ struct Loader {
       light.n = glm::normalize(d);
       light.value = l.require("irradiance").emitted("irradiance");
     } else if (type == "environment") {
-      l.expect_object({"type", "radiance"});
+      l.expect_object({"type", "radiance", "file", "scale", "rotate"});
       light.type = Light::Type::kEnvironment;
-      light.value = l.require("radiance").emitted("radiance");
       if (scene.environment >= 0) l.error("only one environment light is allowed");
+      if (l.has("file")) light.value = parse_environment_map(l);  // src/scene/envmap_load.cpp
+      else light.value = l.require("radiance").emitted("radiance");
+      for (const char* k : {"scale", "rotate"})
+        if (!l.has("file") && l.has(k)) l[k].error(std::string("'") + k + "' applies to an environment map: give its 'file'");
       scene.environment = int(scene.lights.size());
     } else {
       l["type"].error(unknown_type("light type", type, {"point", "directional", "environment"}) +

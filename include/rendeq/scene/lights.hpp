@@ -20,6 +20,11 @@ bool sample_light(const Scene& s, int li, const Vec3& p_ref, Vec2 u, LightSample
 // `hit` on the light, hit at distance `dist` along unit direction `wi` (not including the pmf).
 float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float dist, const Vec3& n_light);
 
+// The environment's radiance seen looking along the unit direction w (0 without an environment): the
+// constant one's, or its map's (docs/lights.md, "Environment maps"). light_pdf of the environment
+// needs only wi (dist and n_light are unused).
+Color environment_radiance(const Scene& s, const Vec3& w);
+
 // The light on triangle (a, b, c), front face counter-clockwise; false if it has no area.
 bool make_triangle_light(const Vec3& a, const Vec3& b, const Vec3& c, const Emission& em, Light& l);
 

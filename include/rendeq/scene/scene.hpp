@@ -13,6 +13,8 @@
 
 namespace rendeq {
 
+class EnvironmentMap;  // scene/envmap.hpp
+
 struct Material {
   std::string name;
   Bsdf bsdf;
@@ -117,6 +119,8 @@ class Scene {
   std::vector<Light> lights;
   std::vector<float> light_cdf;  // by power, size lights+1
   int environment = -1;          // index of the environment light, or -1
+  // Its image when it has one ("file"; docs/lights.md, "Environment maps"); its Light::value is then the map's mean.
+  std::shared_ptr<const EnvironmentMap> environment_map;
   Color local_ambient{0.f};      // l_a * c_a of the classic local models ("local": {"ambient": ...})
   Vec3 bounds_min{kInf}, bounds_max{-kInf};
   float bsphere_radius = 0.f;
