@@ -39,7 +39,7 @@ class Connector {
     if (pt.kind != Vertex::Kind::kSurface || pt.light < 0) return Color(0.f);
     const Color Le = area_emission(scene_.lights[pt.light], pt.ng_front, pt.wo);
     if (is_black(Le)) return Color(0.f);
-    return pt.beta * Le * mis_weight(scene_, light_, 0, camera_, t, Vertex{});
+    return pt.beta * Le * weight(0, t, Vertex{});
   }
 
   // s = 1: a light sampled from the camera subpath's last vertex (next-event estimation).
@@ -58,7 +58,7 @@ class Connector {
       ++c_.counters.shadow_rays;
       if (occluded(scene_, offset_ray_origin(pt.p, pt.p_err, pt.ng, ls.wi), ls.wi, kInf)) return Color(0.f);
       // Directional: the only strategy; environment: against the escaping BSDF sample (s = 0).
-      return ls.delta ? L : L * balance(pmf * ls.pdf, bsdf_pdf(pt, ls.wi));
+      return ls.delta || !c_.kp.bdpt_strategy.all() ? L : L * balance(pmf * ls.pdf, bsdf_pdf(pt, ls.wi));
     }
     Vertex q;
     q.kind = Vertex::Kind::kLight;
@@ -66,7 +66,7 @@ class Connector {
     q.light = li;
     q.pdf_fwd = light_origin_pdf(scene_, li);
     if (!unoccluded(scene_, pt, q, c_.counters)) return Color(0.f);
-    return L * mis_weight(scene_, light_, 1, camera_, t, q);
+    return L * weight(1, t, q);
   }
 
   // s >= 2, t >= 2: the two subpaths' last vertices joined by a segment.
@@ -84,7 +84,7 @@ class Connector {
     const float G = std::fabs(glm::dot(w, pt.frame.z)) * cos_qs / d2;
     const Color L = qs.beta * f * pt.beta * G;
     if (is_black(L) || !is_finite(L) || !unoccluded(scene_, pt, qs, c_.counters)) return Color(0.f);
-    return L * mis_weight(scene_, light_, s, camera_, t, Vertex{});
+    return L * weight(s, t, Vertex{});
   }
 
   // t = 1: the light subpath's last vertex seen by the camera; returns the splat and its pixel.
@@ -109,20 +109,25 @@ class Connector {
     if (is_black(L) || !unoccluded(scene_, qs, cv, c_.counters)) return Color(0.f);
     const int x = std::min(int(ch.fx), cam.width - 1), y = std::min(int(ch.fy), cam.height - 1);
     pixel = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
-    return alone ? L : L * mis_weight(scene_, light_, s, camera_, 1, cv);
+    return alone ? L : L * weight(s, 1, cv);
   }
 
   // The environment seen by an escaping camera subpath, against NEE of the environment (s = 1).
   Color environment(const Escape& e) const {
-    if (!e.escaped || scene_.environment < 0) return Color(0.f);
-    const Color Le = environment_radiance(scene_, e.dir);
+    if (!e.escaped || scene_.environment < 0 || !c_.kp.bdpt_strategy.all()) return Color(0.f);
+    const Light& env = scene_.lights[scene_.environment];
     float w = 1.f;
     if (nc_ > 1 && e.pdf > 0.f)
-      w = balance(e.pdf, scene_.light_pmf(scene_.environment) * light_pdf(scene_, scene_.environment, Vec3(0.f), e.dir, kInf, Vec3(0.f)));
-    return e.beta * Le * w;
+      w = balance(e.pdf, scene_.light_pmf(scene_.environment) * warp::uniform_sphere_pdf());
+    return e.beta * env.value * w;
   }
 
  private:
+  // The strategy's MIS weight, or 1 when it is rendered alone (RenderSettings::bdpt_strategy).
+  float weight(int s, int t, const Vertex& sampled) {
+    return c_.kp.bdpt_strategy.all() ? mis_weight(scene_, light_, s, camera_, t, sampled) : 1.f;
+  }
+
   float bsdf_pdf(const Vertex& v, const Vec3& wi) const {
     if (glm::dot(wi, v.ng) <= 0.f) return 0.f;
     const Vec3 wo_l = v.frame.to_local(v.wo), wi_l = v.frame.to_local(wi);
@@ -231,6 +236,7 @@ Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixe
     for (int s = 0; s <= std::max(nl, 1); ++s) {
       const int d = s + t - 2;
       if ((s == 1 && t == 1) || d < 0 || (depth >= 0 && d > depth)) continue;
+      if (!kp.bdpt_strategy.all() && (s != kp.bdpt_strategy.s || t != kp.bdpt_strategy.t)) continue;
       if (s == 0) {
         if (t >= 2) L += con.emitted(t);
       } else if (s == 1) {

@@ -181,6 +181,7 @@ Setup make_bdpt_setup(const Scene& scene, const RenderSettings& st, Setup su) {
   su.splats = std::make_unique<SplatFilm>(scene.camera.width, scene.camera.height);
   su.kp.splats = su.splats.get();
   su.kp.bdpt_broken = st.bdpt_broken;
+  su.kp.bdpt_strategy = st.bdpt_strategy;
   su.replica_error = true;
   return su;
 }

@@ -33,6 +33,13 @@ class SampleShare {
 // the connection's geometry term without the light-side cosine, or the connection to the camera
 // without the area-to-solid-angle Jacobian cos/d^2.
 enum class BdptBroken { kNone, kNoConnectionCosine, kNoCameraJacobian };
+// One bidirectional strategy alone, unweighted (tests only: each strategy must be unbiased on its
+// own, docs/bdpt.md, "Tests"): only the connection (s, t) is evaluated, with weight 1 instead of its
+// MIS weight. s < 0: every strategy, weighted (the normal bdpt).
+struct BdptStrategy {
+  int s = -1, t = -1;
+  bool all() const { return s < 0; }
+};
 
 struct RenderSettings {
   IntegratorKind integrator = IntegratorKind::kPath;
@@ -63,6 +70,7 @@ struct RenderSettings {
   SampleShare* share = nullptr;  // several processes render disjoint parts of every pass (MPI)
   bool debug_nan = false;     // record where the first NaN/Inf sample arose
   BdptBroken bdpt_broken = BdptBroken::kNone;  // tests only
+  BdptStrategy bdpt_strategy;                  // tests only
   int threads = 0;            // 0: all cores
   bool progress = false;      // progress bar with ETA on stderr
 };
@@ -131,6 +139,7 @@ struct KernelParams {
   const LocalModel* local = nullptr;  // IntegratorKind::kLocal: the model the kernel shades with
   SplatFilm* splats = nullptr;        // IntegratorKind::kBdpt: where connections to the camera land
   BdptBroken bdpt_broken = BdptBroken::kNone;
+  BdptStrategy bdpt_strategy;
   bool light_only = false;  // IntegratorKind::kLightTrace: light subpaths and their t = 1 splats only
 };
 struct PathCounters {
