@@ -115,11 +115,11 @@ class Connector {
   // The environment seen by an escaping camera subpath, against NEE of the environment (s = 1).
   Color environment(const Escape& e) const {
     if (!e.escaped || scene_.environment < 0 || !c_.kp.bdpt_strategy.all()) return Color(0.f);
-    const Light& env = scene_.lights[scene_.environment];
+    const Color Le = environment_radiance(scene_, e.dir);
     float w = 1.f;
     if (nc_ > 1 && e.pdf > 0.f)
-      w = balance(e.pdf, scene_.light_pmf(scene_.environment) * warp::uniform_sphere_pdf());
-    return e.beta * env.value * w;
+      w = balance(e.pdf, scene_.light_pmf(scene_.environment) * light_pdf(scene_, scene_.environment, Vec3(0.f), e.dir, kInf, Vec3(0.f)));
+    return e.beta * Le * w;
   }
 
  private:
