@@ -38,6 +38,10 @@ find_package(nlohmann_json REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+# stb_image (Debian's libstb-dev: the implementation compiled into libstb) reads the image textures
+# (docs/textures.md, "Reading images").
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
 
 file(GLOB_RECURSE RENDEQ_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER RENDEQ_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
@@ -49,6 +53,8 @@ target_compile_definitions(rendeq_lib PUBLIC RENDEQ_VERSION="${PROJECT_VERSION}"
   GLM_FORCE_XYZW_ONLY)
 target_link_libraries(rendeq_lib PUBLIC embree OpenEXR::OpenEXR TBB::tbb glm::glm
   nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader CLI11::CLI11 PNG::PNG)
+target_include_directories(rendeq_lib PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(rendeq_lib PUBLIC ${STB_LIBRARY})
 
 # MPI is optional: rendeq builds and works without it (docs/distributed.md, "MPI").
 option(RENDEQ_MPI "Build with MPI support when an MPI library is found" ON)

@@ -13,6 +13,7 @@
 #include "rendeq/scene/intersect.hpp"
 #include "rendeq/scene/lights.hpp"
 #include "rendeq/scene/tessellate.hpp"
+#include "rendeq/scene/texcoord.hpp"
 
 namespace rendeq {
 
@@ -135,6 +136,22 @@ Vec3 corner_normal(const Mesh& m, std::uint32_t v, const Vec3& ng) {
   return glm::dot(n, ng) < 0.f ? -n : n;
 }
 
+// Texture coordinates in the local model's geometry `geo`: hit_st, except on the meshes that tessellate
+// the scene's spheres (after its own meshes), which take the exact sphere's st of their point.
+Vec2 local_st(const Scene& scene, const Scene& geo, std::uint32_t mesh, const Vec3& p, Vec2 mesh_st) {
+  if (mesh < scene.meshes.size() || &geo == &scene) return mesh_st;
+  const Sphere& sp = scene.spheres[mesh - scene.meshes.size()];
+  return sphere_st(glm::normalize(p - Vec3(sp.center)));
+}
+
+// The local-model coefficients of material `id` at st: the precomputed ones unless it is textured
+// (docs/local-models.md, "Textures").
+LocalMaterial material_at(const Scene& scene, const std::vector<LocalMaterial>& mats, const LocalSettings& set,
+                          std::uint32_t id, Vec2 st) {
+  const Material& m = scene.materials[id];
+  return m.textures ? map_material(m.textures->at(st), set) : mats[id];
+}
+
 }  // namespace
 
 LocalModel::LocalModel(const Scene& scene, const LocalSettings& settings) : scene_(scene), set_(settings) {
@@ -196,16 +213,23 @@ LocalModel::LocalModel(const Scene& scene, const LocalSettings& settings) : scen
       for (std::size_t t = r.begin(); t != r.end(); ++t) {
         const Vec3 ng = m.ng[t];
         if (ng == Vec3(0.f)) continue;  // degenerate: never hit
-        const LocalMaterial& mat = mats_[m.material[t]];
         const std::uint32_t* tri = &m.idx[3 * t];
+        // A textured material: its coefficients at the centroid (flat) or at each corner (Gouraud: the
+        // lit corner colours are interpolated [Gouraud 1971]).
+        auto mat_at = [&](const Vec3& p, Vec2 st) {
+          return material_at(*geo_, mats_, set_, m.material[t], local_st(scene_, *geo_, std::uint32_t(mi), p, st));
+        };
+        auto corner_st = [&](int k) { return m.uv.empty() ? Vec2(0.f) : m.uv[tri[k]]; };
         for (int s = 0; s < 2; ++s) {
           const float sg = s == 0 ? 1.f : -1.f;
           if (flat) {
             Vec3 p = (m.p[tri[0]] + m.p[tri[1]] + m.p[tri[2]]) / 3.f;
+            const LocalMaterial mat = mat_at(p, (corner_st(0) + corner_st(1) + corner_st(2)) / 3.f);
             c[2 * t + s] = lighting(p, sg * ng, view_dir(p), sg * ng, mat);
           } else {
             for (int k = 0; k < 3; ++k) {
               const Vec3& p = m.p[tri[k]];
+              const LocalMaterial mat = mat_at(p, corner_st(k));
               c[6 * t + 3 * s + k] = lighting(p, sg * corner_normal(m, tri[k], ng), view_dir(p), sg * ng, mat);
             }
           }
@@ -276,11 +300,15 @@ Color LocalModel::shade_hit(const SurfaceHit& hit, const Vec3& wo) const {
   const float side = glm::dot(hit.ng, wo);
   if (!(side != 0.f)) return Color(0.f);  // grazing exactly or degenerate, as in the path tracer
   const float sg = side > 0.f ? 1.f : -1.f;
-  const LocalMaterial& m = mats_[hit.material];
   const GeomRef& g = geo_->geoms()[hit.geom];
   if (set_.shading == LocalShading::kPhong || g.kind == GeomRef::Kind::kSphere) {
-    // Phong shading: the interpolated (or exact sphere) normal, lighting per sample [Phong 1975].
-    return lighting(hit.p, sg * hit.ns, wo, sg * hit.ng, m);
+    // Phong shading: the interpolated (or exact sphere) normal, lighting per sample [Phong 1975], with a
+    // textured material's coefficients at the sample's texture coordinates.
+    const bool tex = geo_->materials[hit.material].textures != nullptr;
+    const Vec2 st = !tex ? Vec2(0.f)
+                    : g.kind == GeomRef::Kind::kMesh ? local_st(scene_, *geo_, g.index, hit.p, hit_st(*geo_, hit))
+                                                     : hit_st(*geo_, hit);
+    return lighting(hit.p, sg * hit.ns, wo, sg * hit.ng, material_at(*geo_, mats_, set_, hit.material, st));
   }
   const auto& c = cache_[g.index];
   const int s = side > 0.f ? 0 : 1;

@@ -7,6 +7,7 @@
 #include "rendeq/math/rng.hpp"
 #include "rendeq/math/warp.hpp"
 #include "rendeq/scene/intersect.hpp"
+#include "rendeq/scene/texcoord.hpp"
 #include "rendeq/scene/lights.hpp"
 
 namespace rendeq {
@@ -93,11 +94,14 @@ class PathTracer {
       if (depth == kp_.max_depth) break;
       if (is_black(beta_)) break;  // sampled by a lobe that does not continue: traced for its emission only
 
+      // A textured material's BRDF at the hit's texture coordinates (scene/texcoord.hpp); else its own.
+      const Material& mat = scene_.materials[hit.material];
+      Bsdf textured;
+      const Bsdf& bsdf = mat.textures ? (textured = mat.textures->at(hit_st(scene_, hit))) : mat.bsdf;
       ShadingPoint sp;
       if (!make_shading_point(hit, wo, sp)) break;
       BounceSampler rng(kp_.sampler, kp_.seed, pixel, sample, std::uint32_t(depth));
-      const bool goes_on = std::visit([&](const auto& b) { return scatter(b, hit, sp, rng); },
-                                      scene_.materials[hit.material].bsdf);
+      const bool goes_on = std::visit([&](const auto& b) { return scatter(b, hit, sp, rng); }, bsdf);
       if (kp_.debug_nan && counters_.nan_vertex < 0 && (!is_finite(L_) || !is_finite(beta_) || !is_finite(beta_le_)))
         counters_.nan_vertex = depth;
       if (!goes_on || is_black(beta_le_)) break;

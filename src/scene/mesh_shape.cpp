@@ -68,34 +68,46 @@ MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::ve
   return out;
 }
 
-// The mesh vertex of each (position, normal) index pair, numbered in the order of first use: the
-// first normal of each position in a flat table, the rare others in a hash map.
+// The mesh vertex of each (position, normal, texcoord) index triple, numbered in the order of first
+// use: the first (normal, texcoord) of each position in a flat table, the rare others in a hash map.
 class VertexIds {
  public:
-  explicit VertexIds(std::size_t positions) : first_(positions, kNone), first_n_(positions, 0) {}
-  // The id of (v, n), or kNone with the id it would get reserved (the caller adds the vertex).
-  std::uint32_t find_or_add(int v, int n, std::uint32_t next) {
+  explicit VertexIds(std::size_t positions) : first_(positions, kNone), first_nt_(positions, 0) {}
+  // The id of (v, n, t), or kNone with the id it would get reserved (the caller adds the vertex).
+  std::uint32_t find_or_add(int v, int n, int t, std::uint32_t next) {
+    const std::uint64_t nt = (std::uint64_t(std::uint32_t(n)) << 32) | std::uint32_t(t);
     if (first_[std::size_t(v)] == kNone) {
-      first_[std::size_t(v)] = next, first_n_[std::size_t(v)] = n;
+      first_[std::size_t(v)] = next, first_nt_[std::size_t(v)] = nt;
       return kNone;
     }
-    if (first_n_[std::size_t(v)] == n) return first_[std::size_t(v)];
-    auto [it, added] = more_.emplace((std::uint64_t(std::uint32_t(v)) << 32) | std::uint32_t(n), next);
+    if (first_nt_[std::size_t(v)] == nt) return first_[std::size_t(v)];
+    auto [it, added] = more_.emplace(Key{std::uint32_t(v), nt}, next);
     return added ? kNone : it->second;
   }
   static constexpr std::uint32_t kNone = 0xffffffffu;
 
  private:
+  struct Key {
+    std::uint32_t v;
+    std::uint64_t nt;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const { return std::hash<std::uint64_t>()(k.nt * 0x9E3779B97F4A7C15ull ^ k.v); }
+  };
   std::vector<std::uint32_t> first_;
-  std::vector<int> first_n_;
-  std::unordered_map<std::uint64_t, std::uint32_t> more_;
+  std::vector<std::uint64_t> first_nt_;
+  std::unordered_map<Key, std::uint32_t, KeyHash> more_;
 };
 
-// The vertex of (position, normal) index pair `id` under `tr`; its normal in *normals (0: the face's).
+// The vertex of (position, normal, texcoord) index triple `id` under `tr`; its texture coordinates in
+// mesh.uv (0 without), its normal in *normals (0: the face's).
 void add_vertex(const ObjData& data, const tinyobj::index_t& id, const Transform& tr, Mesh& mesh,
                 std::vector<Vec3>& normals) {
   const float* v = &data.attrib.vertices[3 * std::size_t(id.vertex_index)];
   mesh.p.push_back(tr.point(Vec3(v[0], v[1], v[2])));
+  const float* t = id.texcoord_index >= 0 ? &data.attrib.texcoords[2 * std::size_t(id.texcoord_index)] : nullptr;
+  mesh.uv.push_back(t ? Vec2(t[0], t[1]) : Vec2(0.f));
   if (id.normal_index < 0) return normals.push_back(Vec3(0.f));
   const float* n = &data.attrib.normals[3 * std::size_t(id.normal_index)];
   Vec3 nw = data.nan_normals.count(id.normal_index) ? Vec3(0.f) : tr.normal(Vec3(n[0], n[1], n[2]));
@@ -103,8 +115,8 @@ void add_vertex(const ObjData& data, const tinyobj::index_t& id, const Transform
   normals.push_back(len > 0.f && std::isfinite(len) ? nw / len : Vec3(0.f));  // zero/NaN: face normal
 }
 
-// The faces of every shape of the OBJ file as one mesh: vertices shared by (position, normal) index,
-// per-vertex normals only when every face has them, each face's material (the shape's override, its
+// The faces of every shape of the OBJ file as one mesh: vertices shared by (position, normal, texcoord)
+// index, per-vertex normals and texture coordinates (vt) only when every face has them, each face's material (the shape's override, its
 // MTL material or `fallback`) and emission (the shape's, else its MTL material's) in *tri_em: one entry
 // for the whole mesh when that is the same for every face.
 Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, const MtlMaterials& mtl,
@@ -112,14 +124,14 @@ Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, 
               const std::optional<Emission>& em, std::vector<std::optional<Emission>>& tri_em) {
   const auto& attrib = data.attrib;
   Mesh mesh;
-  const std::size_t nv = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3;
+  const std::size_t nv = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3, ntc = attrib.texcoords.size() / 2;
   std::size_t nt = 0;
   for (const auto& sh : data.shapes) nt += sh.mesh.num_face_vertices.size();
   mesh.idx.reserve(3 * nt);
   mesh.material.reserve(nt);
   const bool uniform_em = em || std::none_of(mtl.emission.begin(), mtl.emission.end(), [](auto& e) { return bool(e); });
   if (uniform_em) tri_em.assign(1, em);
-  bool all_normals = true;
+  bool all_normals = true, all_uv = true;
   VertexIds ids(nv);
   std::vector<Vec3> normals;
   for (const auto& sh : data.shapes) {
@@ -131,8 +143,11 @@ Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, 
                "vertex index out of range (the file has " + std::to_string(nv) + " vertices)");
         if (id.normal_index >= 0 && std::size_t(id.normal_index) >= nn)
           fail(obj, "shape '" + shown(sh.name) + "' face " + std::to_string(f + 1), "normal index out of range");
+        if (id.texcoord_index >= 0 && std::size_t(id.texcoord_index) >= ntc)
+          fail(obj, "shape '" + shown(sh.name) + "' face " + std::to_string(f + 1), "texture coordinate index out of range");
         if (id.normal_index < 0) all_normals = false;
-        std::uint32_t v = ids.find_or_add(id.vertex_index, id.normal_index, std::uint32_t(mesh.p.size()));
+        if (id.texcoord_index < 0) all_uv = false;
+        std::uint32_t v = ids.find_or_add(id.vertex_index, id.normal_index, id.texcoord_index, std::uint32_t(mesh.p.size()));
         if (v == VertexIds::kNone) v = std::uint32_t(mesh.p.size()), add_vertex(data, id, tr, mesh, normals);
         mesh.idx.push_back(v);
       }
@@ -145,6 +160,7 @@ Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, 
     }
   }
   if (all_normals) mesh.n = std::move(normals);
+  if (!all_uv) mesh.uv = {};  // texture coordinates only when every face has them (as normals)
   return mesh;
 }
 

@@ -3,6 +3,7 @@
 // and camera. Every error names the file, the JSON pointer and the problem.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -20,12 +21,29 @@ struct Loader {
   Scene& scene;
   std::map<std::string, std::uint32_t> material_ids;
 
-  std::uint32_t add_material(const std::string& name, Bsdf b) {
-    scene.materials.push_back({name, std::move(b)});
+  std::uint32_t add_material(const std::string& name, Bsdf b) { return add_material(name, Material{"", std::move(b), nullptr}); }
+  std::uint32_t add_material(const std::string& name, Material m) {
+    m.name = name;
+    scene.materials.push_back(std::move(m));
     return std::uint32_t(scene.materials.size() - 1);
   }
 
-  Bsdf parse_bsdf(const Node& m) {
+  // Textures (src/scene/texture_load.cpp; docs/scene-format.md, "Textures"): a parameter's
+  // {"texture": ...} or {"checker": ...}, the images read once per file, and the material's bindings
+  // with their value ranges checked against the BRDF (clamped with a warning).
+  struct TextureUse {
+    std::string key;
+    Texture tex;
+  };
+  std::map<std::pair<std::string, bool>, std::shared_ptr<const Image>> images;
+  Texture parse_texture(const Node& v);
+  std::shared_ptr<const Image> texture_image(const fs::path& p, bool srgb, const std::function<void(const std::string&)>& err);
+  Material textured_material(const std::string& type, const Params& p, const std::vector<TextureUse>& uses,
+                             const std::string& where);
+  // A mesh made by shape `s` whose material is textured must have texture coordinates.
+  void check_shape_uvs(const Node& s, std::size_t first_mesh);
+
+  Material parse_bsdf(const Node& m) {
     if (!m.j.is_object()) m.error("a material is an object with a 'type'");
     std::string type = m.require("type").string();
     // The parameter names of this type, to name the offending key (with a did-you-mean).
@@ -36,6 +54,7 @@ struct Loader {
     const bool can_renormalize = bsdf_renormalizes(type);
     bool renormalize = false;
     Params p;
+    std::vector<TextureUse> uses;
     for (auto it = m.j.begin(); it != m.j.end(); ++it) {
       if (it.key() == "type") continue;
       if (it.key() == "renormalize" && can_renormalize) {
@@ -49,6 +68,10 @@ struct Loader {
         m[it.key()].error(unknown("key", it.key(), all, " for a " + type + " material"));
       }
       Node v = m[it.key()];
+      if (v.j.is_object()) {
+        uses.push_back({it.key(), parse_texture(v)});
+        continue;
+      }
       std::vector<double> x = v.numbers();
       for (double d : x)
         if (d < 0.0) v.error("'" + it.key() + "' must be non-negative");
@@ -56,7 +79,8 @@ struct Loader {
     }
     if (renormalize) renormalize_bsdf_params(type, p);
     try {
-      return make_bsdf(type, p);
+      if (!uses.empty()) return textured_material(type, p, uses, file + ": " + m.ptr);
+      return Material{"", make_bsdf(type, p), nullptr};
     } catch (const ParamError& e) {
       std::string what = e.what();
       if (what.find("kd + ks > 1") != std::string::npos) what += "; add \"renormalize\": true to scale both down";
@@ -66,7 +90,7 @@ struct Loader {
 
   std::optional<std::uint32_t> default_id;
   std::uint32_t default_material() {
-    if (!default_id) default_id = add_material("default", Lambert{Color(0.5f)});
+    if (!default_id) default_id = add_material("default", Bsdf(Lambert{Color(0.5f)}));
     return *default_id;
   }
 
@@ -142,6 +166,7 @@ struct Loader {
     for (std::size_t i = 0; i < 4; ++i) m.p.push_back(tr.point(v.at(i).vec3()));
     // Split along the v0-v2 diagonal: (v0,v1,v2) and (v0,v2,v3) (docs/scene-format.md, "shapes").
     m.idx = {0, 1, 2, 0, 2, 3};
+    m.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};  // v0 at st (0, 0), v1 at (1, 0), v3 at (0, 1)
     m.material.assign(2, mat);
     add_mesh(std::move(m), {em}, s, true);
   }
@@ -174,8 +199,10 @@ struct Loader {
         if (sign < 0.f) std::swap(u, v);
         Vec3 c = 0.5f * n;
         std::uint32_t b = std::uint32_t(m.p.size());
-        for (Vec2 k : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)})
+        for (Vec2 k : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)}) {
           m.p.push_back(tr.point(c + 0.5f * k.x * u + 0.5f * k.y * v));
+          m.uv.push_back(0.5f * (k + 1.f));  // each face: st in [0, 1]^2 along its edges u, v
+        }
         for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.idx.push_back(b + i);
       }
     m.material.assign(12, mat);
@@ -272,6 +299,7 @@ struct Loader {
     if (type == "instance") return name_shape(s, NamedShape::kInstance, 0);  // made by parse_instances
     Transform tr = s.has("transform") ? parse_transform(s["transform"]) : Transform{};
     auto em = parse_emission(s);
+    const std::size_t first_mesh = scene.meshes.size();
     if (k->second.make) {
       (this->*k->second.make)(s, tr, material_ref(s), em);
     } else {
@@ -279,6 +307,7 @@ struct Loader {
       if (s.has("material")) mat = material_ref(s);
       shape_mesh(s, tr, mat, em);
     }
+    check_shape_uvs(s, first_mesh);
     // The shape's label (docs/scene-format.md, "Scene format") stays with the one mesh or sphere it made.
     const bool sphere = k->second.make == &Loader::shape_sphere;
     if (s.has("name")) (sphere ? scene.spheres.back().name : scene.meshes.back().name) = s["name"].string();

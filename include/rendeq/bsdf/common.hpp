@@ -105,13 +105,32 @@ class Params {
   Color color(const std::string& key, float def) const;
   float scalar(const std::string& key, float def) const;
   // The value of a parameter of the table, or its default there.
-  Color color(const ParamSpec& s) const { return color(s.name, s.default_value); }
-  float scalar(const ParamSpec& s) const { return scalar(s.name, s.default_value); }
+  Color color(const ParamSpec& s) const { return view_ ? view_value(s) : color(s.name, s.default_value); }
+  float scalar(const ParamSpec& s) const { return view_ ? view_value(s).x : scalar(s.name, s.default_value); }
+  // Values in the order of a BRDF's parameter table (one Color per entry, a scalar in x), read by
+  // color(spec) / scalar(spec) without allocating: a textured material rebuilds its BRDF at a hit
+  // from these (scene/texture.hpp). `values` must outlive the view.
+  template <std::size_t N> static Params view(const std::array<ParamSpec, N>& table, const Color* values) {
+    Params p;
+    p.view_ = values, p.view_table_ = table.data(), p.view_n_ = N;
+    return p;
+  }
   const std::map<std::string, std::vector<double>>& values() const { return values_; }
   std::string to_string() const;
 
  private:
   std::map<std::string, std::vector<double>> values_;
+  const Color* view_ = nullptr;
+  const ParamSpec* view_table_ = nullptr;
+  std::size_t view_n_ = 0;
+  // The entry of s in the view's table: by address (s comes from the same kParams), else by name.
+  Color view_value(const ParamSpec& s) const {
+    for (std::size_t i = 0; i < view_n_; ++i)
+      if (&view_table_[i] == &s) return view_[i];
+    for (std::size_t i = 0; i < view_n_; ++i)
+      if (std::string_view(view_table_[i].name) == s.name) return view_[i];
+    return Color(s.default_value);
+  }
 };
 
 // Thrown by a BRDF's from_params for a bad value; the loader adds file and place.

@@ -10,6 +10,7 @@
 #include "rendeq/bsdf/list.hpp"
 #include "rendeq/math/frame.hpp"
 #include "rendeq/scene/camera.hpp"
+#include "rendeq/scene/texture.hpp"
 
 namespace rendeq {
 
@@ -18,6 +19,10 @@ class EnvironmentMap;  // scene/envmap.hpp
 struct Material {
   std::string name;
   Bsdf bsdf;
+  // Textured parameters (docs/scene-format.md, "Textures"), or null: then bsdf is the BRDF everywhere.
+  std::shared_ptr<const MaterialTextures> textures;
+  // The BRDF at a hit with texture coordinates st: bsdf itself when untextured.
+  Bsdf at(Vec2 st) const { return textures ? textures->at(st) : bsdf; }
 };
 
 struct Emission {
@@ -30,6 +35,7 @@ struct Emission {
 struct Mesh {
   std::vector<Vec3> p;             // positions
   std::vector<Vec3> n;             // optional per-vertex shading normals (same size as p or empty)
+  std::vector<Vec2> uv;            // optional per-vertex texture coordinates (same size as p or empty)
   std::vector<std::uint32_t> idx;  // 3 per triangle
   std::vector<Vec3> ng;            // unit geometric normal per triangle (0 for a degenerate one)
   std::vector<std::uint32_t> material;  // per triangle

@@ -1,0 +1,150 @@
+// Texture lookup, filtering and image reading (include/rendeq/scene/texture.hpp).
+#include "rendeq/scene/texture.hpp"
+#include <stb_image.h>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include "rendeq/io/exr_read.hpp"
+#include "rendeq/scene/input.hpp"
+
+namespace rendeq {
+
+float srgb_to_linear(float v) {
+  // IEC 61966-2-1:1999, sec. 5.2: the inverse of the sRGB transfer function, in double for the
+  // last digit of the float.
+  const double c = v;
+  return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+}
+
+namespace {
+
+int wrap_index(int i, int n, TextureWrap wrap) {
+  if (wrap == TextureWrap::kClamp) return std::clamp(i, 0, n - 1);
+  i %= n;
+  return i < 0 ? i + n : i;
+}
+
+// The lookup coordinate folded into [0, 1] (repeat: its fractional part, exact in floating point;
+// clamp: clamped), so that huge or negative st never overflow the texel index.
+float fold(float s, TextureWrap wrap) {
+  if (!std::isfinite(s)) return 0.f;
+  return wrap == TextureWrap::kClamp ? std::clamp(s, 0.f, 1.f) : s - std::floor(s);
+}
+
+}  // namespace
+
+Color bilinear(const Image& im, Vec2 st, TextureWrap wrap) {
+  const float x = fold(st.x, wrap) * float(im.width) - 0.5f;
+  const float y = (1.f - fold(st.y, wrap)) * float(im.height) - 0.5f;
+  const float x0f = std::floor(x), y0f = std::floor(y);
+  const float fx = x - x0f, fy = y - y0f;
+  const int x0 = int(x0f), y0 = int(y0f);
+  const int xa = wrap_index(x0, im.width, wrap), xb = wrap_index(x0 + 1, im.width, wrap);
+  const int ya = wrap_index(y0, im.height, wrap), yb = wrap_index(y0 + 1, im.height, wrap);
+  return (1.f - fy) * ((1.f - fx) * im.at(xa, ya) + fx * im.at(xb, ya)) +
+         fy * ((1.f - fx) * im.at(xa, yb) + fx * im.at(xb, yb));
+}
+
+Color Texture::eval(Vec2 st) const {
+  st *= scale;
+  if (image) return factor * bilinear(*image, st, wrap);
+  if (!std::isfinite(st.x) || !std::isfinite(st.y)) return factor * check_a;
+  const double k = std::floor(double(st.x)) + std::floor(double(st.y));
+  return factor * (std::fmod(k, 2.0) == 0.0 ? check_a : check_b);
+}
+
+void Texture::range(Color& lo, Color& hi) const {
+  if (!image) {
+    lo = glm::min(check_a, check_b) * factor, hi = glm::max(check_a, check_b) * factor;
+    return;
+  }
+  lo = Color(kInf), hi = Color(-kInf);
+  for (const Color& c : image->px) lo = glm::min(lo, c), hi = glm::max(hi, c);
+  lo *= factor, hi *= factor;
+}
+
+Bsdf MaterialTextures::at(Vec2 st) const {
+  std::array<Color, 16> v;
+  std::copy(base.begin(), base.end(), v.begin());
+  for (const TextureBinding& b : bindings) {
+    Color c = b.tex.eval(st);
+    if (b.scalar) c = Color((c.x + c.y + c.z) * (1.f / 3.f));
+    v[b.slot] = glm::clamp(c, b.lo, b.hi);
+  }
+  try {
+    return build(v.data());
+  } catch (const ParamError&) {
+    return fallback;
+  }
+}
+
+namespace {
+
+struct StbFree {
+  void operator()(void* p) const { stbi_image_free(p); }
+};
+
+std::string stb_reason() {
+  const char* r = stbi_failure_reason();
+  return r ? r : "unknown reason";
+}
+
+// PNG, JPEG, BMP, TGA, HDR ... by stb_image, 3 channels (grey is copied, alpha dropped).
+Image decode_stb(const std::string& bytes, bool srgb) {
+  const auto* buf = reinterpret_cast<const stbi_uc*>(bytes.data());
+  const int len = int(bytes.size());
+  int w = 0, h = 0, comp = 0;
+  if (!stbi_info_from_memory(buf, len, &w, &h, &comp))
+    throw ImageInputError("is not an image rendeq can read (PNG, JPEG, BMP, TGA, HDR or EXR; stb_image: " + stb_reason() + ")");
+  if (w <= 0 || h <= 0) throw ImageInputError("is " + std::to_string(w) + "x" + std::to_string(h) + " texels");
+  if (std::uint64_t(w) * std::uint64_t(h) > kMaxImageTexels)
+    throw ImageInputError("has " + std::to_string(w) + "x" + std::to_string(h) + " texels, more than the limit of " +
+                          std::to_string(kMaxImageTexels));
+  Image im(w, h);
+  const std::size_t n = std::size_t(w) * std::size_t(h);
+  auto truncated = [&] { return ImageInputError("cannot be decoded, truncated or corrupt (stb_image: " + stb_reason() + ")"); };
+  if (stbi_is_hdr_from_memory(buf, len)) {
+    std::unique_ptr<float, StbFree> d(stbi_loadf_from_memory(buf, len, &w, &h, &comp, 3));
+    if (!d) throw truncated();
+    for (std::size_t i = 0; i < n; ++i) im.px[i] = Color(d.get()[3 * i], d.get()[3 * i + 1], d.get()[3 * i + 2]);
+  } else if (stbi_is_16_bit_from_memory(buf, len)) {
+    std::unique_ptr<stbi_us, StbFree> d(stbi_load_16_from_memory(buf, len, &w, &h, &comp, 3));
+    if (!d) throw truncated();
+    for (std::size_t i = 0; i < 3 * n; ++i) {
+      const float c = float(d.get()[i]) / 65535.f;
+      im.px[i / 3][int(i % 3)] = srgb ? srgb_to_linear(c) : c;
+    }
+  } else {
+    std::unique_ptr<stbi_uc, StbFree> d(stbi_load_from_memory(buf, len, &w, &h, &comp, 3));
+    if (!d) throw truncated();
+    std::array<float, 256> lut;
+    for (int c = 0; c < 256; ++c) lut[std::size_t(c)] = srgb ? srgb_to_linear(float(c) / 255.f) : float(c) / 255.f;
+    for (std::size_t i = 0; i < 3 * n; ++i) im.px[i / 3][int(i % 3)] = lut[d.get()[i]];
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!is_finite(im.px[i]) || im.px[i].x < 0.f || im.px[i].y < 0.f || im.px[i].z < 0.f)
+      throw ImageInputError("texel (" + std::to_string(i % std::size_t(w)) + ", " + std::to_string(i / std::size_t(w)) +
+                            ") (column, row from the top-left) is not a finite non-negative colour");
+  return im;
+}
+
+}  // namespace
+
+std::shared_ptr<const Image> read_texture_image(const std::string& path, bool srgb) {
+  std::string bytes;
+  try {
+    bytes = read_input_file(path, kMaxImageBytes, "an image");
+  } catch (const InputFileError& e) {
+    throw ImageInputError(e.what());
+  }
+  if (bytes.empty()) throw ImageInputError("is empty (0 bytes)");
+  // OpenEXR's magic number 20000630 [OpenEXR file layout, "Magic Number"]: the EXR reader.
+  if (bytes.size() >= 4 && bytes.compare(0, 4, "\x76\x2f\x31\x01") == 0)
+    return std::make_shared<const Image>(read_exr_input(path));
+  if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
+    throw ImageInputError("is too large for stb_image (2 GiB)");
+  return std::make_shared<const Image>(decode_stb(bytes, srgb));
+}
+
+}  // namespace rendeq
