@@ -1,4 +1,4 @@
-// The environment map of an environment light (docs/scene-format.md, "lights"): its EXR read with
+// The environment map of an environment light (docs/lights.md, "Environment maps"): its EXR read with
 // the input checks, scaled and rotated.
 #include "rendeq/io/exr_read.hpp"
 #include "rendeq/scene/envmap.hpp"
