@@ -5,6 +5,8 @@
 #include <cstring>
 #include <filesystem>
 #include "rendeq/io/output.hpp"
+#include <map>
+#include "cli_support.hpp"
 #include "support.hpp"
 
 using namespace rendeq;
@@ -33,6 +35,12 @@ TEST_CASE("ladder: seven rungs, the last equals the plain path-traced render", "
   Image a = read_exr((dir / "7-full.exr").string()), b = read_exr(plain);
   REQUIRE(a.px.size() == b.px.size());
   CHECK(std::memcmp(a.px.data(), b.px.data(), a.px.size() * sizeof(Color)) == 0);
+  // The rendered reference is by the best estimator for the scene: bdpt for the box with spheres
+  // (a small light seen through a mirror), recorded in its header and named in the table.
+  std::map<std::string, std::string> attrs;
+  read_exr((dir / "reference.exr").string(), "", &attrs);
+  CHECK(attrs["rendeq:integrator"] == "bdpt");
+  CHECK(rendeq::testing::read_text((dir / "ladder.md").string()).find("a bdpt reference at 16 spp (auto: ") != std::string::npos);
   // The unshadowed direct rung differs from the shadowed one (the switch really acts).
   Image u = read_exr((dir / "4-direct-unshadowed.exr").string()), s = read_exr((dir / "5-direct.exr").string());
   CHECK(std::memcmp(u.px.data(), s.px.data(), u.px.size() * sizeof(Color)) != 0);

@@ -10,6 +10,7 @@
 #include "cli/commands.hpp"
 #include "cli/values.hpp"
 #include "rendeq/film/metrics.hpp"
+#include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/integrators/ladder.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/heatmap.hpp"
@@ -23,7 +24,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct LadderArgs {
-  std::string scene, ref, out_dir, resolution;
+  std::string scene, ref, out_dir, resolution, ref_integrator = "auto";
   int spp = 64, ref_spp = 1024, threads = 0;
   std::uint64_t seed = 0;
   float exposure = 0.f;
@@ -63,7 +64,9 @@ struct Reference {
   std::string origin;  // where it comes from, for the report
 };
 
-// The reference: --ref, or a path-traced render at --ref-spp written to reference.exr/png.
+// The reference: --ref, or a render at --ref-spp written to reference.exr/png, by the estimator that
+// --ref-integrator names; auto: bdpt where the scene has light that path tracing reaches poorly
+// (choose_integrator; docs/effects.md, "The effect ladder").
 Reference ladder_reference(const LadderArgs& a, const Scene& scene, const fs::path& dir) {
   Reference ref;
   if (!a.ref.empty()) {
@@ -74,13 +77,22 @@ Reference ladder_reference(const LadderArgs& a, const Scene& scene, const fs::pa
     st.spp = a.ref_spp;
     st.seed = a.seed + 0x9e3779b9ull;  // independent of the rungs' samples
     st.threads = a.threads;
-    std::fprintf(stderr, "ladder: rendering the reference at %d spp\n", st.spp);
+    st.integrator = enum_option<IntegratorKind>("--ref-integrator", a.ref_integrator);
+    std::string why;
+    if (st.integrator == IntegratorKind::kAuto) {
+      const IntegratorChoice c = choose_integrator(scene);
+      st.integrator = c.kind;
+      why = " (auto: " + c.reason + ")";
+    }
+    const std::string name = enum_name(st.integrator);
+    std::fprintf(stderr, "ladder: rendering the reference at %d spp with %s%s\n", st.spp, name.c_str(), why.c_str());
     RenderResult r = render(scene, st);
     ref.image = r.image;
     write_exr((dir / "reference.exr").string(), {{"", &r.image}, {"variance.", &r.variance}},
-              {{"rendeq:spp", std::to_string(st.spp)}, {"rendeq:seed", std::to_string(st.seed)}});
+              {{"rendeq:spp", std::to_string(st.spp)}, {"rendeq:seed", std::to_string(st.seed)},
+               {"rendeq:integrator", name}});
     write_png((dir / "reference.png").string(), r.image, a.exposure);
-    ref.origin = "a path-traced reference at " + std::to_string(st.spp) + " spp (reference.exr)";
+    ref.origin = "a " + name + " reference at " + std::to_string(st.spp) + " spp" + why + " (reference.exr)";
   }
   if (ref.image.width != scene.camera.width || ref.image.height != scene.camera.height)
     throw CLI::ValidationError("--ref", "reference size differs from the scene's resolution");
@@ -187,6 +199,9 @@ Command add_ladder_command(CLI::App& app) {
   c->add_option("--ref", a->ref, "reference EXR (default: a path-traced render at --ref-spp)");
   c->add_option("--spp", a->spp, "samples per pixel of every rung")->check(CLI::Range(1, 1 << 20));
   c->add_option("--ref-spp", a->ref_spp, "spp of the reference when it is rendered")->check(CLI::Range(1, 1 << 24));
+  c->add_option("--ref-integrator", a->ref_integrator,
+                "estimator of the rendered reference: auto (default: bdpt where the scene needs it), path or bdpt")
+      ->check(CLI::IsMember({"auto", "path", "bdpt"}));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
   c->add_option_function<std::string>(
       "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1")
