@@ -47,4 +47,28 @@ TEST_CASE("mpirun -np 2 renders the single-process image bit for bit", "[mpi][cl
   Image t = read_exr(timed), s = read_exr(same);
   CHECK(std::memcmp(t.px.data(), s.px.data(), t.px.size() * sizeof(Color)) == 0);
 }
+
+TEST_CASE("mpirun -np 2 renders bdpt and lighttrace images bit for bit, splats included", "[mpi][cli][bdpt]") {
+  // The ranks' splat films are reduced as exact integer sums (docs/bdpt.md, "Splats and determinism").
+  fs::path d = fs::temp_directory_path() / "rendeq-test-mpi-bdpt";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string scene = source_path("scenes/cornell-box-spheres.json");
+  for (const char* integrator : {"bdpt", "lighttrace"}) {
+    INFO(integrator);
+    const std::string args = " render " + scene + " -q --resolution 32x32 --spp 9 --seed 21 --integrator " + integrator + " ";
+    std::string single = (d / "single.exr").string(), mpi = (d / "mpi.exr").string();
+    REQUIRE(std::system((std::string(RENDEQ_BINARY) + args + "-o " + single + " 2> /dev/null").c_str()) == 0);
+    std::string cmd = std::string(RENDEQ_MPIEXEC) + " --allow-run-as-root --oversubscribe --bind-to none -np 2 " +
+                      RENDEQ_BINARY + args + "-o " + mpi + " > /dev/null 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    Image a = read_exr(single), b = read_exr(mpi);
+    REQUIRE(a.px.size() == b.px.size());
+    CHECK(std::memcmp(a.px.data(), b.px.data(), a.px.size() * sizeof(Color)) == 0);
+    double sum = 0;
+    for (const Color& c : a.px) sum += double(c.x + c.y + c.z);
+    CHECK(sum > 0);
+  }
+  fs::remove_all(d);
+}
 #endif
