@@ -78,6 +78,13 @@ target_link_libraries(rendeq PRIVATE rendeq_lib)
 # request (cmake --build B --target mesh_probe), never installed.
 add_executable(mesh_probe EXCLUDE_FROM_ALL bench/mesh_probe.cpp)
 target_link_libraries(mesh_probe PRIVATE embree tinyobjloader::tinyobjloader)
+# The BRDF cost benchmark (docs/speed.md, "BRDF cost"), Google Benchmark, built on request
+# (cmake --build B --target bsdf_bench).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bsdf_bench EXCLUDE_FROM_ALL bench/bsdf_bench.cpp)
+  target_link_libraries(bsdf_bench PRIVATE rendeq_lib benchmark::benchmark)
+endif()
 
 include(CTest)
 # The Python module `rendeq` (pybind11, for Debian's /usr/bin/python3; docs/python.md). Not in the

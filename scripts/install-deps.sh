@@ -7,6 +7,7 @@ PKGS=(
   libembree-dev libopenexr-dev libglm-dev libtbb-dev
   catch2 nlohmann-json3-dev libtinyobjloader-dev libcli11-dev
   libpng-dev libpcg-cpp-dev
+  libbenchmark-dev  # bench/bsdf_bench.cpp, the BRDF cost benchmark (docs/speed.md)
   libstb-dev  # stb_image: PNG/JPEG/HDR image textures (docs/textures.md)
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
