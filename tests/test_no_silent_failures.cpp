@@ -165,12 +165,12 @@ std::string joined(const std::vector<std::string>& ws) {
 
 TEST_CASE("silent: MTL lines that are not rendered as written warn with file and line", "[silent]") {
   TempDir t("silent-mtl");
-  write_mesh(t, "newmtl red\nKa 0 0 0\nKd 0.5 0.1 0.1\nmap_Kd tex.png\nd 0.5\nillum 4\nKx 1\n"
-                "newmtl blue\nKa 0.2 0.2 0.2\nKd 0 0 1\nmap_Kd b.png\nd 1\nillum 2\nNi 1.45\n");
+  write_mesh(t, "newmtl red\nKa 0 0 0\nKd 0.5 0.1 0.1\nmap_Ka tex.png\nd 0.5\nillum 4\nKx 1\n"
+                "newmtl blue\nKa 0.2 0.2 0.2\nKd 0 0 1\nmap_Ka b.png\nd 1\nillum 2\nNi 1.45\n");
   auto scene = load(t);
   const std::string m = t.path("m.mtl"), w = joined(scene->warnings);
   INFO(w);
-  CHECK(w.find(m + ":4: 'map_Kd' is ignored: rendeq has no textures yet (the constant Kd is used) (and on 1 more line)") !=
+  CHECK(w.find(m + ":4: 'map_Ka' is ignored: rendeq reads map_Kd, map_Ks and map_Ns only (the constant Ka is used) (and on 1 more line)") !=
         std::string::npos);
   CHECK(w.find(m + ":5: 'd 0.5' is ignored: no transparency") != std::string::npos);
   CHECK(w.find(m + ":6: illum 4 (transparency) is rendered as illum 2") != std::string::npos);

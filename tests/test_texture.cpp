@@ -279,3 +279,48 @@ TEST_CASE("OBJ vt: texture coordinates per vertex, split where a position has tw
   CHECK(std::fabs(st.x - 0.75f) < 1e-5f);
   CHECK(std::fabs(st.y - 0.25f) < 1e-5f);
 }
+
+TEST_CASE("MTL map_Kd, map_Ks, map_Ns: textures of the BRDF's mapped parameters, errors with the MTL line", "[texture][badinput]") {
+  TempDir d("texture-mtl");
+  Image im(2, 1);
+  im.px = {Color(0.2f), Color(0.8f)};
+  write_exr(d.path("kd.exr"), {{"", &im}});
+  const std::string obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\n";
+  d.write("m.obj", obj);
+  auto load = [&](const std::string& mtl) {
+    d.write("m.mtl", mtl);
+    return load_scene_from_string(textured_scene(R"({"type": "mesh", "file": "m.obj"})", "0.5"), d.path("scene.json"));
+  };
+  auto error = [&](const std::string& mtl) {
+    d.write("m.mtl", mtl);
+    return load_error(d, textured_scene(R"({"type": "mesh", "file": "m.obj"})", "0.5"));
+  };
+  {
+    auto s = load("newmtl m\nKd 0.5 0.5 0.5\nKs 0.25 0.25 0.25\nNs 20\nmap_Kd -s 2 3 kd.exr\nmap_Ns kd.exr\n");
+    const auto it = std::find_if(s->materials.begin(), s->materials.end(), [](const Material& m) { return m.name == "m"; });
+    REQUIRE(it != s->materials.end());
+    REQUIRE(it->textures);
+    REQUIRE(it->textures->bindings.size() == 2);
+    const TextureBinding& kd = it->textures->bindings[0];
+    CHECK(kd.tex.factor == Color(0.5f));  // map_Kd times Kd [MTL specification]
+    CHECK(kd.tex.scale == Vec2(2.f, 3.f));
+    CHECK(it->textures->bindings[1].tex.factor == Color(20.f));  // map_Ns times Ns
+    const Bsdf b = it->textures->at(Vec2(0.75f / 2.f, 0.5f));  // the 0.8 texel (s scaled by 2)
+    const Phong& ph = std::get<Phong>(b);
+    CHECK(std::fabs(ph.kd.x - 0.4f) < 1e-6f);
+    CHECK(std::fabs(ph.n - 0.35f * 20.f) < 1e-4f);  // map_Ns unscaled: s = 0.375 is 0.75 0.2 + 0.25 0.8
+  }
+  std::string e = error("newmtl m\nKd 0.5 0.5 0.5\nmap_Kd wood.png\n");
+  INFO(e);
+  CHECK(e.find(d.path("m.mtl") + ":3: 'map_Kd' image '" + d.path("wood.png") + "' does not exist") != std::string::npos);
+  e = error("newmtl m\nKd 0.5 0.5 0.5\nmap_Kd -s kd.exr\n");
+  CHECK(e.find(":3: 'map_Kd' -s takes one to three numbers") != std::string::npos);
+  // A lambert (Ks = 0) takes nothing from Ns: map_Ns warns.
+  auto s = load("newmtl m\nKd 0.5 0.5 0.5\nmap_Ns kd.exr\n");
+  REQUIRE(s->warnings.size() == 1);
+  CHECK(s->warnings[0].find(":3: 'map_Ns' is ignored: material 'm' is a lambert") != std::string::npos);
+  // An OBJ without vt and a map_Kd: refused naming the shape.
+  d.write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+  e = error("newmtl m\nKd 0.5 0.5 0.5\nmap_Kd kd.exr\n");
+  CHECK(e.find("/shapes/0: material 'm' is textured but this shape has no texture coordinates") != std::string::npos);
+}

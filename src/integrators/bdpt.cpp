@@ -193,6 +193,12 @@ void check_bdpt_settings(const Scene& scene, const RenderSettings& st) {
   if (st.estimator != Estimator::kMis)
     throw std::invalid_argument(name + " weighs its own strategies: --estimator does not apply");
   if (st.integrator == IntegratorKind::kLightTrace) check_light_traceable(scene);
+  // Its vertices keep the material, not the BRDF at the hit: textures are the path tracer's and the
+  // local models' (docs/textures.md, "Where textures apply").
+  for (const Material& m : scene.materials)
+    if (m.textures)
+      throw std::invalid_argument(scene.path + ": material '" + m.name + "' is textured: " + name +
+                                  " does not read textures yet (use --integrator path)");
 }
 
 namespace {

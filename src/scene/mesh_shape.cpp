@@ -1,3 +1,35 @@
+// The mesh vertex of each (position, normal, texcoord) index triple, numbered in the order of first
+// use: the first (normal, texcoord) of each position in a flat table, the rare others in a hash map.
+class VertexIds {
+ public:
+  explicit VertexIds(std::size_t positions) : first_(positions, kNone), first_nt_(positions, 0) {}
+  // The id of (v, n, t), or kNone with the id it would get reserved (the caller adds the vertex).
+  std::uint32_t find_or_add(int v, int n, int t, std::uint32_t next) {
+    const std::uint64_t nt = (std::uint64_t(std::uint32_t(n)) << 32) | std::uint32_t(t);
+    if (first_[std::size_t(v)] == kNone) {
+      first_[std::size_t(v)] = next, first_nt_[std::size_t(v)] = nt;
+      return kNone;
+    }
+    if (first_nt_[std::size_t(v)] == nt) return first_[std::size_t(v)];
+    auto [it, added] = more_.emplace(Key{std::uint32_t(v), nt}, next);
+    return added ? kNone : it->second;
+  }
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+
+ private:
+  struct Key {
+    std::uint32_t v;
+    std::uint64_t nt;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const { return std::hash<std::uint64_t>()(k.nt * 0x9E3779B97F4A7C15ull ^ k.v); }
+  };
+  std::vector<std::uint32_t> first_;
+  std::vector<std::uint64_t> first_nt_;
+  std::unordered_map<Key, std::uint32_t, KeyHash> more_;
+};
+
 // A mesh shape: an OBJ file with its MTL materials (docs/scene-format.md, "OBJ and MTL").
 #include <algorithm>
 #include <sstream>
@@ -46,8 +78,9 @@ struct MtlMaterials {
   std::vector<std::optional<Emission>> emission;
   std::vector<std::string> warnings;  // what of a material's PBR values is not rendered
 };
+// `textures`: the MTLs' map_Kd, map_Ks, map_Ns lines (null: the shape's material overrides the MTL's).
 MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::vector<tinyobj::material_t>& mtls,
-                               bool renormalize) {
+                               bool renormalize, const std::vector<MtlTextureLine>* textures) {
   MtlMaterials out;
   for (const auto& m : mtls) {
     Color ke(m.emission[0], m.emission[1], m.emission[2]);
@@ -56,7 +89,11 @@ MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::ve
       out.warnings.push_back(printable(obj + ": material '" + shown(m.name) + "': 'Pr' is ignored: only a metal " +
                                        "(Pm > 0) maps to a rough BRDF (ggx); this one is " + type));
     try {
-      out.ids.push_back(ld.add_material(m.name, make_bsdf(type, mtl_params(m, type, renormalize))));
+      const MtlValues v{Color(m.diffuse[0], m.diffuse[1], m.diffuse[2]), Color(m.specular[0], m.specular[1], m.specular[2]),
+                        m.shininess, m.roughness, m.metallic};
+      const Params p = mtl_params(m, type, renormalize);
+      out.ids.push_back(ld.add_material(m.name, textures ? ld.mtl_material(type, p, v, obj, m.name, *textures)
+                                                         : Material{"", make_bsdf(type, p), nullptr}));
     } catch (const ParamError& e) {
       std::string what = e.what();
       if (what.find("kd + ks > 1") != std::string::npos)
@@ -161,6 +198,7 @@ Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, 
   }
   if (all_normals) mesh.n = std::move(normals);
   if (!all_uv) mesh.uv = {};  // texture coordinates only when every face has them (as normals)
+  if (!all_uv) mesh.uv = {};  // texture coordinates only when every face has them (as normals)
   return mesh;
 }
 
@@ -182,7 +220,8 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
   // The MTL's warnings only when its materials are used (a "material" on the shape overrides them).
   if (!override_mat) scene.warnings.insert(scene.warnings.end(), data.mtl_warnings.begin(), data.mtl_warnings.end());
   scene.warnings.insert(scene.warnings.end(), data.warnings.begin(), data.warnings.end());
-  const MtlMaterials mtl = add_mtl_materials(*this, obj, data.materials, renormalize);
+  const MtlMaterials mtl = add_mtl_materials(*this, obj, data.materials, renormalize,
+                                             override_mat ? nullptr : &data.mtl_textures);
   if (!override_mat) scene.warnings.insert(scene.warnings.end(), mtl.warnings.begin(), mtl.warnings.end());
   const std::uint32_t fallback = override_mat ? *override_mat : default_material();
 

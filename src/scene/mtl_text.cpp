@@ -28,7 +28,8 @@ std::string mtl_ignored(const std::string& k, const std::vector<double>& v) {
   auto nonzero = [&] { return std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; }); };
   if (kMtlTextures.count(k)) {
     const bool constant = k.size() == 6 && k.rfind("map_K", 0) == 0;
-    return "'" + k + "' is ignored: rendeq has no textures yet" + (constant ? " (the constant " + k.substr(4) + " is used)" : "");
+    return "'" + k + "' is ignored: rendeq reads map_Kd, map_Ks and map_Ns only" +
+           (constant ? " (the constant " + k.substr(4) + " is used)" : "");
   }
   if (k == "Ka" && nonzero())
     return "'Ka' is ignored: a path tracer has no ambient term (the local models take theirs from the scene's "
@@ -88,7 +89,9 @@ void check_mtl_brdf(const std::function<void(const std::string&)>& err, const To
 
 }  // namespace
 
-void check_mtl_text(const std::string& file, const std::string& text, std::vector<std::string>& warnings) {
+void check_mtl_text(const std::string& file, const std::string& text, std::vector<std::string>& warnings,
+                    std::vector<MtlTextureLine>* textures) {
+  std::string material;
   MtlWarnings warn;
   // An illum that is not rendered as written warns unless the material's rendeq_brdf overrides it.
   std::pair<int, std::string> illum;
@@ -103,12 +106,19 @@ void check_mtl_text(const std::string& file, const std::string& text, std::vecto
     const std::string k(t[0]);
     if (k == "newmtl") {
       if (t.size() < 2) err("newmtl without a name");
+      material = std::string(t[1]);
       return end_material();
     }
     if (k == "rendeq_brdf") {
       check_mtl_brdf(err, t);
       brdf = true;
       return;
+    }
+    if (textures && (k == "map_Kd" || k == "map_Ks" || k == "map_Ns")) {
+      if (t.size() < 2) err("'" + k + "' without an image file name");
+      MtlTextureLine tl{file, ln, material, k, {}};
+      for (std::size_t i = 1; i < t.size(); ++i) tl.args.emplace_back(t[i]);
+      return textures->push_back(std::move(tl));
     }
     if (kMtlTextures.count(k)) return warn.add(ln, mtl_ignored(k, {}));
     const bool col = kMtlColours.count(k) != 0, sca = kMtlScalars.count(k) != 0;

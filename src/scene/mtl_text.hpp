@@ -7,7 +7,18 @@
 
 namespace rendeq::detail {
 
-// Throws SceneError "FILE:LINE: problem"; appends one warning per reason to `warnings`.
-void check_mtl_text(const std::string& file, const std::string& text, std::vector<std::string>& warnings);
+// A texture line rendeq reads (map_Kd, map_Ks, map_Ns; docs/scene-format.md, "OBJ and MTL"): where it
+// is and its tokens after the key (options, then the image's name).
+struct MtlTextureLine {
+  std::string file;  // the MTL file
+  int line = 0;
+  std::string material, key;
+  std::vector<std::string> args;
+};
+
+// Throws SceneError "FILE:LINE: problem"; appends one warning per reason to `warnings`, and the texture
+// lines rendeq reads to *textures (without it they warn as ignored).
+void check_mtl_text(const std::string& file, const std::string& text, std::vector<std::string>& warnings,
+                    std::vector<MtlTextureLine>* textures = nullptr);
 
 }  // namespace rendeq::detail

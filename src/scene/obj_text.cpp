@@ -27,8 +27,9 @@ namespace {
 // now. tinyobjloader never opens a file itself. Thread-safe (the check runs on a worker).
 class MtlTexts : public tinyobj::MaterialReader {
  public:
-  MtlTexts(const fs::path& obj, std::vector<std::string>& inputs, std::vector<std::string>& warnings)
-      : obj_(obj), inputs_(inputs), warnings_(warnings) {}
+  MtlTexts(const fs::path& obj, std::vector<std::string>& inputs, std::vector<std::string>& warnings,
+           std::vector<MtlTextureLine>& textures)
+      : obj_(obj), inputs_(inputs), warnings_(warnings), textures_(textures) {}
   // The MTLs the checked lines name (from the check's worker): the first error is kept, not thrown,
   // since the OBJ's own errors come first.
   void add_named(const fs::path& p) { add_or_keep(p, named_error); }
@@ -69,13 +70,14 @@ class MtlTexts : public tinyobj::MaterialReader {
     } catch (const InputFileError& e) {
       fail(obj_.string(), "mtllib", "material file '" + p.string() + "' " + e.what());
     }
-    check_mtl_text(p.string(), text, warnings_);
+    check_mtl_text(p.string(), text, warnings_, &textures_);
     return texts_.emplace(p.string(), std::move(text)).first->second;
   }
 
   fs::path obj_;
   std::vector<std::string>& inputs_;
   std::vector<std::string>& warnings_;
+  std::vector<MtlTextureLine>& textures_;
   std::map<std::string, std::string> texts_;
   std::mutex mutex_;
 };
@@ -185,7 +187,7 @@ ObjData parse_obj(const fs::path& p, std::vector<std::string>& inputs) {
   InputFile file(obj, kMaxObjBytes, "an OBJ file");  // InputFileError: the caller names the shape
   inputs.push_back(obj);
   ObjData d;
-  MtlTexts mtls(p, inputs, d.mtl_warnings);
+  MtlTexts mtls(p, inputs, d.mtl_warnings, d.mtl_textures);
   CheckedObj in(file, ObjChecker(obj), mtls);
   // As tinyobj::ObjReader::ParseFromFile with its default config (triangulate, vertex colours), but
   // from the checked stream and the MTL texts read here.

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 #include <vector>
+#include "mtl_text.hpp"
 
 namespace rendeq::detail {
 
@@ -17,6 +18,7 @@ struct ObjData {
   std::set<long> nan_normals;  // 0-based indices of normals with a "nan" component
   std::vector<std::string> mtl_warnings;  // "FILE:LINE: ..." for MTL lines that are not rendered as written
   std::vector<std::string> warnings;      // tinyobjloader's other warnings, "FILE: ..."
+  std::vector<MtlTextureLine> mtl_textures;  // the map_Kd, map_Ks, map_Ns lines of its MTLs
 };
 
 // Reads, checks and parses the OBJ file `obj` in one streaming pass, and the MTL files it names (resolved

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include "json_node.hpp"
+#include "mtl_text.hpp"
 #include "rendeq/scene/lights.hpp"
 #include "rendeq/scene/scene.hpp"
 
@@ -40,6 +41,9 @@ struct Loader {
   std::shared_ptr<const Image> texture_image(const fs::path& p, bool srgb, const std::function<void(const std::string&)>& err);
   Material textured_material(const std::string& type, const Params& p, const std::vector<TextureUse>& uses,
                              const std::string& where);
+  // An MTL material's BRDF with its map_Kd, map_Ks, map_Ns lines (those of material `name` in `lines`).
+  Material mtl_material(const std::string& type, const Params& p, const MtlValues& v, const std::string& obj,
+                        const std::string& name, const std::vector<MtlTextureLine>& lines);
   // A mesh made by shape `s` whose material is textured must have texture coordinates.
   void check_shape_uvs(const Node& s, std::size_t first_mesh);
 

@@ -4,6 +4,7 @@
 #include <sstream>
 #include "rendeq/io/exr_read.hpp"
 #include "scene_builder.hpp"
+#include "text_lines.hpp"
 
 namespace rendeq::detail {
 
@@ -172,6 +173,90 @@ void Loader::check_shape_uvs(const Node& s, std::size_t first_mesh) {
                 (s.has("file") ? " (its OBJ needs a 'vt' on every face)" : " (a triangles shape has none; use a quad, box, sphere or an OBJ mesh with vt)"));
     }
   }
+}
+
+}  // namespace rendeq::detail
+
+namespace rendeq::detail {
+
+namespace {
+
+// The parameter of BRDF `type` that the MTL value of texture key `key` (map_Kd: Kd, map_Ks: Ks, map_Ns:
+// Ns) maps to, found by the BRDF's own MTL mapping (from_mtl) with a marker value; false if none does
+// (or not as the value itself).
+bool mtl_parameter(const std::string& type, const std::string& key, std::string& param) {
+  MtlValues v;
+  std::vector<double> marker;
+  if (key == "map_Kd") v.Kd = Color(0.25f, 0.5f, 0.75f), marker = {0.25, 0.5, 0.75};
+  else if (key == "map_Ks") v.Ks = Color(0.25f, 0.5f, 0.75f), marker = {0.25, 0.5, 0.75};
+  else v.Ns = 37.f, marker = {37.0};
+  const std::optional<Params> p = bsdf_params_from_mtl(type, v);
+  if (!p) return false;
+  for (const auto& [k, x] : p->values())
+    if (x == marker) return param = k, true;
+  return false;
+}
+
+// The options of an MTL texture line before its file name: -s u v [w] (scale), -clamp on|off; others
+// are named in a warning. Returns the index of the file name.
+std::size_t mtl_options(const MtlTextureLine& l, Texture& t, const std::function<void(const std::string&)>& err,
+                        std::vector<std::string>& ignored) {
+  std::size_t i = 0;
+  auto number = [&](std::size_t k, double& out) {
+    return k + 1 < l.args.size() && parse_real(l.args[k], out);
+  };
+  while (i + 1 < l.args.size() && l.args[i].size() > 1 && l.args[i][0] == '-') {
+    const std::string opt = l.args[i++];
+    if (opt == "-clamp") {
+      if (i + 1 >= l.args.size() || (l.args[i] != "on" && l.args[i] != "off")) err("-clamp takes on or off");
+      t.wrap = l.args[i++] == "on" ? TextureWrap::kClamp : TextureWrap::kRepeat;
+      continue;
+    }
+    std::vector<double> nums;
+    for (double x; number(i, x); ++i) nums.push_back(x);
+    if (opt == "-s") {
+      if (nums.size() < 1 || nums.size() > 3) err("-s takes one to three numbers");
+      t.scale = Vec2(float(nums[0]), float(nums.size() > 1 ? nums[1] : nums[0]));
+    } else {
+      ignored.push_back(opt);
+    }
+  }
+  if (i + 1 != l.args.size()) err("takes options and then one image file name (a name with spaces is not supported)");
+  return i;
+}
+
+}  // namespace
+
+Material Loader::mtl_material(const std::string& type, const Params& p, const MtlValues& v, const std::string& obj,
+                              const std::string& name, const std::vector<MtlTextureLine>& lines) {
+  std::vector<TextureUse> uses;
+  for (const MtlTextureLine& l : lines) {
+    if (l.material != name) continue;
+    const std::string where = l.file + ":" + std::to_string(l.line);
+    auto err = [&](const std::string& what) { fail_plain(where, "'" + l.key + "' " + what); };
+    std::string param;
+    if (!mtl_parameter(type, l.key, param)) {
+      scene.warnings.push_back(printable(where + ": '" + l.key + "' is ignored: material '" + name + "' is a " + type +
+                                         ", which takes no parameter from " + l.key.substr(4)));
+      continue;
+    }
+    Texture t;
+    std::vector<std::string> ignored;
+    const std::size_t fi = mtl_options(l, t, err, ignored);
+    for (const auto& o : ignored)
+      scene.warnings.push_back(printable(where + ": '" + l.key + "' option '" + o + "' is ignored (rendeq reads -s and -clamp)"));
+    fs::path img(l.args[fi]);
+    if (!img.is_absolute()) img = fs::path(l.file).parent_path() / img;
+    // MTL: the map's value is multiplied by the constant [Wavefront MTL specification, map_Kd]; a
+    // black (absent) constant is taken as 1. map_Ns holds data, not colour: read linear.
+    const Color c = l.key == "map_Kd" ? v.Kd : l.key == "map_Ks" ? v.Ks : Color(v.Ns);
+    t.factor = is_black(c) ? Color(1.f) : c;
+    t.image = texture_image(img, l.key != "map_Ns", [&](const std::string& what) { err(what); });
+    t.source = img.string();
+    uses.push_back({param, t});
+  }
+  if (uses.empty()) return Material{"", make_bsdf(type, p), nullptr};
+  return textured_material(type, p, uses, obj + ": material '" + shown(name) + "'");
 }
 
 }  // namespace rendeq::detail
