@@ -1,35 +1,3 @@
-// The mesh vertex of each (position, normal, texcoord) index triple, numbered in the order of first
-// use: the first (normal, texcoord) of each position in a flat table, the rare others in a hash map.
-class VertexIds {
- public:
-  explicit VertexIds(std::size_t positions) : first_(positions, kNone), first_nt_(positions, 0) {}
-  // The id of (v, n, t), or kNone with the id it would get reserved (the caller adds the vertex).
-  std::uint32_t find_or_add(int v, int n, int t, std::uint32_t next) {
-    const std::uint64_t nt = (std::uint64_t(std::uint32_t(n)) << 32) | std::uint32_t(t);
-    if (first_[std::size_t(v)] == kNone) {
-      first_[std::size_t(v)] = next, first_nt_[std::size_t(v)] = nt;
-      return kNone;
-    }
-    if (first_nt_[std::size_t(v)] == nt) return first_[std::size_t(v)];
-    auto [it, added] = more_.emplace(Key{std::uint32_t(v), nt}, next);
-    return added ? kNone : it->second;
-  }
-  static constexpr std::uint32_t kNone = 0xffffffffu;
-
- private:
-  struct Key {
-    std::uint32_t v;
-    std::uint64_t nt;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const { return std::hash<std::uint64_t>()(k.nt * 0x9E3779B97F4A7C15ull ^ k.v); }
-  };
-  std::vector<std::uint32_t> first_;
-  std::vector<std::uint64_t> first_nt_;
-  std::unordered_map<Key, std::uint32_t, KeyHash> more_;
-};
-
 // A mesh shape: an OBJ file with its MTL materials (docs/scene-format.md, "OBJ and MTL").
 #include <algorithm>
 #include <sstream>
@@ -197,7 +165,6 @@ Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, 
     }
   }
   if (all_normals) mesh.n = std::move(normals);
-  if (!all_uv) mesh.uv = {};  // texture coordinates only when every face has them (as normals)
   if (!all_uv) mesh.uv = {};  // texture coordinates only when every face has them (as normals)
   return mesh;
 }
