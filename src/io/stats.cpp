@@ -1,6 +1,7 @@
 #include "rendeq/io/stats.hpp"
 #include "rendeq/film/film.hpp"
 #include "rendeq/io/output.hpp"
+#include "rendeq/scene/envmap.hpp"
 
 namespace rendeq {
 
@@ -65,6 +66,11 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
                 {"compact_bvh", scene.bvh.compact},
                 {"memory", {{"geometry_bytes", c.geometry_bytes}, {"embree_bytes", c.embree_bytes},
                             {"embree_peak_bytes", c.embree_peak_bytes}, {"film_bytes", film}}}};
+  if (scene.environment_map) {  // docs/lights.md, "Environment maps": the map and its distribution's build time
+    const EnvironmentMap& m = *scene.environment_map;
+    j["scene_load"]["environment_map"] = {{"file", m.file()}, {"width", m.width()}, {"height", m.height()},
+                                          {"distribution_seconds", m.build_seconds()}};
+  }
   j["warnings"] = scene.warnings;  // docs/robustness.md, "Warnings": [] when there is nothing to say
   make_utf8(j);  // the scene path and names from OBJ/MTL files are bytes
   return j;
