@@ -38,6 +38,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+# Assimp reads PLY, STL and glTF 2.0 meshes (docs/meshes.md, "PLY, STL and glTF").
+find_package(assimp REQUIRED)
 # stb_image (Debian's libstb-dev: the implementation compiled into libstb) reads the image textures
 # (docs/textures.md, "Reading images").
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
@@ -53,6 +55,7 @@ target_compile_definitions(rendeq_lib PUBLIC RENDEQ_VERSION="${PROJECT_VERSION}"
   GLM_FORCE_XYZW_ONLY)
 target_link_libraries(rendeq_lib PUBLIC embree OpenEXR::OpenEXR TBB::tbb glm::glm
   nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader CLI11::CLI11 PNG::PNG)
+target_link_libraries(rendeq_lib PRIVATE assimp::assimp)
 target_include_directories(rendeq_lib PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(rendeq_lib PUBLIC ${STB_LIBRARY})
 

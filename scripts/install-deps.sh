@@ -6,6 +6,7 @@ PKGS=(
   build-essential cmake pkg-config
   libembree-dev libopenexr-dev libglm-dev libtbb-dev
   catch2 nlohmann-json3-dev libtinyobjloader-dev libcli11-dev
+  libassimp-dev  # PLY, STL and glTF 2.0 meshes (docs/meshes.md)
   libpng-dev libpcg-cpp-dev
   libbenchmark-dev  # bench/bsdf_bench.cpp, the BRDF cost benchmark (docs/speed.md)
   libstb-dev  # stb_image: PNG/JPEG/HDR image textures (docs/textures.md)

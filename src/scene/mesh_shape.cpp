@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <sstream>
 #include <unordered_map>
+#include "mesh_assimp.hpp"
 #include "obj_text.hpp"
 #include "scene_builder.hpp"
 
@@ -175,6 +176,13 @@ void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<
                         const std::optional<Emission>& em) {
   std::string rel = s.require("file").string();
   fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+  if (assimp_extension(p)) {  // PLY, STL, glTF (src/scene/mesh_assimp.cpp)
+    if (s.has("renormalize")) s["renormalize"].error("'renormalize' applies to an OBJ's MTL materials");
+    Mesh mesh = read_assimp_mesh(p, tr, override_mat ? *override_mat : default_material(), scene.inputs, scene.warnings);
+    mesh.name = rel;
+    if (mesh.idx.empty()) s["file"].error("mesh file '" + p.string() + "' has no faces");
+    return add_mesh(std::move(mesh), {em}, s);
+  }
   detail::ObjData data;
   try {
     data = detail::parse_obj(p, scene.inputs);

@@ -1,0 +1,177 @@
+// PLY, STL and glTF 2.0 meshes through Assimp (docs/meshes.md, "PLY, STL and glTF"): read with no
+// post-processing at all (no vertex joining, triangulation, normal generation or reordering), so the
+// triangles are the file's, in its order; rendeq's own checks then name the file and the element.
+#include "mesh_assimp.hpp"
+#include <assimp/DefaultLogger.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/LogStream.hpp>
+#include <assimp/scene.h>
+#include <algorithm>
+#include <cstring>
+#include <unordered_map>
+#include "fail.hpp"
+
+namespace rendeq::detail {
+
+namespace {
+
+std::string lower_ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return e;
+}
+
+// Vertices of one Assimp mesh, joined only where position and normal are bit-identical (Assimp's
+// PLY reader gives every face its own corners; the triangles are unchanged by the join).
+class Joiner {
+ public:
+  std::uint32_t id(const Vec3& p, const Vec3& n, Mesh& out, std::vector<Vec3>& normals) {
+    Key k;
+    std::memcpy(k.b, &p, 12), std::memcpy(k.b + 3, &n, 12);
+    auto [it, added] = ids_.try_emplace(k, std::uint32_t(out.p.size()));
+    if (added) out.p.push_back(p), normals.push_back(n);
+    return it->second;
+  }
+
+ private:
+  struct Key {
+    std::uint32_t b[6];
+    bool operator==(const Key& o) const { return std::memcmp(b, o.b, sizeof b) == 0; }
+  };
+  struct Hash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = 1469598103934665603ull;
+      for (std::uint32_t v : k.b) h = (h ^ v) * 1099511628211ull;
+      return std::size_t(h);
+    }
+  };
+  std::unordered_map<Key, std::uint32_t, Hash> ids_;
+};
+
+// One Assimp mesh (under its node's transform `node`, then the shape's `tr`) appended to `out`.
+void add_ai_mesh(const std::string& file, const aiMesh& m, unsigned mi, const glm::dmat4& node, const Transform& tr,
+                 std::uint32_t material, Mesh& out, std::vector<Vec3>& normals, bool& all_normals) {
+  const std::string where = "mesh " + std::to_string(mi) + (m.mName.length ? " ('" + shown(m.mName.C_Str()) + "')" : "");
+  const glm::dmat4 full = tr.m * node;
+  const glm::dmat3 nm = glm::transpose(glm::inverse(glm::dmat3(full)));  // normals: inverse transpose [pbrt-v4, sec. 3.10.1]
+  if (!m.mNormals) all_normals = false;
+  std::vector<Vec3> p(m.mNumVertices), n(m.mNumVertices, Vec3(0.f));
+  for (unsigned v = 0; v < m.mNumVertices; ++v) {
+    const aiVector3D& a = m.mVertices[v];
+    if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z))
+      fail_plain(file, where + " vertex " + std::to_string(v) + ": non-finite position");
+    p[v] = Vec3(full * glm::dvec4(a.x, a.y, a.z, 1.0));
+    if (m.mNormals) {
+      const aiVector3D& b = m.mNormals[v];
+      const Vec3 w(nm * DVec3(b.x, b.y, b.z));  // rounded, then normalized, as an OBJ's (mesh_shape.cpp)
+      const float len = glm::length(w);
+      n[v] = len > 0.f && std::isfinite(len) ? w / len : Vec3(0.f);  // zero/NaN: the face normal
+    }
+  }
+  Joiner join;
+  std::vector<std::uint32_t> ids(m.mNumVertices, 0xffffffffu);
+  for (unsigned f = 0; f < m.mNumFaces; ++f) {
+    const aiFace& face = m.mFaces[f];
+    if (face.mNumIndices < 3) continue;  // points and lines: counted by the caller
+    std::uint32_t c[3];
+    for (unsigned k = 0; k < face.mNumIndices; ++k) {
+      const unsigned i = face.mIndices[k];
+      if (i >= m.mNumVertices)
+        fail_plain(file, where + " face " + std::to_string(f) + ": vertex index " + std::to_string(i) +
+                             " out of range (the mesh has " + std::to_string(m.mNumVertices) + " vertices)");
+      if (ids[i] == 0xffffffffu) ids[i] = join.id(p[i], n[i], out, normals);
+      // A polygon as the fan (v0, v_k-1, v_k), as quad shapes split (docs/scene-format.md, "shapes").
+      if (k < 2) c[k] = ids[i];
+      else {
+        c[2] = ids[i];
+        out.idx.insert(out.idx.end(), {c[0], c[1], c[2]});
+        out.material.push_back(material);
+        c[1] = c[2];
+      }
+    }
+  }
+}
+
+void add_node(const std::string& file, const aiScene& sc, const aiNode& node, const glm::dmat4& parent,
+              const Transform& tr, std::uint32_t material, Mesh& out, std::vector<Vec3>& normals, bool& all_normals) {
+  const aiMatrix4x4& a = node.mTransformation;  // row-major: a[r][c]
+  glm::dmat4 local;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) local[c][r] = a[r][c];
+  const glm::dmat4 m = parent * local;
+  for (unsigned i = 0; i < node.mNumMeshes; ++i)
+    add_ai_mesh(file, *sc.mMeshes[node.mMeshes[i]], node.mMeshes[i], m, tr, material, out, normals, all_normals);
+  for (unsigned i = 0; i < node.mNumChildren; ++i)
+    add_node(file, sc, *node.mChildren[i], m, tr, material, out, normals, all_normals);
+}
+
+// Assimp's warnings and errors while one file loads (its global logger, attached for that load):
+// what it drops or ignores is said (docs/robustness.md, "Warnings").
+class AssimpLog : public Assimp::LogStream {
+ public:
+  AssimpLog() {
+    Assimp::DefaultLogger::create(nullptr, Assimp::Logger::NORMAL, 0);
+    Assimp::DefaultLogger::get()->attachStream(this, Assimp::Logger::Warn | Assimp::Logger::Err);
+  }
+  ~AssimpLog() override {
+    Assimp::DefaultLogger::get()->detachStream(this, Assimp::Logger::Warn | Assimp::Logger::Err);
+    Assimp::DefaultLogger::kill();
+  }
+  void write(const char* m) override {
+    std::string s(m);
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+    for (const char* prefix : {"Warn,  T0: ", "Error, T0: "})
+      if (s.rfind(prefix, 0) == 0) s = s.substr(std::strlen(prefix));
+    messages.push_back(s);
+  }
+  std::vector<std::string> messages;
+};
+
+}  // namespace
+
+bool assimp_extension(const fs::path& p) {
+  const std::string e = lower_ext(p);
+  return e == ".ply" || e == ".stl" || e == ".gltf" || e == ".glb";
+}
+
+Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t material, std::vector<std::string>& inputs,
+                      std::vector<std::string>& warnings) {
+  const std::string file = p.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) fail_plain(file, "cannot open the mesh file: it is missing or not a regular file");
+  inputs.push_back(file);
+  if (lower_ext(p) == ".ply") check_ply_body(file);  // src/scene/ply_check.cpp
+  Assimp::Importer imp;
+  AssimpLog log;
+  // No post-processing flags: Assimp's steps join, split, reorder or triangulate (docs/meshes.md).
+  const aiScene* sc = imp.ReadFile(file, 0);
+  for (const std::string& m : log.messages) {
+    if (m.find("out-of-range indices") != std::string::npos)  // Assimp dropped those faces
+      fail_plain(file, "faces with out-of-range vertex indices (Assimp: " + m + ")");
+    warnings.push_back(printable(file + ": Assimp: " + m));
+  }
+  if (!sc || (sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !sc->mRootNode)
+    fail_plain(file, std::string("cannot read the mesh: ") + (sc ? "the file is incomplete" : imp.GetErrorString()));
+  Mesh out;
+  std::vector<Vec3> normals;
+  bool all_normals = sc->mNumMeshes > 0;
+  add_node(file, *sc, *sc->mRootNode, glm::dmat4(1.0), tr, material, out, normals, all_normals);
+  if (all_normals) out.n = std::move(normals);
+  std::size_t skipped = 0;
+  for (unsigned i = 0; i < sc->mNumMeshes; ++i)
+    for (unsigned f = 0; f < sc->mMeshes[i]->mNumFaces; ++f) skipped += sc->mMeshes[i]->mFaces[f].mNumIndices < 3;
+  if (skipped)
+    warnings.push_back(printable(file + ": " + std::to_string(skipped) + " point or line primitives are not rendered"));
+  unsigned named = 0;  // Assimp adds a "DefaultMaterial" of its own where the file has none (PLY, STL: unnamed)
+  const bool has_materials = lower_ext(p) == ".gltf" || lower_ext(p) == ".glb";
+  for (unsigned i = 0; has_materials && i < sc->mNumMaterials; ++i) {
+    aiString name;
+    sc->mMaterials[i]->Get(AI_MATKEY_NAME, name);
+    named += name.length > 0 && std::strcmp(name.C_Str(), AI_DEFAULT_MATERIAL_NAME) != 0;
+  }
+  if (named)
+    warnings.push_back(printable(file + ": its materials are not read (the shape's 'material', else the default, is used)"));
+  return out;
+}
+
+}  // namespace rendeq::detail

@@ -1,0 +1,228 @@
+// PLY and glTF meshes (docs/meshes.md, "PLY, STL and glTF"): the same mesh written as OBJ, PLY (ASCII,
+// binary little and big endian) and glTF 2.0 loads to the same triangles in the same order and renders
+// bit-identically; bad files are errors naming the file and the element. Files are written here.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include "cli_support.hpp"
+#include "rendeq/integrators/render.hpp"
+#include "rendeq/scene/loader.hpp"
+
+using namespace rendeq;
+
+namespace {
+
+// A UV sphere with normals, coordinates rounded to multiples of 2^-12 so that every format's text and
+// bytes hold exactly the same floats (%.12g prints them exactly).
+struct Ball {
+  std::vector<Vec3> p, n;
+  std::vector<std::uint32_t> idx;
+};
+Ball ball(int slices, int stacks) {
+  Ball b;
+  auto q = [](double x) { return float(std::round(x * 4096.0) / 4096.0); };
+  auto vert = [&](double x, double y, double z) {
+    b.p.push_back(Vec3(q(x), q(0.7 * y), q(z)));
+    b.n.push_back(Vec3(q(x), q(y), q(z)));
+  };
+  vert(0, 1, 0);
+  for (int i = 1; i < stacks; ++i)
+    for (int j = 0; j < slices; ++j) {
+      const double th = M_PI * i / stacks, ph = 2 * M_PI * j / slices;
+      vert(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+    }
+  vert(0, -1, 0);
+  const std::uint32_t n = 1 + std::uint32_t(slices * (stacks - 1));
+  auto v = [&](int i, int j) { return std::uint32_t(1 + i * slices + j % slices); };
+  auto face = [&](std::uint32_t a, std::uint32_t c, std::uint32_t d) { b.idx.insert(b.idx.end(), {a, c, d}); };
+  for (int j = 0; j < slices; ++j) face(0, v(0, j + 1), v(0, j));
+  for (int i = 0; i + 2 < stacks; ++i)
+    for (int j = 0; j < slices; ++j) face(v(i, j), v(i, j + 1), v(i + 1, j + 1)), face(v(i, j), v(i + 1, j + 1), v(i + 1, j));
+  for (int j = 0; j < slices; ++j) face(n, v(stacks - 2, j), v(stacks - 2, j + 1));
+  return b;
+}
+
+std::string fmt(const char* f, double a, double b, double c) {
+  char s[128];
+  std::snprintf(s, sizeof s, f, a, b, c);
+  return s;
+}
+
+std::string obj_text(const Ball& b) {
+  std::string s;
+  for (std::size_t i = 0; i < b.p.size(); ++i)
+    s += fmt("v %.12g %.12g %.12g\n", b.p[i].x, b.p[i].y, b.p[i].z) + fmt("vn %.12g %.12g %.12g\n", b.n[i].x, b.n[i].y, b.n[i].z);
+  for (std::size_t t = 0; t < b.idx.size(); t += 3) {
+    std::string f = "f";
+    for (int k = 0; k < 3; ++k) f += " " + std::to_string(b.idx[t + k] + 1) + "//" + std::to_string(b.idx[t + k] + 1);
+    s += f + "\n";
+  }
+  return s;
+}
+
+template <class T>
+void put(std::string& s, T v, bool big) {
+  char c[sizeof(T)];
+  std::memcpy(c, &v, sizeof v);
+  if (big) std::reverse(c, c + sizeof c);
+  s.append(c, sizeof c);
+}
+
+// format: "ascii", "binary_little_endian" or "binary_big_endian".
+std::string ply_text(const Ball& b, const std::string& format) {
+  std::string s = "ply\nformat " + format + " 1.0\ncomment rendeq test\nelement vertex " + std::to_string(b.p.size()) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
+                  "property float nz\nelement face " + std::to_string(b.idx.size() / 3) +
+                  "\nproperty list uchar uint vertex_indices\nend_header\n";
+  const bool big = format == "binary_big_endian";
+  for (std::size_t i = 0; i < b.p.size(); ++i) {
+    if (format == "ascii") {
+      s += fmt("%.12g %.12g %.12g ", b.p[i].x, b.p[i].y, b.p[i].z) + fmt("%.12g %.12g %.12g\n", b.n[i].x, b.n[i].y, b.n[i].z);
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) put(s, b.p[i][k], big);
+    for (int k = 0; k < 3; ++k) put(s, b.n[i][k], big);
+  }
+  for (std::size_t t = 0; t < b.idx.size(); t += 3) {
+    if (format == "ascii") {
+      s += "3 " + std::to_string(b.idx[t]) + " " + std::to_string(b.idx[t + 1]) + " " + std::to_string(b.idx[t + 2]) + "\n";
+      continue;
+    }
+    put(s, std::uint8_t(3), big);
+    for (int k = 0; k < 3; ++k) put(s, b.idx[t + k], big);
+  }
+  return s;
+}
+
+std::string base64(const std::string& in) {
+  static const char* a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    std::uint32_t v = std::uint32_t(std::uint8_t(in[i])) << 16;
+    if (i + 1 < in.size()) v |= std::uint32_t(std::uint8_t(in[i + 1])) << 8;
+    if (i + 2 < in.size()) v |= std::uint8_t(in[i + 2]);
+    out += a[(v >> 18) & 63], out += a[(v >> 12) & 63];
+    out += i + 1 < in.size() ? a[(v >> 6) & 63] : '=';
+    out += i + 2 < in.size() ? a[v & 63] : '=';
+  }
+  return out;
+}
+
+// glTF 2.0 with one embedded buffer: positions, normals, uint32 indices (one primitive, triangles).
+std::string gltf_text(const Ball& b, std::size_t index_count) {
+  std::string buf;
+  for (const Vec3& v : b.p)
+    for (int k = 0; k < 3; ++k) put(buf, v[k], false);
+  for (const Vec3& v : b.n)
+    for (int k = 0; k < 3; ++k) put(buf, v[k], false);
+  for (std::uint32_t i : b.idx) put(buf, i, false);
+  const std::size_t nv = b.p.size(), vb = 12 * nv;
+  Vec3 lo(1e30f), hi(-1e30f);
+  for (const Vec3& v : b.p) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2, "mode": 4}]}],
+    "buffers": [{"byteLength": )" + std::to_string(buf.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
+         base64(buf) + R"("}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )" + std::to_string(vb) + R"(},
+                    {"buffer": 0, "byteOffset": )" + std::to_string(vb) + R"(, "byteLength": )" + std::to_string(vb) + R"(},
+                    {"buffer": 0, "byteOffset": )" + std::to_string(2 * vb) + R"(, "byteLength": )" +
+         std::to_string(4 * b.idx.size()) + R"(}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(nv) + R"(, "type": "VEC3",
+                   "min": [)" + fmt("%.12g, %.12g, %.12g", lo.x, lo.y, lo.z) + "], \"max\": [" +
+         fmt("%.12g, %.12g, %.12g", hi.x, hi.y, hi.z) + R"(]},
+                  {"bufferView": 1, "componentType": 5126, "count": )" + std::to_string(nv) + R"(, "type": "VEC3"},
+                  {"bufferView": 2, "componentType": 5125, "count": )" + std::to_string(index_count) + R"(, "type": "SCALAR"}]})";
+}
+
+std::string scene_json(const std::string& file) {
+  return R"({"camera": {"position": [0.3, 0.6, 3], "look_at": [0, 0, 0], "resolution": [32, 24]},
+    "materials": {"shiny": {"type": "phong", "kd": [0.3, 0.5, 0.2], "ks": [0.5, 0.3, 0.3], "shininess": 40}},
+    "shapes": [{"type": "mesh", "file": ")" + file + R"(", "material": "shiny",
+                "transform": {"rotate": {"axis": [1, 1, 0], "angle": 20}, "translate": [0.1, 0, 0]}},
+               {"type": "quad", "vertices": [[-3, -1, 3], [3, -1, 3], [3, -1, -3], [-3, -1, -3]]}],
+    "lights": [{"type": "point", "position": [2, 2, 2], "intensity": [3, 3, 3]},
+               {"type": "environment", "radiance": [0.2, 0.2, 0.3]}]})";
+}
+
+}  // namespace
+
+TEST_CASE("PLY (ascii, binary little and big endian) and glTF load to the OBJ's triangles and render bit-identically",
+          "[mesh][formats]") {
+  rendeq::testing::TempDir t("mesh-formats");
+  const Ball b = ball(40, 20);
+  t.write("m.obj", obj_text(b));
+  t.write("ascii.ply", ply_text(b, "ascii"));
+  t.write("le.ply", ply_text(b, "binary_little_endian"));
+  t.write("be.PLY", ply_text(b, "binary_big_endian"));
+  t.write("m.gltf", gltf_text(b, b.idx.size()));
+  auto ref_scene = load_scene(t.write("obj.json", scene_json("m.obj")));
+  RenderSettings st;
+  st.spp = 4, st.seed = 3, st.threads = 2;
+  const RenderResult ref = render(*ref_scene, st);
+  const Mesh& rm = ref_scene->meshes[0];
+  for (const char* f : {"ascii.ply", "le.ply", "be.PLY", "m.gltf"}) {
+    INFO(f);
+    auto s = load_scene(t.write(std::string(f) + ".json", scene_json(f)));
+    REQUIRE(s->warnings == ref_scene->warnings);
+    const Mesh& m = s->meshes[0];
+    REQUIRE(m.idx.size() == rm.idx.size());
+    REQUIRE(m.n.size() == rm.n.size());
+    bool same = true;
+    for (std::size_t i = 0; i < m.idx.size(); ++i)
+      same = same && m.p[m.idx[i]] == rm.p[rm.idx[i]] && m.n[m.idx[i]] == rm.n[rm.idx[i]];
+    CHECK(same);  // the same triangles, corner by corner, in the same order
+    CHECK(m.p.size() == rm.p.size());  // and no more vertices than the OBJ's
+    const RenderResult r = render(*s, st);
+    CHECK(r.image.px == ref.image.px);
+  }
+}
+
+TEST_CASE("bad PLY and glTF files are errors naming the file and the element", "[mesh][formats][badinput]") {
+  rendeq::testing::TempDir t("mesh-formats-bad");
+  const Ball b = ball(6, 4);
+  auto error = [&](const std::string& name, const std::string& text) {
+    t.write(name, text);
+    try {
+      load_scene(t.write("bad.json", scene_json(name)));
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto expect = [&](const std::string& name, const std::string& text, std::initializer_list<std::string> parts) {
+    const std::string msg = error(name, text);
+    INFO(name << ": " << msg);
+    CHECK(msg.rfind(t.path(name), 0) == 0);  // starts with the mesh file
+    for (const auto& p : parts) CHECK(msg.find(p) != std::string::npos);
+  };
+  std::string ascii = ply_text(b, "ascii");
+  const std::size_t body = ascii.find("end_header\n") + 11;
+  const std::string nan = ascii.substr(0, body) + "nan" + ascii.substr(ascii.find(' ', body));  // vertex 0's x
+  expect("nan.ply", nan, {"mesh 0 vertex 0: non-finite position"});
+  std::string range = ascii;
+  range.replace(range.rfind("\n3 ") + 3, 1, "999");
+  expect("range.ply", range, {"face ", "vertex index 999", "out of range", "vertices"});
+  expect("cut.ply", ascii.substr(0, ascii.rfind("\n3 ") + 1), {"truncated: element 'face' item", "is missing"});
+  expect("short.ply", ascii.substr(0, ascii.rfind(' ')) + "\n", {"needs 4 numbers, the line has 3"});
+  const std::string le = ply_text(b, "binary_little_endian"), be = ply_text(b, "binary_big_endian");
+  expect("cutle.ply", le.substr(0, le.size() - 3), {"truncated: element 'face' item", "is cut off"});
+  expect("cutbe.ply", be.substr(0, be.size() - 30), {"truncated: element 'face' item", "is cut off"});
+  expect("cutv.ply", le.substr(0, le.find("end_header\n") + 11 + 10), {"truncated: element 'vertex' item"});
+  expect("bad.ply", "ply\nformat ascii 1.0\nelement vertex x\nend_header\n", {"bad.ply:3: 'element' needs a name and a count"});
+  expect("open.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", {"no 'end_header'"});
+  expect("fmt.ply", "ply\nformat binary 1.0\nend_header\n", {"fmt.ply:2: unknown PLY format"});
+  CHECK(error("nofaces.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                             "property float z\nend_header\n0 0 0\n").find("/shapes/0/file: mesh file") != std::string::npos);
+  // glTF: an accessor longer than its buffer view, an index out of range.
+  expect("long.gltf", gltf_text(b, b.idx.size() + 30), {"cannot read the mesh"});
+  Ball far = b;
+  far.idx[4] = 4000;
+  expect("range.gltf", gltf_text(far, far.idx.size()), {"out-of-range vertex indices"});
+  try {
+    load_scene(t.write("absent.json", scene_json("absent.ply")));
+    FAIL("a missing PLY loaded");
+  } catch (const SceneError& e) {
+    CHECK(std::string(e.what()).find(t.path("absent.ply") + ": cannot open the mesh file") == 0);
+  }
+}
