@@ -8,6 +8,8 @@
                                         the sobol sampler against independent samples (below)
   scripts/bench.py mesh    [--runs 3] [--triangles 1,4]  big-mesh load + BVH build against tinyobjloader +
                                         Embree alone (scripts/bench_mesh.py)
+  scripts/bench.py instances [--runs 3]  memory of 1,000 instances of a 100k-triangle mesh against one
+                                        copy (scripts/bench_mesh.py)
 
 Every mode runs `--bin` (default build/rendeq).
 
@@ -363,7 +365,7 @@ def sampling(args):
 
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh"])
+ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh", "instances"])
 ap.add_argument("--runs", type=int, default=5)
 ap.add_argument("--spp", type=int, default=64)
 ap.add_argument("--bin", default=BIN, help="the rendeq binary (default: build/rendeq)")
@@ -382,9 +384,9 @@ a = ap.parse_args()
 BIN = os.path.abspath(a.bin)
 if a.what == "sampling" and (a.seeds < 1 or a.max_spp < 16):
     ap.error("--seeds must be at least 1 and --max-spp at least 16")
-if a.what == "mesh":
+if a.what in ("mesh", "instances"):
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import bench_mesh
-    bench_mesh.mesh(a, BIN)
+    (bench_mesh.mesh if a.what == "mesh" else bench_mesh.instances)(a, BIN)
 else:
     {"speed": speed, "effects": effects, "mpi": mpi, "sampling": sampling}[a.what](a)

@@ -128,5 +128,37 @@ def mesh(args, binary):
               f"{r['load']:.2f} | {r['build']:.2f} | {r['pps'] / 1e6:.2f} M |")
 
 
+def instances(args, binary):
+    """scripts/bench.py instances: 1,000 instances of a 100k-triangle mesh against one copy (docs/meshes.md,
+    "Instances"): peak memory and wall time of `rendeq render` at 64x64, 1 spp, --runs times interleaved."""
+    with tempfile.TemporaryDirectory() as tmp:
+        obj = os.path.join(tmp, "sphere.obj")
+        out = subprocess.run([sys.executable, __file__, obj, "100000"], check=True, stdout=subprocess.PIPE)
+        ntri = int(out.stdout)
+        cam = {"position": [0, 0, 40], "look_at": [0, 0, 0], "fov": 45, "resolution": [64, 64]}
+        light = [{"type": "environment", "radiance": [1, 1, 1]}]
+        one, many = os.path.join(tmp, "one.json"), os.path.join(tmp, "many.json")
+        with open(one, "w") as f:
+            json.dump({"camera": cam, "shapes": [{"type": "mesh", "file": obj, "name": "s"}], "lights": light}, f)
+        grid = [{"type": "instance", "of": "s", "transform": {"translate": [3 * x - 13.5, 3 * y - 13.5, 3 * z - 13.5]}}
+                for x in range(10) for y in range(10) for z in range(10)]
+        with open(many, "w") as f:
+            json.dump({"camera": cam, "shapes": [{"type": "mesh", "file": obj, "name": "s", "visible": False}] + grid,
+                       "lights": light}, f)
+        cmd = lambda s: [binary, "render", s, "-q", "--spp", "1", "--threads", "2", "-o", os.path.join(tmp, "o.exr")]
+        timed(cmd(one))  # warm the page cache
+        A, B = [], []
+        for _ in range(args.runs):
+            A.append(timed(cmd(one))[:2])
+            B.append(timed(cmd(many))[:2])
+    med = statistics.median
+    print(f"\n{ntri:,}-triangle UV sphere with normals, 64x64, 1 spp; {args.runs} runs each, interleaved; medians "
+          f"(binary {binary})\n")
+    print("| scene | wall s | peak MB |\n| --- | --- | --- |")
+    print(f"| one copy | {med(a[0] for a in A):.2f} | {med(a[1] for a in A) / 1e6:.1f} |")
+    print(f"| hidden mesh + 1,000 instances | {med(b[0] for b in B):.2f} | {med(b[1] for b in B) / 1e6:.1f} |")
+    print(f"\nmemory 1,000 instances / one copy: {med(b[1] / a[1] for a, b in zip(A, B)):.3f} (median of per-run ratios)")
+
+
 if __name__ == "__main__":  # bench_mesh.py FILE TRIANGLES: writes the sphere, prints its triangle count
     print(write_sphere(sys.argv[1], int(sys.argv[2])))
