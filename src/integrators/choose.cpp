@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <variant>
+#include <vector>
 #include "rendeq/integrators/bdpt.hpp"
 
 namespace rendeq {
@@ -31,10 +32,24 @@ std::string small_light(const Scene& scene) {
   return "";
 }
 
+// The materials that shapes use (a mesh's own, a sphere's, an instance's override; as the effect plan's
+// plan_scene_contents): a material the scene only defines changes nothing.
+std::vector<bool> used_materials(const Scene& scene) {
+  std::vector<bool> used(scene.materials.size(), false);
+  for (const Mesh& m : scene.meshes)
+    for (auto id : m.material) used[id] = true;
+  for (const Sphere& s : scene.spheres) used[s.material] = true;
+  for (const Instance& in : scene.instances)
+    if (in.material) used[*in.material] = true;
+  return used;
+}
+
 // Through the BSDF interface alone: the flags, and the pdf of the mirror direction of wo at 30 degrees.
-std::string sharp_surface(const Scene& scene) {
+std::string sharp_surface(const Scene& scene, const std::vector<bool>& used) {
   const Vec3 wo = glm::normalize(Vec3(0.5f, 0.f, 0.866f)), wi(-wo.x, -wo.y, wo.z);
-  for (const Material& m : scene.materials) {
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    if (!used[i]) continue;
+    const Material& m = scene.materials[i];
     const auto [flags, pdf] = std::visit([&](const auto& b) { return std::pair{unsigned(b.flags()), b.pdf(wo, wi)}; }, m.bsdf);
     if (flags & kSpecular) return "material '" + m.name + "' is specular";
     if ((flags & kGlossy) && pdf > kSharpPdf) {
@@ -49,7 +64,16 @@ std::string sharp_surface(const Scene& scene) {
 }  // namespace
 
 IntegratorChoice choose_integrator(const Scene& scene) {
-  const std::string light = small_light(scene), surface = sharp_surface(scene);
+  const std::vector<bool> used = used_materials(scene);
+  const std::string light = small_light(scene), surface = sharp_surface(scene, used);
+  // bdpt refuses a scene with any textured material (check_bdpt_settings; docs/textures.md, "Where
+  // textures apply"): auto does not choose it there.
+  std::string textured;
+  for (const Material& m : scene.materials)
+    if (m.textures && textured.empty()) textured = m.name;
+  if (!light.empty() && !surface.empty() && !textured.empty())
+    return {IntegratorKind::kPath, light + " and " + surface + " (caustics), but material '" + textured +
+                                   "' is textured and bdpt does not read textures yet: path"};
   if (!light.empty() && !surface.empty())
     return {IntegratorKind::kBdpt, light + " and " + surface + ": light reaches surfaces through it that only "
                                    "light paths find (caustics)"};

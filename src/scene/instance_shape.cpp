@@ -65,7 +65,15 @@ Instance make_instance(Loader& ld, const Node& s, Boxes& boxes) {
   in.mesh = instanced_mesh(ld, s);
   Transform tr = s.has("transform") ? parse_transform(s["transform"]) : Transform{};
   if (const std::string why = set_instance_transform(in, tr.m); !why.empty()) s["transform"].error(why);
-  if (s.has("material")) in.material = ld.material_ref(s);
+  if (s.has("material")) {
+    in.material = ld.material_ref(s);
+    // As a shape's own material (Loader::check_shape_uvs): a texture needs the copied shape's texture
+    // coordinates, else every hit would read the texel at (0, 0).
+    const Material& mat = ld.scene.materials[*in.material];
+    if (mat.textures && mat.textures->needs_uv && ld.scene.meshes[in.mesh].uv.empty())
+      s["material"].error("material '" + shown(mat.name) + "' is textured but the shape this instance copies has no "
+                          "texture coordinates (a triangles shape or a mesh file without them; use a quad, box or an OBJ mesh with vt)");
+  }
   if (s.has("name")) in.name = s["name"].string();
   // The copy must stay within single precision, as a shape's vertices must (add_mesh).
   auto [it, added] = boxes.try_emplace(in.mesh, DVec3(kInf), DVec3(-kInf));
