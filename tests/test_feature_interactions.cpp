@@ -186,8 +186,8 @@ TEST_CASE("a textured instance of a shape without texture coordinates is refused
 // A PLY quad with per-vertex s, t (texture coordinates Assimp reads): rendeq's Assimp reader keeps no
 // texture coordinates (src/scene/mesh_assimp.cpp), so a textured PLY is refused; the refusal is right,
 // but its message blames an OBJ ("its OBJ needs a 'vt' on every face", src/scene/texture_load.cpp,
-// check_shape_uvs, owned by the texture work in progress). [!mayfail] until the message names the file
-// type (or the PLY's s, t are read).
+// check_shape_uvs, owned by the texture work in progress; at 16:10 its uncommitted edit names ".ply"
+// and this passes). [!mayfail] until that is committed (or the PLY's s, t are read).
 TEST_CASE("a textured PLY mesh is refused with a message about its own format", "[interactions][texture][!mayfail]") {
   TempDir d("interactions-ply");
   d.write("q.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
@@ -383,4 +383,25 @@ TEST_CASE("lighttrace says nothing of a mirror material that no shape uses", "[i
   const std::vector<std::string> w = integrator_warnings(*s, IntegratorKind::kLightTrace);
   INFO((w.empty() ? "" : w[0]));
   CHECK(w.empty());
+}
+
+// A sphere's "transform" may rotate it (scene_builder.hpp, shape_sphere), but a Sphere keeps only its
+// centre and radius and its texture coordinates come from the world-space normal about +z
+// (texcoord.cpp, sphere_st): a textured sphere rotated 90 degrees about x renders bit for bit as the
+// unrotated one, its texture silently not turned. The fix (keep the rotation, or refuse a rotated
+// textured sphere) is in files being edited (the loader and the texture code): [!mayfail].
+TEST_CASE("a rotated textured sphere turns its texture", "[interactions][texture][!mayfail]") {
+  auto sphere = [](const std::string& transform) {
+    return load_scene_from_string(
+        R"({"camera": {"type": "orthographic", "position": [0,0,5], "look_at": [0,0,0], "height": 2.4, "resolution": [16,16]},
+            "materials": {"tex": {"type": "lambert", "albedo": {"checker": {"a": 0.2, "b": 0.8}, "scale": [8, 4]}}},
+            "shapes": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "tex")" + transform + R"(}],
+            "lights": [{"type": "directional", "direction": [0,0,-1], "irradiance": 2}]})",
+        "test-scene.json");
+  };
+  RenderSettings st;
+  st.spp = 4, st.seed = 9;
+  const Image a = render(*sphere(""), st).image;
+  const Image b = render(*sphere(R"(, "transform": {"rotate": {"axis": [1,0,0], "angle": 90}})"), st).image;
+  CHECK(std::memcmp(a.px.data(), b.px.data(), a.px.size() * sizeof(Color)) != 0);
 }
