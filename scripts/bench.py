@@ -10,6 +10,8 @@
                                         Embree alone (scripts/bench_mesh.py)
   scripts/bench.py instances [--runs 3]  memory of 1,000 instances of a 100k-triangle mesh against one
                                         copy (scripts/bench_mesh.py)
+  scripts/bench.py textures [--runs 7]  the textured Cornell box against the plain one, interleaved
+                                        (docs/textures.md, "Speed")
 
 Every mode runs `--bin` (default build/rendeq).
 
@@ -130,6 +132,30 @@ def mpi(args):
         print(f"  {k:22s} {v:7.3f} s")
     print(f"  speed-up 1 -> 2 threads: {med['1 thread'] / med['2 threads']:.2f}")
     print(f"  speed-up 1 -> 2 ranks:   {med['1 rank x 1 thread'] / med['2 ranks x 1 thread']:.2f}")
+
+
+def textures(args):
+    plain = os.path.join(ROOT, "scenes", "cornell-box.json")
+    tex = os.path.join(ROOT, "scenes", "cornell-box-textured.json")
+    extra = ["--spp", str(args.spp), "--threads", "2"]
+    with tempfile.TemporaryDirectory() as tmp:
+        run(plain, extra, tmp), run(tex, extra, tmp)  # warm-up
+        a, b, ratios, ray_ratios = [], [], [], []
+        for _ in range(args.runs):  # interleaved, so drift hits both alike
+            p = run(plain, extra, tmp)
+            t = run(tex, extra, tmp)
+            sp, st = p["seconds"] / p["paths"], t["seconds"] / t["paths"]
+            a.append(sp), b.append(st), ratios.append(st / sp)
+            ray_ratios.append(p["rays_per_second"] / t["rays_per_second"])
+            rpp = [r["rays"]["extension"] / r["paths"] for r in (p, t)]
+    print(f"Cornell box 256x256, {args.spp} spp, 2 threads, {args.runs} interleaved runs: seconds per path")
+    print(f"  plain     median {statistics.median(a)*1e9:.0f} ns  (min {min(a)*1e9:.0f}, max {max(a)*1e9:.0f})")
+    print(f"  textured  median {statistics.median(b)*1e9:.0f} ns  (min {min(b)*1e9:.0f}, max {max(b)*1e9:.0f})")
+    print(f"  ratio textured/plain: median of the paired ratios {statistics.median(ratios):.3f} "
+          f"(min {min(ratios):.3f}, max {max(ratios):.3f}); ratio of medians {statistics.median(b)/statistics.median(a):.3f}")
+    print(f"  extension rays per path: plain {rpp[0]:.3f}, textured {rpp[1]:.3f} (equal means equal path lengths)")
+    print(f"  seconds per ray textured/plain: median of the paired ratios {statistics.median(ray_ratios):.3f} "
+          f"(min {min(ray_ratios):.3f}, max {max(ray_ratios):.3f})")
 
 
 # --- sampling --------------------------------------------------------------------------------------
@@ -365,7 +391,7 @@ def sampling(args):
 
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh", "instances"])
+ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh", "instances", "textures"])
 ap.add_argument("--runs", type=int, default=5)
 ap.add_argument("--spp", type=int, default=64)
 ap.add_argument("--bin", default=BIN, help="the rendeq binary (default: build/rendeq)")
@@ -389,4 +415,4 @@ if a.what in ("mesh", "instances"):
     import bench_mesh
     (bench_mesh.mesh if a.what == "mesh" else bench_mesh.instances)(a, BIN)
 else:
-    {"speed": speed, "effects": effects, "mpi": mpi, "sampling": sampling}[a.what](a)
+    {"speed": speed, "effects": effects, "mpi": mpi, "sampling": sampling, "textures": textures}[a.what](a)

@@ -324,3 +324,18 @@ TEST_CASE("MTL map_Kd, map_Ks, map_Ns: textures of the BRDF's mapped parameters,
   e = error("newmtl m\nKd 0.5 0.5 0.5\nmap_Kd kd.exr\n");
   CHECK(e.find("/shapes/0: material 'm' is textured but this shape has no texture coordinates") != std::string::npos);
 }
+
+TEST_CASE("texel-centre check catches a lookup with centres at i/w (a broken variant)", "[texture]") {
+  // The broken lookup: x = s w (no half-texel shift), repeat wrap; the centre test above must reject it.
+  const Image im = quad_image(Color(1, 0, 0), Color(0, 1, 0), Color(0, 0, 1), Color(1, 1, 1));
+  auto broken = [&](Vec2 st) {
+    const float x = st.x * 2.f, y = (1.f - st.y) * 2.f;
+    const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    const float fx = x - float(x0), fy = y - float(y0);
+    auto at = [&](int i, int j) { return im.at(((i % 2) + 2) % 2, ((j % 2) + 2) % 2); };
+    return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) + fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+  };
+  const Color good = bilinear(im, Vec2(0.25f, 0.75f), TextureWrap::kRepeat), bad = broken(Vec2(0.25f, 0.75f));
+  CHECK(glm::length(good - Color(1, 0, 0)) < 1e-6f);
+  CHECK(glm::length(bad - Color(1, 0, 0)) > 0.1f);  // would fail the texel-centre check
+}

@@ -36,9 +36,9 @@ struct Loader {
     std::string key;
     Texture tex;
   };
-  std::map<std::pair<std::string, bool>, std::shared_ptr<const Image>> images;
+  std::map<std::pair<std::string, bool>, std::shared_ptr<const TextureImage>> images;
   Texture parse_texture(const Node& v);
-  std::shared_ptr<const Image> texture_image(const fs::path& p, bool srgb, const std::function<void(const std::string&)>& err);
+  std::shared_ptr<const TextureImage> texture_image(const fs::path& p, bool srgb, const std::function<void(const std::string&)>& err);
   Material textured_material(const std::string& type, const Params& p, const std::vector<TextureUse>& uses,
                              const std::string& where);
   // An MTL material's BRDF with its map_Kd, map_Ks, map_Ns lines (those of material `name` in `lines`).

@@ -19,10 +19,10 @@ float srgb_to_linear(float v) {
 
 namespace {
 
+// An index in [-1, n] (after fold) wrapped into [0, n): no integer division.
 int wrap_index(int i, int n, TextureWrap wrap) {
   if (wrap == TextureWrap::kClamp) return std::clamp(i, 0, n - 1);
-  i %= n;
-  return i < 0 ? i + n : i;
+  return i < 0 ? i + n : i >= n ? i - n : i;
 }
 
 // The lookup coordinate folded into [0, 1] (repeat: its fractional part, exact in floating point;
@@ -32,9 +32,7 @@ float fold(float s, TextureWrap wrap) {
   return wrap == TextureWrap::kClamp ? std::clamp(s, 0.f, 1.f) : s - std::floor(s);
 }
 
-}  // namespace
-
-Color bilinear(const Image& im, Vec2 st, TextureWrap wrap) {
+template <class Im> Color bilinear_of(const Im& im, Vec2 st, TextureWrap wrap) {
   const float x = fold(st.x, wrap) * float(im.width) - 0.5f;
   const float y = (1.f - fold(st.y, wrap)) * float(im.height) - 0.5f;
   const float x0f = std::floor(x), y0f = std::floor(y);
@@ -45,6 +43,11 @@ Color bilinear(const Image& im, Vec2 st, TextureWrap wrap) {
   return (1.f - fy) * ((1.f - fx) * im.at(xa, ya) + fx * im.at(xb, ya)) +
          fy * ((1.f - fx) * im.at(xa, yb) + fx * im.at(xb, yb));
 }
+
+}  // namespace
+
+Color bilinear(const TextureImage& im, Vec2 st, TextureWrap wrap) { return bilinear_of(im, st, wrap); }
+Color bilinear(const Image& im, Vec2 st, TextureWrap wrap) { return bilinear_of(im, st, wrap); }
 
 Color Texture::eval(Vec2 st) const {
   st *= scale;
@@ -60,20 +63,21 @@ void Texture::range(Color& lo, Color& hi) const {
     return;
   }
   lo = Color(kInf), hi = Color(-kInf);
-  for (const Color& c : image->px) lo = glm::min(lo, c), hi = glm::max(hi, c);
+  for (int y = 0; y < image->height; ++y)
+    for (int x = 0; x < image->width; ++x) lo = glm::min(lo, image->at(x, y)), hi = glm::max(hi, image->at(x, y));
   lo *= factor, hi *= factor;
 }
 
 Bsdf MaterialTextures::at(Vec2 st) const {
-  std::array<Color, 16> v;
-  std::copy(base.begin(), base.end(), v.begin());
+  Color v[16];
+  std::copy(base.begin(), base.end(), v);
   for (const TextureBinding& b : bindings) {
     Color c = b.tex.eval(st);
     if (b.scalar) c = Color((c.x + c.y + c.z) * (1.f / 3.f));
     v[b.slot] = glm::clamp(c, b.lo, b.hi);
   }
   try {
-    return build(v.data());
+    return build(v);
   } catch (const ParamError&) {
     return fallback;
   }
@@ -91,7 +95,7 @@ std::string stb_reason() {
 }
 
 // PNG, JPEG, BMP, TGA, HDR ... by stb_image, 3 channels (grey is copied, alpha dropped).
-Image decode_stb(const std::string& bytes, bool srgb) {
+TextureImage decode_stb(const std::string& bytes, bool srgb) {
   const auto* buf = reinterpret_cast<const stbi_uc*>(bytes.data());
   const int len = int(bytes.size());
   int w = 0, h = 0, comp = 0;
@@ -101,29 +105,32 @@ Image decode_stb(const std::string& bytes, bool srgb) {
   if (std::uint64_t(w) * std::uint64_t(h) > kMaxImageTexels)
     throw ImageInputError("has " + std::to_string(w) + "x" + std::to_string(h) + " texels, more than the limit of " +
                           std::to_string(kMaxImageTexels));
-  Image im(w, h);
+  TextureImage im;
+  im.width = w, im.height = h;
   const std::size_t n = std::size_t(w) * std::size_t(h);
   auto truncated = [&] { return ImageInputError("cannot be decoded, truncated or corrupt (stb_image: " + stb_reason() + ")"); };
   if (stbi_is_hdr_from_memory(buf, len)) {
     std::unique_ptr<float, StbFree> d(stbi_loadf_from_memory(buf, len, &w, &h, &comp, 3));
     if (!d) throw truncated();
-    for (std::size_t i = 0; i < n; ++i) im.px[i] = Color(d.get()[3 * i], d.get()[3 * i + 1], d.get()[3 * i + 2]);
+    im.linear.resize(n);
+    for (std::size_t i = 0; i < n; ++i) im.linear[i] = Color(d.get()[3 * i], d.get()[3 * i + 1], d.get()[3 * i + 2]);
   } else if (stbi_is_16_bit_from_memory(buf, len)) {
     std::unique_ptr<stbi_us, StbFree> d(stbi_load_16_from_memory(buf, len, &w, &h, &comp, 3));
     if (!d) throw truncated();
+    im.linear.resize(n);
     for (std::size_t i = 0; i < 3 * n; ++i) {
       const float c = float(d.get()[i]) / 65535.f;
-      im.px[i / 3][int(i % 3)] = srgb ? srgb_to_linear(c) : c;
+      im.linear[i / 3][int(i % 3)] = srgb ? srgb_to_linear(c) : c;
     }
   } else {
     std::unique_ptr<stbi_uc, StbFree> d(stbi_load_from_memory(buf, len, &w, &h, &comp, 3));
     if (!d) throw truncated();
-    std::array<float, 256> lut;
-    for (int c = 0; c < 256; ++c) lut[std::size_t(c)] = srgb ? srgb_to_linear(float(c) / 255.f) : float(c) / 255.f;
-    for (std::size_t i = 0; i < 3 * n; ++i) im.px[i / 3][int(i % 3)] = lut[d.get()[i]];
+    for (int c = 0; c < 256; ++c) im.lut[std::size_t(c)] = srgb ? srgb_to_linear(float(c) / 255.f) : float(c) / 255.f;
+    im.codes.assign(d.get(), d.get() + 3 * n);
+    return im;  // codes: finite and non-negative by construction
   }
   for (std::size_t i = 0; i < n; ++i)
-    if (!is_finite(im.px[i]) || im.px[i].x < 0.f || im.px[i].y < 0.f || im.px[i].z < 0.f)
+    if (!is_finite(im.linear[i]) || im.linear[i].x < 0.f || im.linear[i].y < 0.f || im.linear[i].z < 0.f)
       throw ImageInputError("texel (" + std::to_string(i % std::size_t(w)) + ", " + std::to_string(i / std::size_t(w)) +
                             ") (column, row from the top-left) is not a finite non-negative colour");
   return im;
@@ -131,7 +138,7 @@ Image decode_stb(const std::string& bytes, bool srgb) {
 
 }  // namespace
 
-std::shared_ptr<const Image> read_texture_image(const std::string& path, bool srgb) {
+std::shared_ptr<const TextureImage> read_texture_image(const std::string& path, bool srgb) {
   std::string bytes;
   try {
     bytes = read_input_file(path, kMaxImageBytes, "an image");
@@ -140,11 +147,15 @@ std::shared_ptr<const Image> read_texture_image(const std::string& path, bool sr
   }
   if (bytes.empty()) throw ImageInputError("is empty (0 bytes)");
   // OpenEXR's magic number 20000630 [OpenEXR file layout, "Magic Number"]: the EXR reader.
-  if (bytes.size() >= 4 && bytes.compare(0, 4, "\x76\x2f\x31\x01") == 0)
-    return std::make_shared<const Image>(read_exr_input(path));
+  if (bytes.size() >= 4 && bytes.compare(0, 4, "\x76\x2f\x31\x01") == 0) {
+    Image exr = read_exr_input(path);
+    TextureImage im;
+    im.width = exr.width, im.height = exr.height, im.linear = std::move(exr.px);
+    return std::make_shared<const TextureImage>(std::move(im));
+  }
   if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
     throw ImageInputError("is too large for stb_image (2 GiB)");
-  return std::make_shared<const Image>(decode_stb(bytes, srgb));
+  return std::make_shared<const TextureImage>(decode_stb(bytes, srgb));
 }
 
 }  // namespace rendeq

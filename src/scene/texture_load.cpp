@@ -1,5 +1,6 @@
 // Textures in the scene file (docs/scene-format.md, "Textures"): parsing a parameter's texture, reading
 // its image once per file, binding textures to a BRDF's parameters and checking their value ranges.
+#include <cctype>
 #include <cmath>
 #include <sstream>
 #include "rendeq/io/exr_read.hpp"
@@ -98,7 +99,7 @@ Material bind(const Params& p, const std::vector<Loader::TextureUse>& uses, cons
 
 }  // namespace
 
-std::shared_ptr<const Image> Loader::texture_image(const fs::path& p, bool srgb,
+std::shared_ptr<const TextureImage> Loader::texture_image(const fs::path& p, bool srgb,
                                                    const std::function<void(const std::string&)>& err) {
   auto key = std::make_pair(p.string(), srgb);
   if (auto it = images.find(key); it != images.end()) return it->second;
@@ -168,9 +169,15 @@ void Loader::check_shape_uvs(const Node& s, std::size_t first_mesh) {
     if (!m.uv.empty()) continue;
     for (std::uint32_t id : m.material) {
       const Material& mat = scene.materials[id];
-      if (mat.textures && mat.textures->needs_uv)
-        s.error("material '" + shown(mat.name) + "' is textured but this shape has no texture coordinates" +
-                (s.has("file") ? " (its OBJ needs a 'vt' on every face)" : " (a triangles shape has none; use a quad, box, sphere or an OBJ mesh with vt)"));
+      if (!mat.textures || !mat.textures->needs_uv) continue;
+      std::string why = " (a triangles shape has none; use a quad, box, sphere or an OBJ mesh with vt)";
+      if (s.has("file")) {
+        std::string ext = fs::path(s["file"].string()).extension().string();
+        for (char& c : ext) c = char(std::tolower((unsigned char)c));
+        why = ext == ".obj" ? " (its OBJ needs a 'vt' on every face)"
+                            : " (rendeq reads texture coordinates from .obj files only, not from " + shown(ext.empty() ? "this" : ext) + " files)";
+      }
+      s.error("material '" + shown(mat.name) + "' is textured but this shape has no texture coordinates" + why);
     }
   }
 }

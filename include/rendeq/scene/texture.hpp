@@ -2,6 +2,8 @@
 // Textures of BRDF parameters (docs/scene-format.md, "Textures"; filtering: docs/textures.md):
 // an image (bilinear, repeat or clamp wrap) or a procedural checkerboard, looked up at a hit's
 // texture coordinates st, and a material's bindings of textures to its BRDF's parameters.
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -17,10 +19,27 @@ float srgb_to_linear(float v);
 
 enum class TextureWrap { kRepeat, kClamp };
 
+// The texels of an image texture: 8-bit images keep their codes (3 bytes a texel) and decode them
+// through a 256-entry table at lookup, a quarter of the memory of float texels, which keeps a
+// 512 x 512 texture in a core's L2 cache (docs/textures.md, "Speed"); HDR, EXR and 16-bit images
+// keep float texels.
+struct TextureImage {
+  int width = 0, height = 0;
+  std::vector<Color> linear;        // float texels, row-major from the top-left (empty for 8 bits)
+  std::vector<std::uint8_t> codes;  // 8-bit texels, R G B per texel, decoded by lut
+  std::array<float, 256> lut{};
+  Color at(int x, int y) const {
+    const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
+    if (codes.empty()) return linear[i];
+    const std::uint8_t* c = &codes[3 * i];
+    return Color(lut[c[0]], lut[c[1]], lut[c[2]]);
+  }
+};
+
 // One use of a texture: the image (shared by every use of the same file) or a checkerboard, the
 // st scale, the wrap mode and a factor the value is multiplied by (MTL: map_Kd times Kd).
 struct Texture {
-  std::shared_ptr<const Image> image;  // null: the checkerboard
+  std::shared_ptr<const TextureImage> image;  // null: the checkerboard
   Color check_a{0.f}, check_b{1.f};    // checkerboard: a where floor(s) + floor(t) is even, else b
   Vec2 scale{1.f};                     // st is multiplied by this before the lookup
   TextureWrap wrap = TextureWrap::kRepeat;
@@ -35,6 +54,7 @@ struct Texture {
 // Bilinear interpolation of image texels at (s, t) [pbrt-v4, sec. 10.4.3, "Image Texture Evaluation"]:
 // texel (i, j) (column, row from the top) has its centre at s = (i + 0.5)/w, t = 1 - (j + 0.5)/h
 // (t = 0 is the bottom edge, as OBJ's vt), weights (1 - fx, fx) x (1 - fy, fy).
+Color bilinear(const TextureImage& im, Vec2 st, TextureWrap wrap);
 Color bilinear(const Image& im, Vec2 st, TextureWrap wrap);
 
 // A texture bound to a parameter of a material's BRDF.
@@ -64,6 +84,6 @@ template <class T> Bsdf build_bsdf_from_values(const Color* v) { return T::from_
 // io/exr_read.hpp. 8-bit and 16-bit images are decoded from sRGB to linear unless `srgb` is false
 // (then code / max code); HDR and EXR are linear. Throws ImageInputError (io/exr_read.hpp) naming
 // the problem: missing or unreadable file, not an image, truncated, 0x0, non-finite texel.
-std::shared_ptr<const Image> read_texture_image(const std::string& path, bool srgb);
+std::shared_ptr<const TextureImage> read_texture_image(const std::string& path, bool srgb);
 
 }  // namespace rendeq
