@@ -4,6 +4,7 @@
 // map's mean. Statistical checks: block z-tests at family-wise 1 % (Sidak over the blocks).
 #include <catch2/catch.hpp>
 #include "cli_support.hpp"
+#include "rendeq/integrators/local.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/envmap.hpp"
 #include "rendeq/scene/loader.hpp"
@@ -133,4 +134,24 @@ TEST_CASE("bdpt and path agree under a peaky environment map", "[envmap][render]
   CHECK(z.z < z_threshold(sidak(0.01, 48)));
   CHECK(p.stats.nan_samples == 0);
   CHECK(b.stats.nan_samples == 0);
+}
+
+TEST_CASE("local models: the map is the background and its mean the ambient light", "[envmap][local]") {
+  // The upper half of the map (1, 2, 4), the lower half 0: mean (0.5, 1, 2). A Lambert sphere of
+  // albedo 0.8 lit by the ambient term alone shows kd l_a = 0.8 (0.5, 1, 2); rays that miss show the map.
+  TempDir d("envmap-local");
+  Image half(16, 8);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 16; ++x) half.at(x, y) = Color(1.f, 2.f, 4.f);
+  write_exr(d.path("half.exr"), {{"", &half}});
+  auto s = load_in(d, furnace_scene(R"({"type": "environment", "file": "half.exr"})"));
+  RenderSettings st;
+  st.spp = 1;
+  LocalSettings ls;
+  ls.ambient = LocalAmbient::kEnvironment;
+  const Image im = render_local(*s, st, ls).image;
+  CHECK(im.at(8, 8).x == Approx(0.8 * 0.5).epsilon(1e-5));
+  CHECK(im.at(8, 8).z == Approx(0.8 * 2.0).epsilon(1e-5));
+  CHECK(im.at(0, 0) == Color(0.f));  // the orthographic camera looks along -Z: the horizon, lower row
+  CHECK(im.at(0, 0) == s->environment_map->radiance(Vec3(0, 0, -1)));
 }
