@@ -19,7 +19,10 @@ std::string failures_of(const std::vector<CaseResult>& res) {
 TEMPLATE_LIST_TEST_CASE("every built-in BRDF passes the statistical tests over its grid", "[bsdf][grid]", BsdfTypes) {
   TestOptions opt;  // the documented defaults: 1e5 samples, seed 1, theta_o in {0, 30, 60, 80, 89.9}
   auto res = run_bsdf_tests<TestType>(opt);
-  REQUIRE(res.size() == TestType::test_grid().size() * default_thetas().size());
+  std::size_t cases = 0;  // a non-delta BSDF with transmission is also tested from inside
+  for (const Params& p : TestType::test_grid())
+    cases += case_thetas(TestType::from_params(p).flags(), default_thetas()).size();
+  REQUIRE(res.size() == cases);
   INFO(failures_of(res));
   for (const auto& r : res) CHECK(r.pass());
 }

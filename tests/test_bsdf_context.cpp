@@ -82,7 +82,7 @@ TEST_CASE("bsdf context: masked sampling is the masked mixture's, consistent wit
       for (unsigned mask : lobe_masks()) {
         const BsdfContext ctx{mask};
         INFO("mask " << mask);
-        const bool any = (b.flags() & mask & kAllLobes) && (mask & kReflection);
+        const bool any = (b.flags() & mask & kAllLobes) && (mask & b.flags() & (kReflection | kTransmission));
         int returned = 0;
         for (int i = 0; i < 400; ++i) {
           const Vec3 wo = r.dir();
@@ -94,7 +94,7 @@ TEST_CASE("bsdf context: masked sampling is the masked mixture's, consistent wit
           if (s.is_delta()) continue;
           const float pdf = b.pdf(wo, s.wi, ctx);
           CHECK(s.pdf == Approx(pdf).epsilon(1e-5));
-          const Color w = b.eval(wo, s.wi, ctx) * (s.wi.z / pdf);
+          const Color w = b.eval(wo, s.wi, ctx) * (std::fabs(s.wi.z) / pdf);
           for (int c = 0; c < 3; ++c) CHECK(s.weight[c] == Approx(w[c]).epsilon(1e-4).margin(1e-6));
         }
         if (!any) CHECK(returned == 0);
@@ -140,13 +140,23 @@ TEST_CASE("bsdf context: the masked pdf integrates to the masked sampler's mass"
   });
 }
 
-TEST_CASE("bsdf context: every BRDF of the list reflects and none transmits (yet)", "[bsdf][context]") {
+// A BSDF says in flags() which sides it scatters to: one without kTransmission never samples a
+// direction below the surface, and a transmitting one is tested from below too.
+TEST_CASE("bsdf context: every BSDF of the list reflects or transmits, to the sides its flags name", "[bsdf][context]") {
   for_each_bsdf_type([]<class B>() {
     for (const Params& p : B::test_grid()) {
       const B b = B::from_params(p);
       INFO(B::kName << " " << p.to_string());
-      CHECK((b.flags() & kReflection) != 0u);
-      CHECK((b.flags() & kTransmission) == 0u);
+      CHECK((b.flags() & (kReflection | kTransmission)) != 0u);
+      Pairs r;
+      for (int i = 0; i < 400; ++i) {
+        Vec3 wo = r.dir();
+        if (b.flags() & kTransmission) wo.z = i % 2 ? -wo.z : wo.z;
+        const BsdfSample s = b.sample(wo, r.u(), Vec2(r.u(), r.u()));
+        if (!s) continue;
+        const bool same_side = s.wi.z * wo.z > 0.f;
+        CHECK((same_side ? (b.flags() & kReflection) : (b.flags() & kTransmission)) != 0u);
+      }
     }
   });
 }

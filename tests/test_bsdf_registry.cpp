@@ -118,9 +118,11 @@ TEST_CASE("bsdf registry: the statistical suite and the CLI's brdf-test cover ev
   for_each_bsdf_type([&]<class B>() {
     INFO(B::kName);
     REQUIRE(!B::test_grid().empty());
-    // Every non-delta BRDF adds statistical tests to the family the suite corrects for.
+    // Every non-delta BRDF adds statistical tests to the family the suite corrects for, and so does
+    // a delta BSDF with transmission (its binomial test of the lobe choice).
     const std::size_t n = bsdftest::statistical_test_count<B>(B::test_grid(), bsdftest::default_thetas());
-    CHECK((n > 0) == !(B::from_params(B::test_grid()[0]).flags() & kSpecular));
+    const unsigned flags = B::from_params(B::test_grid()[0]).flags();
+    CHECK((n > 0) == (!(flags & kSpecular) || (flags & kTransmission) != 0u));
     // brdf-test knows it by name (one angle, the fewest samples: a smoke test, not the statistics).
     std::string out;
     const int rc = run_command(std::string(RENDEQ_BINARY) + " brdf-test --brdf " + std::string(B::kName) +

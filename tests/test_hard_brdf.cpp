@@ -167,7 +167,7 @@ TEST_CASE("every BRDF of the list stays finite at grazing and degenerate directi
           CHECK(std::isfinite(e.pdf));
           CHECK(std::min({e.f.x, e.f.y, e.f.z}) >= 0.f);
           CHECK(e.pdf >= 0.f);
-          if (wi.z < 0.f) CHECK((is_black(e.f) && e.pdf == 0.f));  // reflection only
+          if (wi.z < 0.f && !(b.flags() & kTransmission)) CHECK((is_black(e.f) && e.pdf == 0.f));  // reflection only
         }
         pcg32 rng(11);
         for (int i = 0; i < 2000; ++i) {
@@ -175,7 +175,7 @@ TEST_CASE("every BRDF of the list stays finite at grazing and degenerate directi
           if (!s) continue;
           CHECK(is_finite(s.weight));
           CHECK(std::min({s.weight.x, s.weight.y, s.weight.z}) >= 0.f);
-          CHECK(s.wi.z > 0.f);
+          if (!(b.flags() & kTransmission)) CHECK(s.wi.z > 0.f);
           CHECK(std::isfinite(s.pdf));
         }
       }

@@ -84,7 +84,8 @@ Histogram sample_histogram(Case& c) {
   const BrdfView& b = c.b;
   const Vec3& wo = c.wo;
   const TestOptions& opt = c.opt;
-  Chart chart = Chart::make(wo, b.lobe_axis(wo), b.half_vector_lobe());
+  const bool transmits = b.flags() & kTransmission;
+  Chart chart = Chart::make(wo, b.lobe_axis(wo), b.half_vector_lobe(), transmits ? b.relative_ior().value_or(0.0) : 0.0);
   std::uint64_t bad_pdf = 0;
   Density density = [&](double s, double phi) -> double {
     Vec3 wi;
@@ -97,7 +98,7 @@ Histogram sample_histogram(Case& c) {
     }
     return p * jac;
   };
-  Histogram h = make_histogram(density, opt.rings, opt.sectors, opt.samples);
+  Histogram h = make_histogram(density, opt.rings, opt.sectors, opt.samples, chart.eta > 0.0);
   if (bad_pdf) {
     r.bad_values += bad_pdf;
     c.fail("finite");
@@ -196,7 +197,10 @@ void draw_albedo(Case& c, pcg32& rng, std::uint64_t count, AlbedoEstimate& a) {
   for (std::uint64_t i = 0; i < count; ++i) {
     float ul = next_float(rng);
     Vec2 u(next_float(rng), next_float(rng));
-    BsdfSample s = c.b.sample(c.wo, ul, u);
+    // A BSDF with transmission: the importance weights, whose albedo is that of power (the
+    // radiance weights of refraction carry (eta_o / eta_i)^2, above 1 from inside) [Veach 1997, sec. 5.2].
+    const bool transmits = c.b.flags() & kTransmission;
+    BsdfSample s = c.b.sample(c.wo, ul, u, transmits ? TransportMode::kImportance : TransportMode::kRadiance);
     if (!s) continue;
     DVec3 w(s.weight);
     if (!is_finite(s.weight) || w.x < 0.0 || w.y < 0.0 || w.z < 0.0) {
@@ -258,8 +262,9 @@ void check_reciprocity(Case& c) {
   for (int i = 0; i < c.opt.reciprocity_pairs; ++i) {
     float ul = next_float(rng);
     Vec2 u(next_float(rng), next_float(rng));
+    const bool transmits = b.flags() & kTransmission;
     Vec3 wi = warp::uniform_sphere(u);
-    wi.z = std::fabs(wi.z);
+    if (!transmits) wi.z = std::fabs(wi.z);
     if (i & 1) {
       BsdfSample s = b.sample(wo, ul, Vec2(next_float(rng), next_float(rng)));
       if (s) wi = s.wi;
@@ -275,8 +280,16 @@ void check_reciprocity(Case& c) {
       ++r.unsampled_support;
       c.fail("support");
     }
-    // Helmholtz reciprocity f(wo, wi) = f(wi, wo) [Veach 1997, sec. 6.2].
-    for (int k = 0; k < 3; ++k) r.reciprocity_error = std::max(r.reciprocity_error, rel_diff(f1[k], f2[k]));
+    // Helmholtz reciprocity f(wo, wi) = f(wi, wo) [Veach 1997, sec. 6.2]; with transmission the
+    // generalised f(wo, wi) / eta_o^2 = f(wi, wo) / eta_i^2, eta_x the index on x's side [eq. 6.5].
+    double s1 = 1.0, s2 = 1.0;
+    if (transmits && double(wi.z) * double(wo.z) < 0.0) {
+      const double eta = b.relative_ior().value_or(1.0);
+      const double eta_o = wo.z > 0.f ? 1.0 : eta, eta_i = wi.z > 0.f ? 1.0 : eta;
+      s1 = 1.0 / (eta_o * eta_o), s2 = 1.0 / (eta_i * eta_i);
+    }
+    for (int k = 0; k < 3; ++k)
+      r.reciprocity_error = std::max(r.reciprocity_error, rel_diff(f1[k] * s1, f2[k] * s2));
   }
   if (r.reciprocity_error > kReciprocityTol) c.fail("reciprocity");
 }
@@ -294,7 +307,9 @@ CaseResult run_case(const BrdfView& b, const std::string& params_label, double t
   const std::size_t family = opt.family_size ? opt.family_size : suite_test_count();
   Case c{b, wo, theta_deg, opt, case_seed, sidak_level(kAlpha, family), r};
   r.reference = b.reference_albedo(wo);
-  if (b.flags() & kSpecular) {
+  if ((b.flags() & kSpecular) && (b.flags() & kTransmission)) {
+    check_delta_transmission(b, wo, case_seed, c.level, r);
+  } else if (b.flags() & kSpecular) {
     check_delta(c);
   } else {
     const Histogram h = sample_histogram(c);
@@ -313,11 +328,12 @@ std::vector<CaseResult> run_grid(const std::vector<const BrdfView*>& instances, 
   TestOptions o = opt;
   if (!o.family_size) o.family_size = suite_test_count();
   struct Job {
-    std::size_t param, theta;
+    std::size_t param;
+    double theta;
   };
   std::vector<Job> jobs;
   for (std::size_t p = 0; p < instances.size(); ++p)
-    for (std::size_t t = 0; t < o.thetas_deg.size(); ++t) jobs.push_back({p, t});
+    for (double t : case_thetas(instances[p]->flags(), o.thetas_deg)) jobs.push_back({p, t});
   std::vector<CaseResult> out(jobs.size());
   auto one = [&](std::size_t j) {
     const Job& job = jobs[j];
@@ -325,8 +341,8 @@ std::vector<CaseResult> run_grid(const std::vector<const BrdfView*>& instances, 
     const std::string& label = labels[job.param];
     // The seed depends on the BRDF, the parameters and theta_o, not on the position in a filtered run.
     std::uint64_t seed = mix64(o.seed ^ mix64(name_hash(b.name()) ^ mix64(name_hash(label) + name_hash(
-        std::to_string(o.thetas_deg[job.theta])))));
-    out[j] = run_case(b, label, o.thetas_deg[job.theta], o, seed);
+        std::to_string(job.theta)))));
+    out[j] = run_case(b, label, job.theta, o, seed);
   };
   if (o.parallel)
     tbb::parallel_for(std::size_t(0), jobs.size(), one);

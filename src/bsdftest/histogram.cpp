@@ -9,11 +9,12 @@
 
 namespace rendeq::bsdftest {
 
-Chart Chart::make(const Vec3& wo, const Vec3& axis, bool half_vector) {
+Chart Chart::make(const Vec3& wo, const Vec3& axis, bool half_vector, double eta) {
   Chart c;
   c.wo = glm::normalize(DVec3(wo));
   c.axis = glm::normalize(DVec3(axis));
   c.half_vector = half_vector;
+  c.eta = half_vector ? eta : 0.0;
   // Orthonormal basis around the axis [Duff et al. 2017, "Building an Orthonormal Basis, Revisited", listing 3].
   const DVec3& n = c.axis;
   double sign = std::copysign(1.0, n.z), a = -1.0 / (sign + n.z), b = n.x * n.y * a;
@@ -24,7 +25,16 @@ Chart Chart::make(const Vec3& wo, const Vec3& axis, bool half_vector) {
 
 bool Chart::coords(const Vec3& wi, double& s, double& phi) const {
   DVec3 d = glm::normalize(DVec3(wi));
-  if (half_vector) {
+  if (half_vector && eta > 0.0) {  // both sides (the chart's comment in testing.hpp)
+    const bool reflect = d.z * wo.z > 0.0;
+    const double etap = reflect ? 1.0 : wo.z > 0.0 ? eta : 1.0 / eta;
+    DVec3 h = etap * d + wo;
+    const double len = glm::length(h);
+    if (!(len > 1e-300)) return false;
+    h /= len;
+    if (h.z < 0.0) h = -h;
+    d = reflect ? h : -h;
+  } else if (half_vector) {
     DVec3 h = wo + d;
     double len = glm::length(h);
     if (!(len > 1e-300)) return false;
@@ -47,6 +57,7 @@ bool Chart::direction(double s, double phi, Vec3& wi, double& jacobian) const {
     jacobian = 1.0;
     return true;
   }
+  if (eta > 0.0) return dielectric_direction(v, wi, jacobian);
   double d = glm::dot(wo, v);
   if (!(d > 0.0)) return false;
   // wi = 2 (wo.h) h - wo, d(omega_i) = 4 (wo.h) d(omega_h) [Walter et al. 2007, eq. 14]
@@ -54,6 +65,33 @@ bool Chart::direction(double s, double phi, Vec3& wi, double& jacobian) const {
   wi = Vec3(glm::normalize(w));
   jacobian = 4.0 * d;
   return true;
+}
+
+// The two-sided chart's point v: reflection about h = v (v.z >= 0) or refraction about h = -v.
+bool Chart::dielectric_direction(const DVec3& v, Vec3& wi, double& jacobian) const {
+  const bool reflect = v.z >= 0.0;
+  const DVec3 h = reflect ? v : -v;
+  const double dwo = glm::dot(wo, h);
+  if (!(dwo * wo.z > 0.0)) return false;  // a back-facing microfacet
+  DVec3 w;
+  if (reflect) {
+    w = 2.0 * dwo * h - wo;  // [Walter et al. 2007, eq. 13]
+    if (!(w.z * wo.z > 0.0)) return false;
+    jacobian = 4.0 * std::fabs(dwo);
+  } else {
+    // Refraction about h [Walter et al. 2007, eq. 40; pbrt-v4, sec. 9.5.1].
+    double c = dwo, e = wo.z > 0.0 ? eta : 1.0 / eta;
+    DVec3 n = h;
+    if (c < 0.0) c = -c, n = -n;
+    const double sin2_t = std::max(0.0, 1.0 - c * c) / (e * e);
+    if (sin2_t >= 1.0) return false;
+    w = -wo / e + (c / e - std::sqrt(1.0 - sin2_t)) * n;
+    if (!(w.z * wo.z < 0.0)) return false;
+    const double dwi = glm::dot(w, h), den = dwi + dwo / e;
+    jacobian = den * den / std::fabs(dwi);
+  }
+  wi = Vec3(glm::normalize(w));
+  return std::isfinite(jacobian);
 }
 
 namespace {
@@ -186,18 +224,27 @@ double integrate_cell(const Density& f, const std::vector<double>& x_cuts, doubl
   return value + done_value;
 }
 
-Histogram make_histogram(const Density& density, int rings, int sectors, std::uint64_t samples) {
+Histogram make_histogram(const Density& density, int rings, int sectors, std::uint64_t samples, bool two_sided) {
   Histogram h;
   h.rings = rings;
   h.sectors = sectors;
   // Radial marginal of the mass on a fine grid, log-spaced in s from 2e-10 to 2 (lobes up to
   // exponents ~1e9 are resolved): 4-point Gauss-Legendre in s, 64-point periodic trapezoid in phi.
-  constexpr int kFine = 200, kPhi = 64;
+  // Two-sided (the chart of a BSDF with transmission, whose refracted lobe peaks at s = 2): log-spaced
+  // from 1e-10 to 1 and mirrored about s = 1, so both poles are resolved alike.
+  const int kFine = two_sided ? 400 : 200;
+  constexpr int kPhi = 64;
   constexpr std::array<double, 4> gx{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
   constexpr std::array<double, 4> gw{0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
   std::vector<double> fine_edges(kFine + 1), cdf(kFine + 1, 0.0);
   fine_edges[0] = 0.0;
-  for (int k = 1; k <= kFine; ++k) fine_edges[k] = 2.0 * std::pow(10.0, -10.0 * (1.0 - double(k) / kFine));
+  if (!two_sided) {
+    for (int k = 1; k <= kFine; ++k) fine_edges[k] = 2.0 * std::pow(10.0, -10.0 * (1.0 - double(k) / kFine));
+  } else {
+    const int half = kFine / 2;
+    for (int k = 1; k <= half; ++k) fine_edges[k] = std::pow(10.0, -10.0 * (1.0 - double(k) / half));
+    for (int k = 1; k <= half; ++k) fine_edges[half + k] = 2.0 - fine_edges[half - k];
+  }
   for (int k = 1; k <= kFine; ++k) {
     double a = fine_edges[k - 1], b = fine_edges[k], m = 0.0;
     for (int i = 0; i < 4; ++i) {

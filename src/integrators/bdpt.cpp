@@ -129,9 +129,8 @@ class Connector {
   }
 
   float bsdf_pdf(const Vertex& v, const Vec3& wi) const {
-    if (glm::dot(wi, v.ng) <= 0.f) return 0.f;
-    const Vec3 wo_l = v.frame.to_local(v.wo), wi_l = v.frame.to_local(wi);
-    if (wo_l.z <= 0.f || wi_l.z <= 0.f) return 0.f;
+    Vec3 wo_l, wi_l;
+    if (!local_pair(v, v.wo, wi, wo_l, wi_l)) return 0.f;
     return std::visit([&](const auto& b) { return b.pdf(wo_l, wi_l); }, scene_.materials[v.material].bsdf);
   }
 
@@ -157,6 +156,14 @@ std::size_t bdpt_bytes_per_thread() { return 2 * bdpt::kMaxVertices * sizeof(bdp
 
 std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k) {
   std::vector<std::string> w;
+  if (k == IntegratorKind::kLocal)
+    for (const Material& m : scene.materials) {
+      const unsigned flags = std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf);
+      if (flags & kTransmission)
+        w.push_back(scene.path + ": material '" + m.name + "' (" + std::string(bsdf_name(m.bsdf)) + ") transmits: " +
+                    "the local models have no transmission and light it as its Fresnel reflection at normal " +
+                    "incidence only (docs/local-models.md, \"The lighting models\")");
+    }
   if (k != IntegratorKind::kLightTrace) return w;
   for (const Material& m : scene.materials) {
     const unsigned flags = std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf);

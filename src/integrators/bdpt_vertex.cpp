@@ -14,15 +14,23 @@ float to_area(float pdf_solid_angle, const Vertex& from, const Vertex& to) {
   return std::isfinite(p) ? p : 0.f;
 }
 
+bool local_pair(const Vertex& v, const Vec3& wo, const Vec3& wi, Vec3& wo_l, Vec3& wi_l) {
+  wo_l = v.frame.to_local(wo), wi_l = v.frame.to_local(wi);
+  const float go = glm::dot(wo, v.ng), gi = glm::dot(wi, v.ng);
+  if (v.transmits) return go * wo_l.z > 0.f && gi * wi_l.z > 0.f;
+  return go > 0.f && gi > 0.f && wo_l.z > 0.f && wi_l.z > 0.f;
+}
+
 Color surface_f(const Scene& scene, const Vertex& v, const Vec3& wi, TransportMode mode) {
-  if (glm::dot(wi, v.ng) <= 0.f) return Color(0.f);  // reflection only, on the side of wo
-  const Vec3 wo_l = v.frame.to_local(v.wo), wi_l = v.frame.to_local(wi);
-  if (wo_l.z <= 0.f || wi_l.z <= 0.f) return Color(0.f);
-  Color f = std::visit([&](const auto& b) { return b.eval(wo_l, wi_l); }, scene.materials[v.material].bsdf);
+  Vec3 wo_l, wi_l;
+  if (!local_pair(v, v.wo, wi, wo_l, wi_l)) return Color(0.f);
+  // The mode: a BTDF scales radiance by eta^2 and importance not [Veach 1997, sec. 5.2].
+  const BsdfContext ctx{kAllFlags, mode};
+  Color f = std::visit([&](const auto& b) { return b.eval(wo_l, wi_l, ctx); }, scene.materials[v.material].bsdf);
   if (mode == TransportMode::kImportance) {
-    const float den = std::fabs(glm::dot(v.wo, v.ng)) * wi_l.z;
+    const float den = std::fabs(glm::dot(v.wo, v.ng)) * std::fabs(wi_l.z);
     if (!(den > 0.f)) return Color(0.f);
-    f *= wo_l.z * std::fabs(glm::dot(wi, v.ng)) / den;
+    f *= std::fabs(wo_l.z) * std::fabs(glm::dot(wi, v.ng)) / den;
   }
   return f;
 }
@@ -94,9 +102,8 @@ float pdf(const Scene& scene, const Vertex* prev, const Vertex& v, const Vertex&
     case Vertex::Kind::kSurface: break;
   }
   const Vec3 wp = prev ? glm::normalize(prev->p - v.p) : v.wo;
-  if (glm::dot(wn, v.ng) <= 0.f || glm::dot(wp, v.ng) <= 0.f) return 0.f;
-  const Vec3 wo_l = v.frame.to_local(wp), wi_l = v.frame.to_local(wn);
-  if (wo_l.z <= 0.f || wi_l.z <= 0.f) return 0.f;
+  Vec3 wo_l, wi_l;
+  if (!local_pair(v, wp, wn, wo_l, wi_l)) return 0.f;
   const float p = std::visit([&](const auto& b) { return b.pdf(wo_l, wi_l); }, scene.materials[v.material].bsdf);
   return to_area(p, v, next);
 }

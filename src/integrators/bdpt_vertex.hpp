@@ -14,11 +14,12 @@ struct Vertex {
   enum class Kind : std::uint8_t { kCamera, kLight, kSurface };
   Kind kind = Kind::kSurface;
   bool delta = false;  // surface: left by a delta lobe; camera: orthographic (a delta direction)
+  bool transmits = false;  // surface: its BSDF transmits, so ng and frame are the front face's (not flipped to wo)
   Vec3 p{0.f}, p_err{0.f};
-  Vec3 ng{0.f};  // surface: geometric normal on the side of wo; light: emitting normal (0: point light)
+  Vec3 ng{0.f};  // surface: geometric normal on the side of wo (transmits: the front face's); light: emitting normal (0: point light)
   Vec3 ng_front{0.f};  // surface: the front-face normal (the emission side of an area light)
   Vec3 wo{0.f};  // surface: unit direction towards the previous vertex of its subpath
-  Frame frame{};  // surface: shading frame flipped to the side of wo
+  Frame frame{};  // surface: shading frame flipped to the side of wo (transmits: the front face's, wo.z < 0 inside)
   Color beta{0.f};
   float pdf_fwd = 0.f, pdf_rev = 0.f;
   std::uint32_t material = 0;
@@ -32,6 +33,11 @@ struct Vertex {
 // Solid-angle density at `from` towards `to` converted to area density at `to`: p cos_to / d^2
 // [Veach 1997, eq. 8.10]; no cosine for a point (camera, point light).
 float to_area(float pdf_solid_angle, const Vertex& from, const Vertex& to);
+
+// The local directions of wo and wi at the surface vertex v, and whether its BSDF can scatter between
+// them: each on the same side of the geometric and of the shading surface (no leak through a tilted
+// shading normal; docs/robustness.md, "Shading normals"), both on wo's side unless it transmits.
+bool local_pair(const Vertex& v, const Vec3& wo, const Vec3& wi, Vec3& wo_l, Vec3& wi_l);
 
 // f (no cosine) at a surface vertex from its wo to direction `wi`, zero across the geometric
 // surface; for light subpaths (importance) with the shading-normal correction

@@ -16,16 +16,20 @@ constexpr float kMaxSurvival = 0.95f;
 constexpr int kRouletteStartBounce = 1;
 
 // The surface vertex of a hit reached along `ray`; false if the ray meets it edge-on.
-bool make_surface_vertex(const SurfaceHit& hit, const Ray& ray, const Color& beta, Vertex& v) {
+// A BSDF with transmission keeps the front face's frame (bsdf/dielectric.hpp: wo.z < 0 is inside).
+bool make_surface_vertex(const Scene& scene, const SurfaceHit& hit, const Ray& ray, const Color& beta, Vertex& v) {
   const Vec3 wo = -ray.d;
   const float side = glm::dot(hit.ng, wo);
   if (!(side != 0.f)) return false;
-  const float sign = side > 0.f ? 1.f : -1.f;
+  const bool transmits = std::visit([](const auto& b) { return (b.flags() & kTransmission) != 0u; },
+                                    scene.materials[hit.material].bsdf);
+  const float sign = transmits || side > 0.f ? 1.f : -1.f;
   v = Vertex{};
   v.kind = Vertex::Kind::kSurface;
   v.p = hit.p, v.p_err = hit.p_err;
   v.ng = sign * hit.ng, v.ng_front = hit.ng;
   v.wo = wo;
+  v.transmits = transmits;
   v.frame = Frame::from_z_tangent(sign * hit.ns, hit.dpdu);
   v.beta = beta;
   v.material = hit.material;
@@ -41,23 +45,32 @@ struct Scatter {
   Color weight{0.f};
   float pdf_fwd = 0.f, pdf_rev = 0.f;
   bool delta = false;
+  float eta_scale = 1.f;  // radiance through a refraction: eta_p^2, which roulette undoes (random_walk)
 };
 bool scatter(const Scene& scene, const Vertex& v, TransportMode mode, const BounceSampler& rng, Scatter& sc) {
   const Vec3 wo_l = v.frame.to_local(v.wo);
-  if (wo_l.z <= 0.f) return false;
+  if (!(wo_l.z * glm::dot(v.wo, v.ng) > 0.f)) return false;  // wo below the shading horizon
+  // The mode: a BTDF scales radiance by eta^2 and importance not [Veach 1997, sec. 5.2].
+  const BsdfContext ctx{kAllFlags, mode};
   return std::visit(
       [&](const auto& b) {
         if (b.flags() == kNone) return false;
-        const BsdfSample bs = b.sample(wo_l, rng.get(kDimLobe), rng.get2(kDimBsdfU));
+        const BsdfSample bs = b.sample(wo_l, rng.get(kDimLobe), rng.get2(kDimBsdfU), ctx);
         if (!bs) return false;
         sc.wi = v.frame.to_world(bs.wi);
-        if (glm::dot(sc.wi, v.ng) <= 0.f) return false;  // would leave through the geometric surface
+        Vec3 o_l, i_l;
+        if (!local_pair(v, v.wo, sc.wi, o_l, i_l)) return false;  // would leave through the geometric surface
         sc.weight = bs.weight;
         if (mode == TransportMode::kImportance) {
-          const float den = std::fabs(glm::dot(v.wo, v.ng)) * bs.wi.z;
+          const float den = std::fabs(glm::dot(v.wo, v.ng)) * std::fabs(bs.wi.z);
           if (!(den > 0.f)) return false;
-          sc.weight *= wo_l.z * glm::dot(sc.wi, v.ng) / den;
+          sc.weight *= std::fabs(wo_l.z) * std::fabs(glm::dot(sc.wi, v.ng)) / den;
         }
+        if constexpr (requires { b.relative_ior(); })
+          if (mode == TransportMode::kRadiance && bs.wi.z * wo_l.z < 0.f) {
+            const float e = float(b.relative_ior()), etap = wo_l.z > 0.f ? e : 1.f / e;
+            sc.eta_scale = etap * etap;
+          }
         sc.delta = bs.is_delta();
         sc.pdf_fwd = sc.delta ? 0.f : bs.pdf;
         sc.pdf_rev = sc.delta ? 0.f : b.pdf(bs.wi, wo_l);
@@ -73,6 +86,9 @@ int random_walk(const WalkContext& c, Ray ray, Color beta, float pdf_dir, Transp
   int n = 1;
   float pdf_fwd = pdf_dir;
   Color throughput(1.f);  // the scattering weights alone (beta without the endpoint's)
+  // Roulette sees the throughput without the radiance scaling of refraction (1/eta^2 inside glass,
+  // undone on leaving) [pbrt-v4, sec. 13.4.4, PathIntegrator's etaScale].
+  float eta_scale = 1.f;
   for (int b = 0; n < max_vertices; ++b) {
     SurfaceHit hit;
     if (!intersect(c.scene, ray, hit)) {
@@ -81,7 +97,7 @@ int random_walk(const WalkContext& c, Ray ray, Color beta, float pdf_dir, Transp
     }
     Vertex& v = path[n];
     Vertex& prev = path[n - 1];
-    if (!make_surface_vertex(hit, ray, beta, v)) break;
+    if (!make_surface_vertex(c.scene, hit, ray, beta, v)) break;
     v.pdf_fwd = to_area(pdf_fwd, prev, v);
     if (++n >= max_vertices) break;
     const BounceSampler rng(c.kp.sampler, c.kp.seed, c.pixel, c.sample, bounce0 + std::uint32_t(b));
@@ -92,8 +108,9 @@ int random_walk(const WalkContext& c, Ray ray, Color beta, float pdf_dir, Transp
     prev.pdf_rev = to_area(sc.pdf_rev, v, prev);
     beta *= sc.weight;
     throughput *= sc.weight;
+    eta_scale *= sc.eta_scale;
     if (b >= kRouletteStartBounce) {
-      const float q = std::min(max_component(throughput), kMaxSurvival);
+      const float q = std::min(max_component(throughput) * eta_scale, kMaxSurvival);
       if (!(rng.get(kDimRoulette) < q)) break;
       beta /= q;
       throughput /= q;

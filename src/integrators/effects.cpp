@@ -78,7 +78,7 @@ void plan_scene_contents(const Scene& scene, EffectPlan& p) {
                                  : "light types in the scene");
   std::ostringstream lobes;
   lobes << (p.lobes & kDiffuse ? "diffuse " : "") << (p.lobes & kGlossy ? "glossy " : "")
-        << (p.lobes & kSpecular ? "specular" : "");
+        << (p.lobes & kSpecular ? "specular " : "") << (p.lobes & kTransmission ? "transmission" : "");
   add_rule(p, "lobes", lobes.str().empty() ? "none" : lobes.str(), "lobes of the materials that shapes use");
 }
 
@@ -155,6 +155,9 @@ void plan_shadows(const Scene& scene, const EffectLimits& limits, EffectPlan& p)
   } else if (!p.nee) {
     p.shadows = false;
     add_rule(p, "shadow rays", "off", "no next-event estimation");
+  } else if (single_convex && (p.lobes & kTransmission)) {
+    // Light refracted into the solid reaches its inside, where its own surface can occlude.
+    add_rule(p, "shadow rays", "on", "one convex solid, but its material transmits (light reaches its inside)");
   } else if (single_convex) {
     plan_convex_shadows(scene, p);
   } else {

@@ -24,35 +24,46 @@ constexpr float kMaxSurvival = 0.95f;
 constexpr float kRouletteScale = 2.f;
 constexpr int kRouletteStartVertex = 1;
 
-// The shading frame of a hit (z the shading normal, x along the surface tangent dp/du), flipped to
-// the side the ray arrives from (two-sided reflection).
+// The shading frame of a hit (z the shading normal, x along the surface tangent dp/du). A BSDF
+// without transmission sees it flipped to the side the ray arrives from (two-sided reflection); one
+// with transmission sees the front face's frame, outside = +z, so wo.z < 0 means wo is inside
+// (bsdf/dielectric.hpp).
 struct ShadingPoint {
   Frame frame;
-  Vec3 ng;  // geometric normal on the side of wo
+  Vec3 ng;  // geometric normal on the side of the frame's z (that of wo for a reflection-only BSDF)
   Vec3 wo_local;
+  bool transmits = false;
 };
 
-inline bool make_shading_point(const SurfaceHit& hit, const Vec3& wo, ShadingPoint& sp) {
+inline bool make_shading_point(const SurfaceHit& hit, const Vec3& wo, bool transmits, ShadingPoint& sp) {
   float side = glm::dot(hit.ng, wo);
   if (!(side != 0.f)) return false;  // grazing exactly, or a degenerate (zero-normal) triangle
-  float sign = side > 0.f ? 1.f : -1.f;
+  float sign = transmits || side > 0.f ? 1.f : -1.f;
   sp.ng = sign * hit.ng;
   sp.frame = Frame::from_z_tangent(sign * hit.ns, hit.dpdu);
   sp.wo_local = sp.frame.to_local(wo);
-  return sp.wo_local.z > 0.f;  // view direction below the shading horizon: no reflection
+  sp.transmits = transmits;
+  // wo on the same side of the shading surface as of the geometric one (below the shading horizon
+  // of a reflection-only BSDF: no reflection)
+  return sp.wo_local.z * (sign * side) > 0.f;
 }
 
-// The BRDF times cos in the shading frame for a world direction wi, and with kPdf its pdf (for MIS),
-// from one query (eval_pdf). Directions on the other side of the geometric surface than wo are
-// rejected, so no light leaks through a surface whose shading normal is tilted (docs/robustness.md,
-// "Shading normals").
+// Whether a world direction w, of local z `wz`, lies on the same side of the geometric and of the
+// shading surface, and on wo's side for a BSDF without transmission: otherwise light would leak
+// through a surface whose shading normal is tilted (docs/robustness.md, "Shading normals").
+inline bool consistent_side(const ShadingPoint& sp, const Vec3& w, float wz) {
+  const float g = glm::dot(w, sp.ng);
+  return sp.transmits ? g * wz > 0.f : g > 0.f && wz > 0.f;
+}
+
+// The BSDF times |cos| in the shading frame for a world direction wi, and with kPdf its pdf (for
+// MIS), from one query (eval_pdf); directions failing consistent_side are rejected.
 template <bool kPdf, class B>
 inline BsdfEval eval_cos(const B& b, const ShadingPoint& sp, const Vec3& wi_world) {
-  if (glm::dot(wi_world, sp.ng) <= 0.f) return {};
   const Vec3 wi = sp.frame.to_local(wi_world);
-  if (wi.z <= 0.f) return {};
+  if (!consistent_side(sp, wi_world, wi.z)) return {};
   BsdfEval e = kPdf ? b.eval_pdf(sp.wo_local, wi) : BsdfEval{b.eval(sp.wo_local, wi), 0.f};
-  e.f *= wi.z;
+  e.f *= std::fabs(wi.z);
   return e;
 }
 
@@ -68,7 +79,7 @@ inline Color continuation_weight(const B& b, unsigned flags, const Vec3& wo, con
   if ((kinds & ~cont.lobes) == 0u) return bs.weight;
   if ((kinds & cont.lobes) == 0u) return Color(0.f);
   if (bs.is_delta()) return (cont.lobes & kSpecular) ? bs.weight : Color(0.f);
-  return b.eval(wo, bs.wi, cont) * (bs.wi.z / bs.pdf);
+  return b.eval(wo, bs.wi, cont) * (std::fabs(bs.wi.z) / bs.pdf);
 }
 
 // One camera path, vertex by vertex. kNee: next-event estimation. kMis: weight NEE and BSDF-found
@@ -98,8 +109,9 @@ class PathTracer {
       const Material& mat = scene_.materials[hit.material];
       Bsdf textured;
       const Bsdf& bsdf = mat.textures ? (textured = mat.textures->at(hit_st(scene_, hit))) : mat.bsdf;
+      const bool transmits = std::visit([](const auto& b) { return (b.flags() & kTransmission) != 0u; }, bsdf);
       ShadingPoint sp;
-      if (!make_shading_point(hit, wo, sp)) break;
+      if (!make_shading_point(hit, wo, transmits, sp)) break;
       BounceSampler rng(kp_.sampler, kp_.seed, pixel, sample, std::uint32_t(depth));
       const bool goes_on = std::visit([&](const auto& b) { return scatter(b, hit, sp, rng); }, bsdf);
       if (kp_.debug_nan && counters_.nan_vertex < 0 && (!is_finite(L_) || !is_finite(beta_) || !is_finite(beta_le_)))
@@ -147,10 +159,18 @@ class PathTracer {
     const BsdfSample bs = b.sample(sp.wo_local, rng.get(kDimLobe), rng.get2(kDimBsdfU));
     if (!bs) return false;
     const Vec3 wi = sp.frame.to_world(bs.wi);
-    if (glm::dot(wi, sp.ng) <= 0.f) return false;  // would leave through the geometric surface
+    if (!consistent_side(sp, wi, bs.wi.z)) return false;  // would leave through the geometric surface
     beta_le_ = beta_ * bs.weight;
     beta_ *= continuation_weight(b, flags, sp.wo_local, bs, cont_);
     specular_bounce_ = bs.is_delta();
+    // Russian roulette sees the throughput without the radiance scaling of refraction: inside glass
+    // beta carries the 1/eta^2 that leaving it undoes, and cutting on that would end paths that still
+    // carry their whole expected value [pbrt-v4, sec. 13.4.4, PathIntegrator's etaScale].
+    if constexpr (requires { b.relative_ior(); })
+      if (bs.wi.z * sp.wo_local.z < 0.f) {
+        const float e = float(b.relative_ior()), etap = sp.wo_local.z > 0.f ? e : 1.f / e;
+        eta_scale_ *= etap * etap;
+      }
     prev_bsdf_pdf_ = bs.pdf;
     prev_p_ = hit.p;
     ray_ = Ray{offset_ray_origin(hit.p, hit.p_err, sp.ng, wi), wi, kInf};
@@ -182,7 +202,7 @@ class PathTracer {
 
   // From beta_le, not beta: a ray traced only for its emission (beta 0) must survive too.
   bool survives_roulette(BounceSampler& rng) {
-    const float q = std::min(kRouletteScale * max_component(beta_le_), kMaxSurvival);
+    const float q = std::min(kRouletteScale * max_component(beta_le_) * eta_scale_, kMaxSurvival);
     if (!(rng.get(kDimRoulette) < q)) return false;
     beta_ /= q;
     beta_le_ /= q;
@@ -199,6 +219,7 @@ class PathTracer {
   Ray ray_{};
   bool specular_bounce_ = false;
   float prev_bsdf_pdf_ = 0.f;
+  float eta_scale_ = 1.f;  // the product of eta_p^2 over the refractions so far (survives_roulette)
   Vec3 prev_p_{0.f};
 };
 

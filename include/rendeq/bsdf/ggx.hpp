@@ -128,7 +128,10 @@ struct Ggx {
   bool active(const Vec3& wo, const BsdfContext& ctx) const {
     return wo.z > 0.f && ctx.reflects(kGlossy) && !is_black(f0);
   }
-  // Smith's Lambda for GGX, in the frame's x/y [Heitz 2014, eq. 86]; w.z > 0.
+
+ public:
+  // The microfacet pieces, shared with the rough dielectric (bsdf/dielectric.hpp).
+  // Smith's Lambda for GGX, in the frame's x/y [Heitz 2014, eq. 86]; any w.z != 0 (even in w.z).
   double lambda(const DVec3& w) const {
     const double ax = alpha, ay = alpha;
     const double a2 = (ax * ax * w.x * w.x + ay * ay * w.y * w.y) / (w.z * w.z);
@@ -140,6 +143,8 @@ struct Ggx {
     const double e = h.x * h.x / (ax * ax) + h.y * h.y / (ay * ay) + h.z * h.z;
     return 1.0 / (M_PI * ax * ay * e * e);
   }
+
+ private:
   Color fresnel(double cos_h) const {
     const double m = std::clamp(1.0 - cos_h, 0.0, 1.0), m2 = m * m;
     const float w = float(m2 * m2 * m);
@@ -188,6 +193,8 @@ struct Ggx {
       }
     return 2.0 * sum;
   }
+
+ public:
   // A visible normal for wo (wo.z > 0) [Heitz 2018, listing 1]: stretch wo to the hemisphere
   // configuration, sample a point on the projected hemisphere, unstretch.
   DVec3 sample_visible_normal(const DVec3& wo, Vec2 u) const {

@@ -15,6 +15,7 @@
 #include <tuple>
 #include <variant>
 #include "rendeq/bsdf/blinn_phong.hpp"
+#include "rendeq/bsdf/dielectric.hpp"
 #include "rendeq/bsdf/ggx.hpp"
 #include "rendeq/bsdf/lambert.hpp"
 #include "rendeq/bsdf/mirror.hpp"
@@ -22,7 +23,7 @@
 
 namespace rendeq {
 
-using BsdfTypes = std::tuple<Lambert, Phong, BlinnPhong, Mirror, Ggx>;
+using BsdfTypes = std::tuple<Lambert, Phong, BlinnPhong, Mirror, Ggx, Dielectric>;
 
 namespace detail {
 template <class T> struct ToVariant;

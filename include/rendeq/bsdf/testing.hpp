@@ -13,13 +13,18 @@
 //   5. energy: the directional albedo (mean sample weight, with its error bar; 4x the samples at
 //      grazing, and a second look with 10x when the first cannot tell it from 1) <= 1 per channel,
 //      and equal to reference_albedo(wo) where the BRDF provides one,
-//   6. delta BRDFs (flags() & kSpecular): exact reflection, constant weight, eval = pdf = 0 elsewhere.
+//   6. delta BRDFs (flags() & kSpecular): exact reflection, constant weight, eval = pdf = 0 elsewhere;
+//      delta BSDFs with transmission (src/bsdftest/transmission.cpp): from both sides, the exact
+//      reflected and refracted directions, their discrete probabilities against the tester's own
+//      Fresnel reflectance, the eta^2 radiance scaling and its absence for importance, generalised
+//      reciprocity, the lobe frequencies (binomial) and energy.
 //
 // Optional hooks a BRDF type may define (detected with requires-expressions, none is required):
 //   Vec3 lobe_axis(const Vec3& wo) const;   axis of the histogram frame (default: the normal, +z)
 //   static constexpr bool kHalfVectorLobe;  true: histogram the half vector h = normalize(wo + wi)
 //                                          around lobe_axis instead of wi (Blinn-Phong-like lobes)
 //   std::optional<Color> reference_albedo(const Vec3& wo) const;  exact albedo where known
+//   double relative_ior() const;            a BSDF with transmission: eta = eta_inside / eta_outside
 #include <pcg_random.hpp>
 #include <cmath>
 #include <concepts>
@@ -60,14 +65,21 @@ inline constexpr double kPhiODeg = 40.0;
 // [0, 2 pi), so that d(omega) = ds dphi (equal area in (cos theta', phi')). With half_vector the
 // chart coordinates are those of h = normalize(wo + wi) and d(omega_i) = 4 |wo.h| d(omega_h)
 // [Walter et al. 2007, eq. 14].
+// With half_vector and eta > 0 (a BSDF with transmission, eta = eta_inside / eta_outside, axis the
+// normal) the chart covers both sides: a reflected wi at the point h = normalize(wo + wi) of the
+// upper half (h.z > 0) and a refracted one at -h, h = normalize(eta_p wi + wo) turned to h.z > 0,
+// on the lower half, with d(omega_i) / d(omega_h) = 4 |wo.h| or (wi.h + wo.h / eta_p)^2 / |wi.h|
+// [Walter et al. 2007, eq. 14 and 17].
 struct Chart {
   DVec3 wo{0.0}, axis{0.0, 0.0, 1.0}, ex{1.0, 0.0, 0.0}, ey{0.0, 1.0, 0.0};
   bool half_vector = false;
-  static Chart make(const Vec3& wo, const Vec3& axis, bool half_vector);
+  double eta = 0.0;
+  static Chart make(const Vec3& wo, const Vec3& axis, bool half_vector, double eta = 0.0);
   // Coordinates of a direction wi; false if it has none (half vector of wi = -wo).
   bool coords(const Vec3& wi, double& s, double& phi) const;
   // The direction at (s, phi) and d(omega_i) / (ds dphi); false where the point is no direction.
   bool direction(double s, double phi, Vec3& wi, double& jacobian) const;
+  bool dielectric_direction(const DVec3& v, Vec3& wi, double& jacobian) const;
 };
 
 using Density = std::function<double(double s, double phi)>;
@@ -96,7 +108,8 @@ struct Histogram {
   int cell(double s, double phi) const;
 };
 // Cells are integrated to 0.05 standard deviations of their expected count for `samples` samples.
-Histogram make_histogram(const Density& density, int rings, int sectors, std::uint64_t samples);
+// two_sided: the fine grid is log-spaced towards both poles s = 0 and s = 2 (the two-sided chart).
+Histogram make_histogram(const Density& density, int rings, int sectors, std::uint64_t samples, bool two_sided = false);
 
 struct ChiSquare {
   double statistic = 0.0, dof = 0.0, p_value = 1.0;
@@ -166,6 +179,11 @@ concept HasReferenceAlbedo = requires(const B& b, const Vec3& w) {
   { b.reference_albedo(w) } -> std::convertible_to<std::optional<Color>>;
 };
 
+template <class B>
+concept HasRelativeIor = requires(const B& b) {
+  { b.relative_ior() } -> std::convertible_to<double>;
+};
+
 template <class B> Vec3 lobe_axis(const B& b, const Vec3& wo) {
   if constexpr (HasLobeAxis<B>) return b.lobe_axis(wo);
   else return Vec3(0.f, 0.f, 1.f);
@@ -192,14 +210,24 @@ inline float next_float(pcg32& rng) { return to_unit_float(rng()); }
 // each of 3 channels, and albedo == reference in each channel where a reference exists. Delta BRDFs
 // are tested deterministically (0).
 template <class B> std::size_t case_test_count(const B& b, const Vec3& wo) {
+  if ((b.flags() & kSpecular) && (b.flags() & kTransmission)) return 2;  // the lobe frequency, from each side
   if (b.flags() & kSpecular) return 0;
   return 1 + 1 + 3 + (reference_albedo(b, wo) ? 3 : 0);
+}
+// The outgoing angles of the cases of a BSDF with the given flags: a non-delta BSDF with
+// transmission is also tested from inside, at theta_o' = 180 - theta_o (wo.z < 0); a delta one
+// tests both sides within each case.
+inline std::vector<double> case_thetas(unsigned flags, const std::vector<double>& thetas) {
+  std::vector<double> t = thetas;
+  if ((flags & kTransmission) && !(flags & kSpecular))
+    for (double x : thetas) t.push_back(180.0 - x);
+  return t;
 }
 template <class B> std::size_t statistical_test_count(const std::vector<Params>& grid, const std::vector<double>& thetas) {
   std::size_t n = 0;
   for (const Params& p : grid) {
     B b = B::from_params(p);
-    for (double t : thetas) n += case_test_count(b, outgoing_direction(t));
+    for (double t : case_thetas(b.flags(), thetas)) n += case_test_count(b, outgoing_direction(t));
   }
   return n;
 }
@@ -219,9 +247,10 @@ class BrdfView {
   virtual ~BrdfView() = default;
   virtual std::string_view name() const = 0;
   virtual unsigned flags() const = 0;
-  virtual Color eval(const Vec3& wo, const Vec3& wi) const = 0;
+  virtual Color eval(const Vec3& wo, const Vec3& wi, TransportMode mode = TransportMode::kRadiance) const = 0;
   virtual float pdf(const Vec3& wo, const Vec3& wi) const = 0;
-  virtual BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u) const = 0;
+  virtual BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u, TransportMode mode = TransportMode::kRadiance) const = 0;
+  virtual std::optional<double> relative_ior() const = 0;
   virtual Vec3 lobe_axis(const Vec3& wo) const = 0;
   virtual bool half_vector_lobe() const = 0;
   virtual std::optional<Color> reference_albedo(const Vec3& wo) const = 0;
@@ -232,9 +261,21 @@ template <class B> class BrdfAdapter final : public BrdfView {
   explicit BrdfAdapter(const B& b) : b_(b) {}
   std::string_view name() const override { return B::kName; }
   unsigned flags() const override { return unsigned(b_.flags()); }
-  Color eval(const Vec3& wo, const Vec3& wi) const override { return b_.eval(wo, wi); }
+  // The transport mode reaches BSDFs that take a context (the broken variants of the tests may not).
+  Color eval(const Vec3& wo, const Vec3& wi, TransportMode mode) const override {
+    if constexpr (requires { b_.eval(wo, wi, BsdfContext{}); }) return b_.eval(wo, wi, BsdfContext{kAllFlags, mode});
+    else return b_.eval(wo, wi);
+  }
   float pdf(const Vec3& wo, const Vec3& wi) const override { return b_.pdf(wo, wi); }
-  BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u) const override { return b_.sample(wo, u_lobe, u); }
+  BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u, TransportMode mode) const override {
+    if constexpr (requires { b_.sample(wo, u_lobe, u, BsdfContext{}); })
+      return b_.sample(wo, u_lobe, u, BsdfContext{kAllFlags, mode});
+    else return b_.sample(wo, u_lobe, u);
+  }
+  std::optional<double> relative_ior() const override {
+    if constexpr (HasRelativeIor<B>) return b_.relative_ior();
+    else return std::nullopt;
+  }
   Vec3 lobe_axis(const Vec3& wo) const override { return bsdftest::lobe_axis(b_, wo); }
   bool half_vector_lobe() const override { return bsdftest::half_vector_lobe<B>(); }
   std::optional<Color> reference_albedo(const Vec3& wo) const override { return bsdftest::reference_albedo(b_, wo); }
@@ -242,6 +283,10 @@ template <class B> class BrdfAdapter final : public BrdfView {
  private:
   const B& b_;
 };
+
+// 6 for a delta BSDF with transmission (src/bsdftest/transmission.cpp): fills r.delta_error, the
+// albedo and the failures; `level` is the per-test (Sidak) level of its two binomial tests.
+void check_delta_transmission(const BrdfView& b, const Vec3& wo, std::uint64_t seed, double level, CaseResult& r);
 
 // Every check of one (parameter set, theta_o) case with its own seed.
 CaseResult run_case(const BrdfView& b, const std::string& params_label, double theta_deg, const TestOptions& opt,
