@@ -305,6 +305,28 @@ TEST_CASE("instances under bdpt and lighttrace agree with path within noise", "[
   CHECK(wm.p_min < level);  // the broken case is caught
 }
 
+TEST_CASE("instances under an environment map: bdpt agrees with path within noise", "[interactions][instance][envmap][bdpt]") {
+  // bdpt's s = 0 / s = 1 environment strategies with hits on instances (a Phong and a Lambert box).
+  // Welch's t per 4 x 4 block and channel (48 tests per comparison), 2 comparisons, Bonferroni: 1 % / 96.
+  TempDir d("interactions-env-bdpt");
+  write_sky(d);
+  const std::string json = untextured(box_scene(kSun, "white"));
+  std::string mj = std::regex_replace(json, std::regex(R"(\[0.7, 0.2, -0.4\])"), "[0.2, 0.2, -0.4]");
+  auto s = load_scene_from_string(json, d.path("scene.json")), moved = load_scene_from_string(mj, d.path("scene.json"));
+  RenderSettings st;
+  st.spp = 64, st.seed = 21, st.threads = 2, st.sampler = SamplerKind::kIndependent;
+  const ReplicaBlocks path = replica_blocks(*s, st, 4, 4);
+  st.integrator = IntegratorKind::kBdpt, st.seed = 22;
+  const ReplicaBlocks bdpt = replica_blocks(*s, st, 4, 4), moved_bdpt = replica_blocks(*moved, st, 4, 4);
+  const double level = kAlpha / 96;
+  const WelchResult wb = welch_blocks(path, bdpt), wm = welch_blocks(path, moved_bdpt);
+  INFO("bdpt p " << wb.p_min << " (t " << wb.t << ", " << wb.tests << " tests), moved box p " << wm.p_min
+                 << " (t " << wm.t << "), level " << level);
+  CHECK(wb.tests == 48);
+  CHECK(wb.p_min > level);
+  CHECK(wm.p_min < level);  // the broken case is caught
+}
+
 TEST_CASE("textures, an environment map and instances: bit-identical for 1 and 2 threads and split sample ranges",
           "[interactions][determinism]") {
   TempDir d("interactions-determinism");

@@ -73,7 +73,7 @@ IntegratorChoice choose_integrator(const Scene& scene) {
     if (m.textures && textured.empty()) textured = m.name;
   if (!light.empty() && !surface.empty() && !textured.empty())
     return {IntegratorKind::kPath, light + " and " + surface + " (caustics), but material '" + textured +
-                                   "' is textured and bdpt does not read textures yet: path"};
+                                   "' is textured and bdpt does not read textures yet"};
   if (!light.empty() && !surface.empty())
     return {IntegratorKind::kBdpt, light + " and " + surface + ": light reaches surfaces through it that only "
                                    "light paths find (caustics)"};
