@@ -100,7 +100,7 @@ TEST_CASE("a textured material: path, direct and local read the texture, bdpt an
   }
 }
 
-TEST_CASE("--integrator auto does not choose bdpt for a textured scene, nor for a material no shape uses",
+TEST_CASE("integrator auto does not choose bdpt for a textured scene, nor for a material no shape uses",
           "[interactions][auto]") {
   // A point light and a mirror sphere: caustics, bdpt's case, but bdpt refuses the textured floor.
   const std::string mirror = R"({"type": "sphere", "center": [0,0,0.5], "radius": 0.4, "material": "mirror"})";
