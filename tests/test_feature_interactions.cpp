@@ -184,11 +184,9 @@ TEST_CASE("a textured instance of a shape without texture coordinates is refused
 }
 
 // A PLY quad with per-vertex s, t (texture coordinates Assimp reads): rendeq's Assimp reader keeps no
-// texture coordinates (src/scene/mesh_assimp.cpp), so a textured PLY is refused; the refusal is right,
-// but its message blames an OBJ ("its OBJ needs a 'vt' on every face", src/scene/texture_load.cpp,
-// check_shape_uvs, owned by the texture work in progress; at 16:10 its uncommitted edit names ".ply"
-// and this passes). [!mayfail] until that is committed (or the PLY's s, t are read).
-TEST_CASE("a textured PLY mesh is refused with a message about its own format", "[interactions][texture][!mayfail]") {
+// texture coordinates (src/scene/mesh_assimp.cpp), so a textured PLY is refused. Its message first
+// blamed an OBJ ("its OBJ needs a 'vt' on every face"); b45d0ea names the file type.
+TEST_CASE("a textured PLY mesh is refused with a message about its own format", "[interactions][texture]") {
   TempDir d("interactions-ply");
   d.write("q.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
                    "property float s\nproperty float t\nelement face 1\nproperty list uchar int vertex_indices\n"
