@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include "cli_support.hpp"
+#include "rendeq/integrators/local_settings.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/io/exr_read.hpp"
 #include "rendeq/io/output.hpp"
@@ -338,4 +339,26 @@ TEST_CASE("texel-centre check catches a lookup with centres at i/w (a broken var
   const Color good = bilinear(im, Vec2(0.25f, 0.75f), TextureWrap::kRepeat), bad = broken(Vec2(0.25f, 0.75f));
   CHECK(glm::length(good - Color(1, 0, 0)) < 1e-6f);
   CHECK(glm::length(bad - Color(1, 0, 0)) > 0.1f);  // would fail the texel-centre check
+}
+
+TEST_CASE("local models: textured Phong shading per sample equals the path tracer; Gouraud lights the corners", "[texture][local]") {
+  TempDir d("texture-local");
+  auto scene = load_scene_from_string(
+      textured_scene(kQuad, R"({"checker": {"a": 0.25, "b": 0.75}, "scale": [2, 2]})"), d.path("scene.json"));
+  RenderSettings st;
+  st.spp = 1;
+  st.max_depth = 1;
+  const RenderResult path = render(*scene, st);
+  st.integrator = IntegratorKind::kLocal;
+  st.local.shading = LocalShading::kPhong;
+  const RenderResult phong = render(*scene, st);
+  // Lambert in the local model: c_d cos E = albedo / pi * E, the path tracer's direct term.
+  for (auto [x, y] : {std::pair{2, 13}, std::pair{13, 13}, std::pair{2, 2}, std::pair{13, 2}})
+    check_close(phong.image.at(x, y), path.image.at(x, y), 1e-6f);
+  // Gouraud: the four corners (st 0 or 1, scaled by 2: all even squares) are lit with a = 0.25, and
+  // their colours interpolated: the checker finer than the mesh is not seen (the course's Gouraud).
+  st.local.shading = LocalShading::kGouraud;
+  const RenderResult g = render(*scene, st);
+  for (auto [x, y] : {std::pair{2, 13}, std::pair{13, 13}, std::pair{2, 2}, std::pair{8, 8}})
+    check_close(g.image.at(x, y), Color(0.25f * 2.f / kPi), 1e-6f);
 }
