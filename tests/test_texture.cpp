@@ -362,3 +362,21 @@ TEST_CASE("local models: textured Phong shading per sample equals the path trace
   for (auto [x, y] : {std::pair{2, 13}, std::pair{13, 13}, std::pair{2, 2}, std::pair{8, 8}})
     check_close(g.image.at(x, y), Color(0.25f * 2.f / kPi), 1e-6f);
 }
+
+TEST_CASE("a rotated sphere's texture coordinates turn with it", "[texture]") {
+  auto st_at = [](const std::string& transform) {
+    auto s = load_scene_from_string(
+        R"({"camera": {"position": [0,0,5], "look_at": [0,0,0], "resolution": [8,8]},
+            "shapes": [{"type": "sphere", "center": [0,0,0], "radius": 1)" + transform + R"(}]})",
+        "test-scene.json");
+    SurfaceHit hit;
+    REQUIRE(intersect(*s, Ray{Vec3(0.f, -3.f, 0.f), Vec3(0, 1, 0), kInf}, hit));  // hits (0, -1, 0)
+    return hit_st(*s, hit);
+  };
+  const Vec2 plain = st_at("");
+  CHECK(std::fabs(plain.x - 0.75f) < 1e-5f);  // phi = 3pi/2 about the world z
+  CHECK(std::fabs(plain.y - 0.5f) < 1e-5f);   // the equator
+  // 90 degrees about x takes the sphere's +z pole to world -y: the hit is its pole, t = 1.
+  const Vec2 turned = st_at(R"(, "transform": {"rotate": {"axis": [1,0,0], "angle": 90}})");
+  CHECK(std::fabs(turned.y - 1.f) < 1e-5f);
+}

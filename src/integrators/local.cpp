@@ -141,7 +141,7 @@ Vec3 corner_normal(const Mesh& m, std::uint32_t v, const Vec3& ng) {
 Vec2 local_st(const Scene& scene, const Scene& geo, std::uint32_t mesh, const Vec3& p, Vec2 mesh_st) {
   if (mesh < scene.meshes.size() || &geo == &scene) return mesh_st;
   const Sphere& sp = scene.spheres[mesh - scene.meshes.size()];
-  return sphere_st(glm::normalize(p - Vec3(sp.center)));
+  return sphere_st(sp.to_local * glm::normalize(p - Vec3(sp.center)));
 }
 
 // The local-model coefficients of material `id` at st: the precomputed ones unless it is textured

@@ -222,6 +222,8 @@ struct Loader {
     if (!(r > 0.0)) s["radius"].error("radius must be positive");
     sp.radius = r * tr.scale;
     sp.material = mat;
+    // The rotation part of the transform (uniform scale divided out); its inverse is its transpose.
+    sp.to_local = glm::transpose(glm::mat3(glm::dmat3(tr.m) / tr.scale));
     if (em) {
       Light l;
       l.type = Light::Type::kSphere;

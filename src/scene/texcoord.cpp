@@ -15,7 +15,7 @@ Vec2 sphere_st(const Vec3& n) {
 
 Vec2 hit_st(const Scene& s, const SurfaceHit& hit) {
   const GeomRef& g = s.geoms()[hit.geom];
-  if (g.kind == GeomRef::Kind::kSphere) return sphere_st(hit.ng);
+  if (g.kind == GeomRef::Kind::kSphere) return sphere_st(s.spheres[hit.prim].to_local * hit.ng);
   const Mesh& m = s.meshes[g.kind == GeomRef::Kind::kInstance ? s.instances[g.index].mesh : g.index];
   if (m.uv.empty()) return Vec2(0.f);
   const std::uint32_t* ix = &m.idx[3 * std::size_t(hit.prim)];

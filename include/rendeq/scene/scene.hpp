@@ -52,6 +52,9 @@ struct Sphere {
   std::uint32_t material;
   std::int32_t light = -1;
   std::string name;  // the shape's "name"
+  // World to the sphere's own frame: the inverse of its transform's rotation, so that its texture
+  // turns with it (scene/texcoord.hpp).
+  glm::mat3 to_local{1.f};
 };
 
 struct Light {
