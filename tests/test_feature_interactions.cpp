@@ -372,11 +372,9 @@ TEST_CASE("rendeq render on a scene with textures, an environment map and instan
   }
 }
 
-// bdpt and lighttrace refuse a scene in which any material is textured, even one that no shape uses
-// (check_bdpt_settings in src/integrators/bdpt.cpp loops over scene.materials, not the used ones), so
-// a valid scene is refused. bdpt.cpp is being edited (issue 14, glass): [!mayfail] until it checks the
-// materials shapes use.
-TEST_CASE("bdpt renders a scene whose only textured material no shape uses", "[interactions][bdpt][!mayfail]") {
+// bdpt and lighttrace refused a scene in which any material was textured, even one that no shape
+// uses (check_bdpt_settings looped over scene.materials); now over used_materials (bdpt.hpp).
+TEST_CASE("bdpt renders a scene whose only textured material no shape uses", "[interactions][bdpt]") {
   auto s = load_scene_from_string(
       R"({"camera": {"position": [0,0,4], "look_at": [0,0,0], "fov": 40, "resolution": [8,8]},
           "materials": {"tex": )" + std::string(kChecker) + R"(},
@@ -390,10 +388,10 @@ TEST_CASE("bdpt renders a scene whose only textured material no shape uses", "[i
   CHECK(e.empty());
 }
 
-// integrator_warnings (src/integrators/bdpt.cpp) warns of every delta material for lighttrace, used or
-// not: a mirror material that no shape uses gives the warning "renders it black where the camera sees
-// it" for a scene with no mirror at all. [!mayfail] as above (bdpt.cpp is being edited).
-TEST_CASE("lighttrace says nothing of a mirror material that no shape uses", "[interactions][bdpt][!mayfail]") {
+// integrator_warnings (src/integrators/bdpt.cpp) warned of every delta material for lighttrace, used or
+// not: a mirror material that no shape uses gave the warning "renders it black where the camera sees
+// it" for a scene with no mirror at all; now only the materials shapes use.
+TEST_CASE("lighttrace says nothing of a mirror material that no shape uses", "[interactions][bdpt]") {
   auto s = load_scene_from_string(
       R"({"camera": {"position": [0,0,4], "look_at": [0,0,0], "fov": 40, "resolution": [8,8]},
           "materials": {"mirror": {"type": "mirror"}},
@@ -405,12 +403,11 @@ TEST_CASE("lighttrace says nothing of a mirror material that no shape uses", "[i
   CHECK(w.empty());
 }
 
-// A sphere's "transform" may rotate it (scene_builder.hpp, shape_sphere), but a Sphere keeps only its
-// centre and radius and its texture coordinates come from the world-space normal about +z
-// (texcoord.cpp, sphere_st): a textured sphere rotated 90 degrees about x renders bit for bit as the
-// unrotated one, its texture silently not turned. The fix (keep the rotation, or refuse a rotated
-// textured sphere) is in files being edited (the loader and the texture code): [!mayfail].
-TEST_CASE("a rotated textured sphere turns its texture", "[interactions][texture][!mayfail]") {
+// A sphere's "transform" may rotate it (scene_builder.hpp, shape_sphere); its texture coordinates
+// were taken from the world-space normal about +z (texcoord.cpp, sphere_st), so a textured sphere
+// rotated 90 degrees about x rendered bit for bit as the unrotated one. Fixed by ff55437 (the sphere
+// keeps its rotation for its texture coordinates).
+TEST_CASE("a rotated textured sphere turns its texture", "[interactions][texture]") {
   auto sphere = [](const std::string& transform) {
     return load_scene_from_string(
         R"({"camera": {"type": "orthographic", "position": [0,0,5], "look_at": [0,0,0], "height": 2.4, "resolution": [16,16]},

@@ -156,8 +156,11 @@ std::size_t bdpt_bytes_per_thread() { return 2 * bdpt::kMaxVertices * sizeof(bdp
 
 std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k) {
   std::vector<std::string> w;
+  const std::vector<bool> used = used_materials(scene);
   if (k == IntegratorKind::kLocal)
-    for (const Material& m : scene.materials) {
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+      const Material& m = scene.materials[i];
+      if (!used[i]) continue;
       const unsigned flags = std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf);
       if (flags & kTransmission)
         w.push_back(scene.path + ": material '" + m.name + "' (" + std::string(bsdf_name(m.bsdf)) + ") transmits: " +
@@ -165,7 +168,9 @@ std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind 
                     "incidence only (docs/local-models.md, \"The lighting models\")");
     }
   if (k != IntegratorKind::kLightTrace) return w;
-  for (const Material& m : scene.materials) {
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    if (!used[i]) continue;
     const unsigned flags = std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf);
     if (flags & kSpecular)
       w.push_back(scene.path + ": material '" + m.name + "' has a delta BSDF: --integrator lighttrace renders it " +
@@ -202,8 +207,9 @@ void check_bdpt_settings(const Scene& scene, const RenderSettings& st) {
   if (st.integrator == IntegratorKind::kLightTrace) check_light_traceable(scene);
   // Its vertices keep the material, not the BRDF at the hit: textures are the path tracer's and the
   // local models' (docs/textures.md, "Where textures apply").
-  for (const Material& m : scene.materials)
-    if (m.textures)
+  const std::vector<bool> used = used_materials(scene);
+  for (std::size_t i = 0; i < scene.materials.size(); ++i)
+    if (const Material& m = scene.materials[i]; used[i] && m.textures)
       throw std::invalid_argument(scene.path + ": material '" + m.name + "' is textured: " + name +
                                   " does not read textures yet (use --integrator path)");
 }

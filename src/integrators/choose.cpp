@@ -32,17 +32,6 @@ std::string small_light(const Scene& scene) {
   return "";
 }
 
-// The materials that shapes use (a mesh's own, a sphere's, an instance's override; as the effect plan's
-// plan_scene_contents): a material the scene only defines changes nothing.
-std::vector<bool> used_materials(const Scene& scene) {
-  std::vector<bool> used(scene.materials.size(), false);
-  for (const Mesh& m : scene.meshes)
-    for (auto id : m.material) used[id] = true;
-  for (const Sphere& s : scene.spheres) used[s.material] = true;
-  for (const Instance& in : scene.instances)
-    if (in.material) used[*in.material] = true;
-  return used;
-}
 
 // Through the BSDF interface alone: the flags, and the pdf of the mirror direction of wo at 30 degrees.
 std::string sharp_surface(const Scene& scene, const std::vector<bool>& used) {
@@ -62,6 +51,18 @@ std::string sharp_surface(const Scene& scene, const std::vector<bool>& used) {
 }
 
 }  // namespace
+
+// The materials that shapes use (a mesh's own, a sphere's, an instance's override; as the effect plan's
+// plan_scene_contents): a material the scene only defines changes nothing.
+std::vector<bool> used_materials(const Scene& scene) {
+  std::vector<bool> used(scene.materials.size(), false);
+  for (const Mesh& m : scene.meshes)
+    for (auto id : m.material) used[id] = true;
+  for (const Sphere& s : scene.spheres) used[s.material] = true;
+  for (const Instance& in : scene.instances)
+    if (in.material) used[*in.material] = true;
+  return used;
+}
 
 IntegratorChoice choose_integrator(const Scene& scene) {
   const std::vector<bool> used = used_materials(scene);
