@@ -4,6 +4,7 @@
 // map's mean. Statistical checks: block z-tests at family-wise 1 % (Sidak over the blocks).
 #include <catch2/catch.hpp>
 #include "cli_support.hpp"
+#include "rendeq/integrators/effects.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/envmap.hpp"
@@ -154,4 +155,20 @@ TEST_CASE("local models: the map is the background and its mean the ambient ligh
   CHECK(im.at(8, 8).z == Approx(0.8 * 2.0).epsilon(1e-5));
   CHECK(im.at(0, 0) == Color(0.f));  // the orthographic camera looks along -Z: the horizon, lower row
   CHECK(im.at(0, 0) == s->environment_map->radiance(Vec3(0, 0, -1)));
+}
+
+TEST_CASE("the effect plan names an environment map and keeps NEE and MIS for it", "[envmap][effects]") {
+  TempDir d("envmap-plan");
+  Image img(8, 4);
+  img.at(5, 1) = Color(10.f);
+  write_exr(d.path("m.exr"), {{"", &img}});
+  auto s = load_in(d, furnace_scene(R"({"type": "environment", "file": "m.exr"})"));
+  const EffectPlan p = plan_effects(*s, Estimator::kMis, -1, {});
+  CHECK(p.environment);
+  CHECK(p.nee);
+  CHECK(p.mis);
+  bool named = false;
+  for (const auto& r : p.rules)
+    if (r.name == "lights") named = r.decision == "environment-map" && r.reason.find("luminance x sin theta") != std::string::npos;
+  CHECK(named);
 }
