@@ -1,7 +1,7 @@
 // Cost of the BRDFs' hot calls (docs/speed.md, "BRDF cost"): what one path vertex asks of its BRDF,
 // one sample() and one eval_pdf() (next-event estimation), through the Bsdf variant as the
-// integrators call it. Google Benchmark; every BRDF of the list at its defaults, and Phong and GGX
-// at matched lobe widths (alpha = sqrt(2 / (n + 2)) [Walter et al. 2007, sec. 5.2]), so the issue's
+// integrators call it. Google Benchmark; every BRDF of the list at its defaults, and Phong, GGX and
+// the rough dielectric at matched lobe widths (alpha = sqrt(2 / (n + 2)) [Walter et al. 2007, sec. 5.2]), so the issue's
 // "a GGX sample + eval costs at most 2x a Phong one" can be read off one run.
 //
 //   cmake --build build --target bsdf_bench && build/bsdf_bench --benchmark_repetitions=7
@@ -75,6 +75,8 @@ void register_all() {
                                  with("blinn_phong", {{"kd", 0.0}, {"ks", 0.9}, {"shininess", n}}));
     benchmark::RegisterBenchmark(("matched/ggx" + tag).c_str(), vertex,
                                  with("ggx", {{"roughness", std::sqrt(2.0 / (n + 2.0))}}));
+    benchmark::RegisterBenchmark(("matched/dielectric" + tag).c_str(), vertex,
+                                 with("dielectric", {{"roughness", std::sqrt(2.0 / (n + 2.0))}, {"ior", 1.5}}));
   }
 }
 
