@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 #include "cli_support.hpp"
+#include "uv_sphere.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/scene/intersect.hpp"
 #include "rendeq/scene/loader.hpp"
@@ -22,22 +23,9 @@ std::string ball_obj(int slices, int stacks) {
   auto vert = [&](double x, double y, double z) {
     std::snprintf(line, sizeof line, "v %.7f %.7f %.7f\nvn %.7f %.7f %.7f\n", x, 0.7 * y, z, x, y / 0.7, z), s += line;
   };
-  vert(0, 1, 0);
-  for (int i = 1; i < stacks; ++i)
-    for (int j = 0; j < slices; ++j) {
-      const double th = M_PI * i / stacks, ph = 2 * M_PI * j / slices;
-      vert(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
-    }
-  vert(0, -1, 0);
-  const int n = 2 + slices * (stacks - 1);
-  auto v = [&](int i, int j) { return 2 + i * slices + j % slices; };
-  auto face = [&](int a, int b, int c) {
-    std::snprintf(line, sizeof line, "f %d//%d %d//%d %d//%d\n", a, a, b, b, c, c), s += line;
-  };
-  for (int j = 0; j < slices; ++j) face(1, v(0, j + 1), v(0, j));
-  for (int i = 0; i + 2 < stacks; ++i)
-    for (int j = 0; j < slices; ++j) face(v(i, j), v(i, j + 1), v(i + 1, j + 1)), face(v(i, j), v(i + 1, j + 1), v(i + 1, j));
-  for (int j = 0; j < slices; ++j) face(n, v(stacks - 2, j), v(stacks - 2, j + 1));
+  rendeq::test::uv_sphere(slices, stacks, vert, [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    std::snprintf(line, sizeof line, "f %u//%u %u//%u %u//%u\n", a + 1, a + 1, b + 1, b + 1, c + 1, c + 1), s += line;
+  });
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include "cli_support.hpp"
+#include "uv_sphere.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/scene/loader.hpp"
 
@@ -26,20 +27,7 @@ Ball ball(int slices, int stacks) {
     b.p.push_back(Vec3(q(x), q(0.7 * y), q(z)));
     b.n.push_back(Vec3(q(x), q(y), q(z)));
   };
-  vert(0, 1, 0);
-  for (int i = 1; i < stacks; ++i)
-    for (int j = 0; j < slices; ++j) {
-      const double th = M_PI * i / stacks, ph = 2 * M_PI * j / slices;
-      vert(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
-    }
-  vert(0, -1, 0);
-  const std::uint32_t n = 1 + std::uint32_t(slices * (stacks - 1));
-  auto v = [&](int i, int j) { return std::uint32_t(1 + i * slices + j % slices); };
-  auto face = [&](std::uint32_t a, std::uint32_t c, std::uint32_t d) { b.idx.insert(b.idx.end(), {a, c, d}); };
-  for (int j = 0; j < slices; ++j) face(0, v(0, j + 1), v(0, j));
-  for (int i = 0; i + 2 < stacks; ++i)
-    for (int j = 0; j < slices; ++j) face(v(i, j), v(i, j + 1), v(i + 1, j + 1)), face(v(i, j), v(i + 1, j + 1), v(i + 1, j));
-  for (int j = 0; j < slices; ++j) face(n, v(stacks - 2, j), v(stacks - 2, j + 1));
+  rendeq::test::uv_sphere(slices, stacks, vert, [&](std::uint32_t a, std::uint32_t c, std::uint32_t d) { b.idx.insert(b.idx.end(), {a, c, d}); });
   return b;
 }
 

@@ -52,26 +52,14 @@ std::string sharp_surface(const Scene& scene, const std::vector<bool>& used) {
 
 }  // namespace
 
-// The materials that shapes use (a mesh's own, a sphere's, an instance's override; as the effect plan's
-// plan_scene_contents): a material the scene only defines changes nothing.
-std::vector<bool> used_materials(const Scene& scene) {
-  std::vector<bool> used(scene.materials.size(), false);
-  for (const Mesh& m : scene.meshes)
-    for (auto id : m.material) used[id] = true;
-  for (const Sphere& s : scene.spheres) used[s.material] = true;
-  for (const Instance& in : scene.instances)
-    if (in.material) used[*in.material] = true;
-  return used;
-}
-
 IntegratorChoice choose_integrator(const Scene& scene) {
   const std::vector<bool> used = used_materials(scene);
   const std::string light = small_light(scene), surface = sharp_surface(scene, used);
-  // bdpt refuses a scene with any textured material (check_bdpt_settings; docs/textures.md, "Where
-  // textures apply"): auto does not choose it there.
+  // bdpt refuses a scene where a shape uses a textured material (check_bdpt_settings; docs/textures.md,
+  // "Where textures apply"): auto does not choose it there.
   std::string textured;
-  for (const Material& m : scene.materials)
-    if (m.textures && textured.empty()) textured = m.name;
+  for (std::size_t i = 0; i < scene.materials.size(); ++i)
+    if (used[i] && scene.materials[i].textures && textured.empty()) textured = scene.materials[i].name;
   if (!light.empty() && !surface.empty() && !textured.empty())
     return {IntegratorKind::kPath, light + " and " + surface + " (caustics), but material '" + textured +
                                    "' is textured and bdpt does not read textures yet"};

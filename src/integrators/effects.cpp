@@ -61,12 +61,7 @@ void plan_scene_contents(const Scene& scene, EffectPlan& p) {
     else if (l.type == Light::Type::kEnvironment) p.environment = true;
     else p.area_lights = true;
   }
-  std::vector<bool> used(scene.materials.size(), false);
-  for (const Mesh& m : scene.meshes)
-    for (auto id : m.material) used[id] = true;
-  for (const Sphere& s : scene.spheres) used[s.material] = true;
-  for (const Instance& in : scene.instances)
-    if (in.material) used[*in.material] = true;
+  const std::vector<bool> used = used_materials(scene);
   for (std::size_t i = 0; i < used.size(); ++i)
     if (used[i]) p.lobes |= std::visit([](const auto& b) { return unsigned(b.flags()); }, scene.materials[i].bsdf);
   p.reflects = p.lobes != 0;

@@ -284,4 +284,14 @@ bool occluded(const Scene& s, const Vec3& o, const Vec3& d, float tmax) {
   return ray.tfar < 0.f;
 }
 
+std::vector<bool> used_materials(const Scene& scene) {
+  std::vector<bool> used(scene.materials.size(), false);
+  for (const Mesh& m : scene.meshes)
+    for (auto id : m.material) used[id] = true;
+  for (const Sphere& s : scene.spheres) used[s.material] = true;
+  for (const Instance& in : scene.instances)
+    if (in.material) used[*in.material] = true;
+  return used;
+}
+
 }  // namespace rendeq

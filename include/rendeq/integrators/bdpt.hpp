@@ -26,8 +26,5 @@ struct IntegratorChoice {
   std::string reason;
 };
 IntegratorChoice choose_integrator(const Scene& scene);
-// The materials that shapes use, by material index (a mesh's own, a sphere's, an instance's
-// override): a material the scene only defines changes no integrator's choice, refusal or warning.
-std::vector<bool> used_materials(const Scene& scene);
 
 }  // namespace rendeq

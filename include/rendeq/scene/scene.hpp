@@ -158,4 +158,8 @@ class Scene {
   std::vector<GeomRef> geoms_;
 };
 
+// The materials that shapes use, by material index (a mesh's own, a sphere's, an instance's
+// override): a material the scene only defines changes no plan, choice, refusal or warning.
+std::vector<bool> used_materials(const Scene& scene);
+
 }  // namespace rendeq
