@@ -96,7 +96,7 @@ TEST_CASE("adaptive: bit-identical for 1 and 2 threads, seeded, unlike the unifo
   CHECK(std::memcmp(a.image.px.data(), c.image.px.data(), a.image.px.size() * sizeof(Color)) != 0);
 }
 
-TEST_CASE("adaptive: refused with sample ranges, checkpoints and resume; the local models take it", "[adaptive][cli]") {
+TEST_CASE("adaptive: refused with sample ranges, checkpoints and resume, the local models take it", "[adaptive][cli]") {
   rendeq::testing::TempDir t("adaptive");
   const std::string bin = RENDEQ_BINARY, scene = source_path("scenes/cornell-box.json");
   const char* extra[] = {"--samples 0:8", "--checkpoint ck.partial", "--resume ck.partial"};
@@ -124,7 +124,7 @@ TEST_CASE("adaptive: refused with sample ranges, checkpoints and resume; the loc
   CHECK(rc == 0);
 }
 
-TEST_CASE("converge --samplers sobol+adaptive adds an adaptive series; an unknown variant is refused", "[adaptive][converge][cli]") {
+TEST_CASE("converge --samplers sobol+adaptive adds an adaptive series, an unknown variant is refused", "[adaptive][converge][cli]") {
   rendeq::testing::TempDir t("adaptive-converge");
   const std::string bin = RENDEQ_BINARY, scene = source_path("scenes/cornell-box.json");
   const std::string base = "cd '" + t.dir.string() + "' && " + bin + " converge '" + scene +

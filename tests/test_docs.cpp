@@ -455,7 +455,7 @@ TEST_CASE("docs: the citation rule", "[docs]") {
                                       "f.cpp:8: citation of docs/effects.md: the section's quote is not closed"});
 }
 
-TEST_CASE("docs: every docs citation in the code names a page and a heading in it; none cites the README",
+TEST_CASE("docs: every docs citation in the code names a page and a heading in it, none cites the README",
           "[docs]") {
   int checked = 0;
   std::vector<std::string> problems;

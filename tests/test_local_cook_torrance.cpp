@@ -96,7 +96,7 @@ TEST_CASE("Cook-Torrance lighting of any BRDF maps Phong and Blinn-Phong exponen
   CHECK(max_rel_diff(local_image(*p30, LocalLighting::kCookTorrance), want, 1e-4) > 0.1);
 }
 
-TEST_CASE("Cook-Torrance has no classic specular; GGX falls back to Blinn-Phong there", "[local][cook-torrance]") {
+TEST_CASE("Cook-Torrance has no classic specular, GGX falls back to Blinn-Phong there", "[local][cook-torrance]") {
   const std::string ggx = R"({"type": "ggx", "roughness": 0.3, "reflectance": 0.9})";
   auto s = scene_from(ggx_scene(ggx, ggx));
   CHECK_THROWS_WITH(local_image(*s, LocalLighting::kCookTorrance, false), Catch::Contains("classic"));

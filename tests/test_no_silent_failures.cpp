@@ -189,7 +189,7 @@ TEST_CASE("silent: MTL lines that are not rendered as written warn with file and
   CHECK(load(t)->warnings.empty());
 }
 
-TEST_CASE("silent: an MTL selects its BRDF with rendeq_brdf; illum maps to mirror", "[silent]") {
+TEST_CASE("silent: an MTL selects its BRDF with rendeq_brdf, illum maps to mirror", "[silent]") {
   TempDir t("silent-mtl-brdf");
   auto bsdf_of = [&](const std::string& mtl) {
     write_mesh(t, mtl);
@@ -221,7 +221,7 @@ TEST_CASE("silent: an MTL selects its BRDF with rendeq_brdf; illum maps to mirro
                                            "got 'blin_phong' (did you mean 'blinn_phong'?)");
 }
 
-TEST_CASE("silent: an MTL metal of the PBR extension (Pm, Pr) is a GGX conductor; what is not rendered warns", "[silent]") {
+TEST_CASE("silent: an MTL metal of the PBR extension (Pm, Pr) is a GGX conductor, what is not rendered warns", "[silent]") {
   TempDir t("silent-mtl-pbr");
   auto red = [&](const std::string& mtl) {
     write_mesh(t, mtl);

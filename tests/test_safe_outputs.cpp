@@ -171,7 +171,7 @@ TEST_CASE("outputs: a symlink output replaces its target's content and stays a s
   CHECK(t.files() == std::vector<std::string>{"dangling.png", "link.exr", "new.png", "real.exr", "s.json"});
 }
 
-TEST_CASE("outputs: no temporary is left after a success; the old mode is kept, a new file gets 0666 & ~umask",
+TEST_CASE("outputs: no temporary is left after a success, the old mode is kept, a new file gets 0666 & ~umask",
           "[outputs]") {
   TempDir t("outputs-success");
   t.write("s.json", kScene);

@@ -139,7 +139,7 @@ TEST_CASE("SIGTERM and SIGINT write the render done so far with its true spp, ex
   }
 }
 
-TEST_CASE("an interrupted partial render records the range it holds; merge refuses the gap", "[stop][cli][merge]") {
+TEST_CASE("an interrupted partial render records the range it holds, merge refuses the gap", "[stop][cli][merge]") {
   Dir d("partial");
   auto args = long_render(d / "a.exr");
   args.insert(args.end(), {"--samples", "0:100000"});
@@ -178,7 +178,7 @@ TEST_CASE("a SIGINT inherited as ignored stays ignored", "[stop][cli]") {
   CHECK(exr_attrs(d / "out.exr")["rendeq:spp"] == "600");
 }
 
-TEST_CASE("the first pass of a big image is cut promptly, by one signal or two; nothing is written, the old output stays",
+TEST_CASE("the first pass of a big image is cut promptly, by one signal or two, nothing is written, the old output stays",
           "[stop][cli]") {
   for (int signals : {1, 2}) {
     Dir d("firstpass" + std::to_string(signals));

@@ -341,7 +341,7 @@ TEST_CASE("texel-centre check catches a lookup with centres at i/w (a broken var
   CHECK(glm::length(bad - Color(1, 0, 0)) > 0.1f);  // would fail the texel-centre check
 }
 
-TEST_CASE("local models: textured Phong shading per sample equals the path tracer; Gouraud lights the corners", "[texture][local]") {
+TEST_CASE("local models: textured Phong shading per sample equals the path tracer, Gouraud lights the corners", "[texture][local]") {
   TempDir d("texture-local");
   auto scene = load_scene_from_string(
       textured_scene(kQuad, R"({"checker": {"a": 0.25, "b": 0.75}, "scale": [2, 2]})"), d.path("scene.json"));
