@@ -33,14 +33,7 @@ RTCScene new_mesh_scene(RTCDevice device, Mesh& mesh, const BvhOptions& bvh) {
   rtcSetSceneBuildQuality(sc, bvh.quality == BvhOptions::Quality::kLow      ? RTC_BUILD_QUALITY_LOW
                               : bvh.quality == BvhOptions::Quality::kMedium ? RTC_BUILD_QUALITY_MEDIUM
                                                                             : RTC_BUILD_QUALITY_HIGH);
-  // Embree reads the last vertex with a 16-byte load [Embree 3 API, rtcSetSharedGeometryBuffer].
-  if (mesh.p.capacity() == mesh.p.size()) mesh.p.reserve(mesh.p.size() + 1);
-  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.p.data(), 0, sizeof(Vec3),
-                             mesh.p.size());
-  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.idx.data(), 0,
-                             3 * sizeof(std::uint32_t), mesh.idx.size() / 3);
-  rtcCommitGeometry(g);
+  RTCGeometry g = shared_triangle_geometry(device, mesh);
   rtcAttachGeometry(sc, g);
   rtcReleaseGeometry(g);
   rtcCommitScene(sc);
@@ -48,6 +41,20 @@ RTCScene new_mesh_scene(RTCDevice device, Mesh& mesh, const BvhOptions& bvh) {
 }
 
 }  // namespace
+
+RTCGeometry shared_triangle_geometry(RTCDevice device, Mesh& mesh) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(std::uint32_t) == sizeof(unsigned));
+  // Embree reads the last vertex with a 16-byte load: 4 bytes past the positions must be ours
+  // [Embree 3 API, rtcSetSharedGeometryBuffer].
+  if (mesh.p.capacity() == mesh.p.size()) mesh.p.reserve(mesh.p.size() + 1);
+  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.p.data(), 0, sizeof(Vec3),
+                             mesh.p.size());
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.idx.data(), 0,
+                             3 * sizeof(std::uint32_t), mesh.idx.size() / 3);
+  rtcCommitGeometry(g);
+  return g;
+}
 
 std::string set_instance_transform(Instance& in, const glm::dmat4& m) {
   for (int c = 0; c < 4; ++c)

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include "rendeq/scene/instance.hpp"
 #include "rendeq/scene/intersect.hpp"
 
 namespace rendeq {
@@ -118,19 +119,10 @@ bool Scene::embree_memory(void* self, ssize_t bytes, bool /*post*/) {
 // Each visible mesh as an Embree triangle geometry reading rendeq's own positions and indices (no
 // copies); instanced meshes (they have an Embree scene of their own) are attached by commit_instances.
 void Scene::commit_meshes() {
-  static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(std::uint32_t) == sizeof(unsigned));
   for (std::uint32_t m = 0; m < meshes.size(); ++m) {
     Mesh& mesh = meshes[m];
     if (mesh.idx.empty() || !mesh.visible || (m < mesh_scenes_.size() && mesh_scenes_[m])) continue;
-    // Embree reads the last vertex with a 16-byte load: 4 bytes past the positions must be ours
-    // [Embree 3 API, rtcSetSharedGeometryBuffer].
-    if (mesh.p.capacity() == mesh.p.size()) mesh.p.reserve(mesh.p.size() + 1);
-    RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.p.data(), 0, sizeof(Vec3),
-                               mesh.p.size());
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.idx.data(), 0,
-                               3 * sizeof(std::uint32_t), mesh.idx.size() / 3);
-    rtcCommitGeometry(g);
+    RTCGeometry g = shared_triangle_geometry(device_, mesh);
     unsigned id = rtcAttachGeometry(rtc_scene_, g);
     rtcReleaseGeometry(g);
     if (id != geoms_.size()) throw std::logic_error("Embree geometry ids are not consecutive");

@@ -13,6 +13,10 @@ std::string set_instance_transform(Instance& in, const glm::dmat4& m);
 // the instance's space lose more than ~1e-1 of their digits (docs/meshes.md, "Instances").
 inline constexpr double kMaxInstanceCondition = 1e6;
 
+// A committed Embree triangle geometry that reads the mesh's positions and indices in place (shared
+// buffers, no copies); the caller attaches and releases it. May grow the positions' capacity by one.
+RTCGeometry shared_triangle_geometry(RTCDevice device, Mesh& mesh);
+
 // The world-space box of every instance (the transformed corners of each mesh's box); lo > hi if none.
 void instance_bounds(const Scene& s, DVec3& lo, DVec3& hi);
 
