@@ -10,7 +10,7 @@ so that a drift of the machine's load hits both alike:
     render (negligible next to the load).
 Each is timed as a whole process (wall time; peak resident memory from wait4's ru_maxrss). Reported:
 medians, the median of the per-run ratios rendeq / probe, rendeq's peak bytes per triangle, the stats
-JSON's load and build seconds when it has them, and paths/s of one 128x128, 4-spp render per size.
+JSON's load and build seconds when it has them, and paths/s of 256x256, 16-spp renders per size (median of 3).
 """
 import json, os, statistics, subprocess, sys, tempfile, time
 
@@ -96,11 +96,14 @@ def one_size(binary, probe, mtris, runs, tmp):
             sc = json.load(f).get("scene_load", {})
         loads.append(sc.get("load_seconds", float("nan")))
         builds.append(sc.get("bvh_build_seconds", float("nan")))
-    scene_json(scene, obj, 128)
-    subprocess.run([binary, "render", scene, "-q", "--spp", "4", "--threads", "2", "-o", os.path.join(tmp, "o.exr"),
-                    "--stats", stats], check=True)
-    with open(stats) as f:
-        pps = json.load(f)["paths_per_second"]
+    scene_json(scene, obj, 256)
+    pps = []
+    for _ in range(3):  # paths/s of the render loop alone (stats "paths_per_second"), median of 3
+        subprocess.run([binary, "render", scene, "-q", "--spp", "16", "--threads", "2", "-o",
+                        os.path.join(tmp, "o.exr"), "--stats", stats], check=True)
+        with open(stats) as f:
+            pps.append(json.load(f)["paths_per_second"])
+    pps = statistics.median(pps)
     os.remove(obj)
     med = statistics.median
     return dict(tris=ntri, pt=med(p[0] for p in P), rt=med(r[0] for r in R),
@@ -120,7 +123,7 @@ def mesh(args, binary):
     print(f"\nUV spheres with normals; {args.runs} runs each, interleaved with the probe; medians "
           f"(binary {binary})\n")
     print("| triangles | probe s | rendeq s | time rendeq/probe (min – max) | probe peak MB | rendeq peak MB | "
-          "memory rendeq/probe | rendeq peak B/triangle | load s | build s | paths/s (128², 4 spp) |")
+          "memory rendeq/probe | rendeq peak B/triangle | load s | build s | paths/s (256², 16 spp) |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         print(f"| {r['tris']:,} | {r['pt']:.2f} | {r['rt']:.2f} | {r['tratio']:.2f} ({r['tmin']:.2f} – {r['tmax']:.2f}) | "
