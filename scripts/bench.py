@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Timed CLI runs of rendeq: medians of paths/s and rays/s from the stats JSON.
 
-  scripts/bench.py speed   [--runs 5]   Cornell box, 256x256, 2 threads (the figures of docs/speed.md)
+  scripts/bench.py speed   [--runs 5]   Cornell box and the box with glass and GGX spheres, 256x256, 2 threads
+                                        (the figures of docs/speed.md)
   scripts/bench.py effects [--runs 5]   planned vs general kernel for each effect-plan rule, same run
   scripts/bench.py mpi     [--runs 5]   1 -> 2 threads in one process against 1 -> 2 MPI ranks, same run
   scripts/bench.py sampling [--seeds 5] [--spp 64] [--max-spp 2048] [--scenes cornell-box,cornell-box-spheres]
@@ -64,18 +65,20 @@ def run(scene, extra, tmp):
 
 
 def speed(args):
-    scene = os.path.join(ROOT, "scenes", "cornell-box.json")
-    with tempfile.TemporaryDirectory() as tmp:
-        run(scene, ["--spp", "16", "--threads", "2"], tmp)  # warm-up
-        rs = [run(scene, ["--spp", str(args.spp), "--threads", "2"], tmp) for _ in range(args.runs)]
-    pps = [r["paths_per_second"] for r in rs]
-    rps = [r["rays_per_second"] for r in rs]
-    r0 = rs[0]["rays"]
-    print(f"Cornell box 256x256, {args.spp} spp, 2 threads, {args.runs} runs")
-    print(f"  paths/s  median {statistics.median(pps)/1e6:.2f} M  (min {min(pps)/1e6:.2f}, max {max(pps)/1e6:.2f})")
-    print(f"  rays/s   median {statistics.median(rps)/1e6:.2f} M  (min {min(rps)/1e6:.2f}, max {max(rps)/1e6:.2f})")
-    n = rs[0]["paths"]
-    print(f"  rays per path: primary {r0['primary']/n:.2f}, extension {r0['extension']/n:.2f}, shadow {r0['shadow']/n:.2f}")
+    """Paths/s and rays/s of the Cornell box and of the box with glass and GGX spheres (docs/speed.md)."""
+    for name in ("cornell-box", "cornell-box-glass"):
+        scene = os.path.join(ROOT, "scenes", name + ".json")
+        with tempfile.TemporaryDirectory() as tmp:
+            run(scene, ["--spp", "16", "--threads", "2"], tmp)  # warm-up
+            rs = [run(scene, ["--spp", str(args.spp), "--threads", "2"], tmp) for _ in range(args.runs)]
+        pps = [r["paths_per_second"] for r in rs]
+        rps = [r["rays_per_second"] for r in rs]
+        r0 = rs[0]["rays"]
+        print(f"{name} 256x256, {args.spp} spp, 2 threads, {args.runs} runs")
+        print(f"  paths/s  median {statistics.median(pps)/1e6:.2f} M  (min {min(pps)/1e6:.2f}, max {max(pps)/1e6:.2f})")
+        print(f"  rays/s   median {statistics.median(rps)/1e6:.2f} M  (min {min(rps)/1e6:.2f}, max {max(rps)/1e6:.2f})")
+        n = rs[0]["paths"]
+        print(f"  rays per path: primary {r0['primary']/n:.2f}, extension {r0['extension']/n:.2f}, shadow {r0['shadow']/n:.2f}")
 
 
 EFFECT_SCENES = [
