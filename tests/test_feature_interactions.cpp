@@ -183,18 +183,24 @@ TEST_CASE("a textured instance of a shape without texture coordinates is refused
                                     {"type": "instance", "of": "t"})")) == "");
 }
 
-// A PLY quad with per-vertex s, t (texture coordinates Assimp reads): rendeq's Assimp reader keeps no
-// texture coordinates (src/scene/mesh_assimp.cpp), so a textured PLY is refused. Its message first
-// blamed an OBJ ("its OBJ needs a 'vt' on every face"); b45d0ea names the file type.
-TEST_CASE("a textured PLY mesh is refused with a message about its own format", "[interactions][texture]") {
+// A PLY quad with per-vertex s, t: rendeq's Assimp reader keeps them (src/scene/mesh_assimp.cpp), so a
+// textured PLY loads; without s, t it is refused. The message first blamed an OBJ ("its OBJ needs a 'vt'
+// on every face"); b45d0ea named the file type; now it names what the PLY lacks.
+TEST_CASE("a textured PLY mesh reads its s, t, and without them is refused with a message about its own format",
+          "[interactions][texture]") {
   TempDir d("interactions-ply");
   d.write("q.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
                    "property float s\nproperty float t\nelement face 1\nproperty list uchar int vertex_indices\n"
                    "end_header\n-1 -1 0 0 0\n1 -1 0 1 0\n1 1 0 1 1\n-1 1 0 0 1\n4 0 1 2 3\n");
-  const std::string e = load_error(d, flat_scene(R"({"type": "mesh", "file": "q.ply", "material": "tex"})"));
+  CHECK(load_error(d, flat_scene(R"({"type": "mesh", "file": "q.ply", "material": "tex"})")) == "");
+  d.write("n.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uchar int vertex_indices\n"
+                   "end_header\n-1 -1 0\n1 -1 0\n1 1 0\n-1 1 0\n4 0 1 2 3\n");
+  const std::string e = load_error(d, flat_scene(R"({"type": "mesh", "file": "n.ply", "material": "tex"})"));
   INFO(e);
   REQUIRE(!e.empty());
   CHECK(e.find("no texture coordinates") != std::string::npos);
+  CHECK(e.find("PLY file has no vertex properties s, t") != std::string::npos);
   CHECK(e.find("OBJ") == std::string::npos);
 }
 

@@ -8,6 +8,7 @@
 #include "cli_support.hpp"
 #include "uv_sphere.hpp"
 #include "rendeq/integrators/render.hpp"
+#include "rendeq/io/output.hpp"
 #include "rendeq/scene/loader.hpp"
 
 using namespace rendeq;
@@ -18,14 +19,19 @@ namespace {
 // bytes hold exactly the same floats (%.12g prints them exactly).
 struct Ball {
   std::vector<Vec3> p, n;
+  std::vector<Vec2> uv;  // written only when `with_uv`
   std::vector<std::uint32_t> idx;
+  bool with_uv = false;
 };
-Ball ball(int slices, int stacks) {
+Ball ball(int slices, int stacks, bool with_uv = false) {
   Ball b;
+  b.with_uv = with_uv;
   auto q = [](double x) { return float(std::round(x * 4096.0) / 4096.0); };
   auto vert = [&](double x, double y, double z) {
     b.p.push_back(Vec3(q(x), q(0.7 * y), q(z)));
     b.n.push_back(Vec3(q(x), q(y), q(z)));
+    // multiples of 2^-12 in [0, 1]: 1 - v is exact, so glTF's flipped v reads back bit for bit
+    b.uv.push_back(Vec2(q(0.5 + std::atan2(z, x) / (2 * M_PI)), q(0.5 + 0.5 * y)));
   };
   rendeq::test::uv_sphere(slices, stacks, vert, [&](std::uint32_t a, std::uint32_t c, std::uint32_t d) { b.idx.insert(b.idx.end(), {a, c, d}); });
   return b;
@@ -39,11 +45,16 @@ std::string fmt(const char* f, double a, double b, double c) {
 
 std::string obj_text(const Ball& b) {
   std::string s;
-  for (std::size_t i = 0; i < b.p.size(); ++i)
+  for (std::size_t i = 0; i < b.p.size(); ++i) {
     s += fmt("v %.12g %.12g %.12g\n", b.p[i].x, b.p[i].y, b.p[i].z) + fmt("vn %.12g %.12g %.12g\n", b.n[i].x, b.n[i].y, b.n[i].z);
+    if (b.with_uv) s += fmt("vt %.12g %.12g\n", b.uv[i].x, b.uv[i].y, 0.0);
+  }
   for (std::size_t t = 0; t < b.idx.size(); t += 3) {
     std::string f = "f";
-    for (int k = 0; k < 3; ++k) f += " " + std::to_string(b.idx[t + k] + 1) + "//" + std::to_string(b.idx[t + k] + 1);
+    for (int k = 0; k < 3; ++k) {
+      const std::string i = std::to_string(b.idx[t + k] + 1);
+      f += " " + i + "/" + (b.with_uv ? i : "") + "/" + i;
+    }
     s += f + "\n";
   }
   return s;
@@ -61,16 +72,19 @@ void put(std::string& s, T v, bool big) {
 std::string ply_text(const Ball& b, const std::string& format) {
   std::string s = "ply\nformat " + format + " 1.0\ncomment rendeq test\nelement vertex " + std::to_string(b.p.size()) +
                   "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
-                  "property float nz\nelement face " + std::to_string(b.idx.size() / 3) +
+                  "property float nz\n" + (b.with_uv ? "property float s\nproperty float t\n" : "") +
+                  "element face " + std::to_string(b.idx.size() / 3) +
                   "\nproperty list uchar uint vertex_indices\nend_header\n";
   const bool big = format == "binary_big_endian";
   for (std::size_t i = 0; i < b.p.size(); ++i) {
     if (format == "ascii") {
-      s += fmt("%.12g %.12g %.12g ", b.p[i].x, b.p[i].y, b.p[i].z) + fmt("%.12g %.12g %.12g\n", b.n[i].x, b.n[i].y, b.n[i].z);
+      s += fmt("%.12g %.12g %.12g ", b.p[i].x, b.p[i].y, b.p[i].z) + fmt("%.12g %.12g %.12g", b.n[i].x, b.n[i].y, b.n[i].z);
+      s += (b.with_uv ? fmt(" %.12g %.12g", b.uv[i].x, b.uv[i].y, 0.0) : std::string()) + "\n";
       continue;
     }
     for (int k = 0; k < 3; ++k) put(s, b.p[i][k], big);
     for (int k = 0; k < 3; ++k) put(s, b.n[i][k], big);
+    for (int k = 0; b.with_uv && k < 2; ++k) put(s, b.uv[i][k], big);
   }
   for (std::size_t t = 0; t < b.idx.size(); t += 3) {
     if (format == "ascii") {
@@ -97,7 +111,8 @@ std::string base64(const std::string& in) {
   return out;
 }
 
-// glTF 2.0 with one embedded buffer: positions, normals, uint32 indices (one primitive, triangles).
+// glTF 2.0 with one embedded buffer: positions, normals, uint32 indices (one primitive, triangles) and,
+// with uv, TEXCOORD_0 after them (glTF's v runs down from the image's top: 1 - the OBJ's v).
 std::string gltf_text(const Ball& b, std::size_t index_count) {
   std::string buf;
   for (const Vec3& v : b.p)
@@ -105,27 +120,35 @@ std::string gltf_text(const Ball& b, std::size_t index_count) {
   for (const Vec3& v : b.n)
     for (int k = 0; k < 3; ++k) put(buf, v[k], false);
   for (std::uint32_t i : b.idx) put(buf, i, false);
-  const std::size_t nv = b.p.size(), vb = 12 * nv;
+  const std::size_t nv = b.p.size(), vb = 12 * nv, ib = 4 * b.idx.size();
+  for (std::size_t i = 0; b.with_uv && i < nv; ++i) put(buf, b.uv[i].x, false), put(buf, 1.f - b.uv[i].y, false);
   Vec3 lo(1e30f), hi(-1e30f);
   for (const Vec3& v : b.p) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  const std::string uv_view = !b.with_uv ? "" : R"(, {"buffer": 0, "byteOffset": )" + std::to_string(2 * vb + ib) +
+                                                     R"(, "byteLength": )" + std::to_string(8 * nv) + "}";
+  const std::string uv_accessor = !b.with_uv ? "" : R"(, {"bufferView": 3, "componentType": 5126, "count": )" +
+                                                         std::to_string(nv) + R"(, "type": "VEC2"})";
   return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2, "mode": 4}]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1)" + std::string(b.with_uv ? R"(, "TEXCOORD_0": 3)" : "") +
+         R"(}, "indices": 2, "mode": 4}]}],
     "buffers": [{"byteLength": )" + std::to_string(buf.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
          base64(buf) + R"("}],
     "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )" + std::to_string(vb) + R"(},
                     {"buffer": 0, "byteOffset": )" + std::to_string(vb) + R"(, "byteLength": )" + std::to_string(vb) + R"(},
                     {"buffer": 0, "byteOffset": )" + std::to_string(2 * vb) + R"(, "byteLength": )" +
-         std::to_string(4 * b.idx.size()) + R"(}],
+         std::to_string(ib) + "}" + uv_view + R"(],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(nv) + R"(, "type": "VEC3",
                    "min": [)" + fmt("%.12g, %.12g, %.12g", lo.x, lo.y, lo.z) + "], \"max\": [" +
          fmt("%.12g, %.12g, %.12g", hi.x, hi.y, hi.z) + R"(]},
                   {"bufferView": 1, "componentType": 5126, "count": )" + std::to_string(nv) + R"(, "type": "VEC3"},
-                  {"bufferView": 2, "componentType": 5125, "count": )" + std::to_string(index_count) + R"(, "type": "SCALAR"}]})";
+                  {"bufferView": 2, "componentType": 5125, "count": )" + std::to_string(index_count) +
+         R"(, "type": "SCALAR"})" + uv_accessor + "]}";
 }
 
-std::string scene_json(const std::string& file) {
+// kd: the material's diffuse colour, or a texture of it.
+std::string scene_json(const std::string& file, const std::string& kd = "[0.3, 0.5, 0.2]") {
   return R"({"camera": {"position": [0.3, 0.6, 3], "look_at": [0, 0, 0], "resolution": [32, 24]},
-    "materials": {"shiny": {"type": "phong", "kd": [0.3, 0.5, 0.2], "ks": [0.5, 0.3, 0.3], "shininess": 40}},
+    "materials": {"shiny": {"type": "phong", "kd": )" + kd + R"(, "ks": [0.5, 0.3, 0.3], "shininess": 40}},
     "shapes": [{"type": "mesh", "file": ")" + file + R"(", "material": "shiny",
                 "transform": {"rotate": {"axis": [1, 1, 0], "angle": 20}, "translate": [0.1, 0, 0]}},
                {"type": "quad", "vertices": [[-3, -1, 3], [3, -1, 3], [3, -1, -3], [-3, -1, -3]]}],
@@ -163,6 +186,62 @@ TEST_CASE("PLY (ascii, binary little and big endian) and glTF load to the OBJ's 
     CHECK(m.p.size() == rm.p.size());  // and no more vertices than the OBJ's
     const RenderResult r = render(*s, st);
     CHECK(r.image.px == ref.image.px);
+  }
+}
+
+TEST_CASE("textured PLY and glTF meshes read their texture coordinates and render bit-identically to the OBJ",
+          "[mesh][formats][texture]") {
+  rendeq::testing::TempDir t("mesh-formats-uv");
+  Image tex(8, 4);  // a texture whose every texel differs, so a wrong or flipped uv shows
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) tex.at(x, y) = Color(0.05f * float(x), 0.1f * float(y), 0.4f - 0.04f * float(x + y));
+  write_exr(t.path("tex.exr"), {{"", &tex}});
+  const std::string kd = R"({"texture": "tex.exr", "scale": [3, 2]})";
+  const Ball b = ball(24, 12, true);
+  t.write("m.obj", obj_text(b));
+  t.write("ascii.ply", ply_text(b, "ascii"));
+  t.write("be.ply", ply_text(b, "binary_big_endian"));
+  t.write("m.gltf", gltf_text(b, b.idx.size()));
+  auto ref_scene = load_scene(t.write("obj.json", scene_json("m.obj", kd)));
+  const Mesh& rm = ref_scene->meshes[0];
+  REQUIRE(rm.uv.size() == rm.p.size());
+  RenderSettings st;
+  st.spp = 4, st.seed = 5, st.threads = 2;
+  const RenderResult ref = render(*ref_scene, st);
+  for (const char* f : {"ascii.ply", "be.ply", "m.gltf"}) {
+    INFO(f);
+    auto s = load_scene(t.write(std::string(f) + ".json", scene_json(f, kd)));
+    const Mesh& m = s->meshes[0];
+    REQUIRE(m.idx.size() == rm.idx.size());
+    REQUIRE(m.uv.size() == m.p.size());
+    CHECK(m.p.size() == rm.p.size());
+    bool same = true;
+    for (std::size_t i = 0; i < m.idx.size(); ++i)
+      same = same && m.p[m.idx[i]] == rm.p[rm.idx[i]] && m.uv[m.idx[i]] == rm.uv[rm.idx[i]];
+    CHECK(same);  // the same corners with the same texture coordinates (glTF's v flipped back exactly)
+    CHECK(render(*s, st).image.px == ref.image.px);
+  }
+  // The broken variant: glTF's v not flipped (written as the OBJ's) reads the texture upside down.
+  Ball flipped = b;
+  for (Vec2& uv : flipped.uv) uv.y = 1.f - uv.y;
+  t.write("flip.gltf", gltf_text(flipped, flipped.idx.size()));
+  auto fs = load_scene(t.write("flip.json", scene_json("flip.gltf", kd)));
+  CHECK(render(*fs, st).image.px != ref.image.px);
+  // Without texture coordinates the textured material is refused, naming what the format lacks.
+  const Ball plain = ball(6, 4);
+  t.write("plain.ply", ply_text(plain, "ascii"));
+  t.write("plain.gltf", gltf_text(plain, plain.idx.size()));
+  for (auto [f, want] : {std::pair{"plain.ply", "vertex properties s, t"}, std::pair{"plain.gltf", "TEXCOORD_0"}}) {
+    INFO(f);
+    std::string msg;
+    try {
+      load_scene(t.write(std::string(f) + ".json", scene_json(f, kd)));
+    } catch (const SceneError& e) {
+      msg = e.what();
+    }
+    CHECK(msg.find("/shapes/0") != std::string::npos);
+    CHECK(msg.find("no texture coordinates") != std::string::npos);
+    CHECK(msg.find(want) != std::string::npos);
   }
 }
 

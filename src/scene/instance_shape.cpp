@@ -72,7 +72,7 @@ Instance make_instance(Loader& ld, const Node& s, Boxes& boxes) {
     const Material& mat = ld.scene.materials[*in.material];
     if (mat.textures && mat.textures->needs_uv && ld.scene.meshes[in.mesh].uv.empty())
       s["material"].error("material '" + shown(mat.name) + "' is textured but the shape this instance copies has no "
-                          "texture coordinates (a triangles shape or a mesh file without them; use a quad, box or an OBJ mesh with vt)");
+                          "texture coordinates (a triangles shape or a mesh file without them; use a quad, box or a mesh with OBJ vt, PLY s, t or glTF TEXCOORD_0)");
   }
   if (s.has("name")) in.name = s["name"].string();
   // The copy must stay within single precision, as a shape's vertices must (add_mesh).

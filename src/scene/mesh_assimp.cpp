@@ -1,6 +1,7 @@
 // PLY, STL and glTF 2.0 meshes through Assimp (docs/meshes.md, "PLY, STL and glTF"): read with no
 // post-processing at all (no vertex joining, triangulation, normal generation or reordering), so the
-// triangles are the file's, in its order; rendeq's own checks then name the file and the element.
+// triangles are the file's, in its order, with their normals and first texture-coordinate set;
+// rendeq's own checks then name the file and the element.
 #include "mesh_assimp.hpp"
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
@@ -21,21 +22,30 @@ std::string lower_ext(const fs::path& p) {
   return e;
 }
 
-// Vertices of one Assimp mesh, joined only where position and normal are bit-identical (Assimp's
-// PLY reader gives every face its own corners; the triangles are unchanged by the join).
+// The per-vertex attributes of the meshes read so far: normals and texture coordinates (kept only
+// if every mesh has them, as an OBJ's).
+struct Attributes {
+  std::vector<Vec3> normals;
+  std::vector<Vec2> uv;
+  bool all_normals = true, all_uv = true;
+};
+
+// Vertices of one Assimp mesh, joined only where position, normal and texture coordinates are
+// bit-identical (Assimp's PLY reader gives every face its own corners; the triangles are unchanged by
+// the join).
 class Joiner {
  public:
-  std::uint32_t id(const Vec3& p, const Vec3& n, Mesh& out, std::vector<Vec3>& normals) {
+  std::uint32_t id(const Vec3& p, const Vec3& n, const Vec2& uv, Mesh& out, Attributes& at) {
     Key k;
-    std::memcpy(k.b, &p, 12), std::memcpy(k.b + 3, &n, 12);
+    std::memcpy(k.b, &p, 12), std::memcpy(k.b + 3, &n, 12), std::memcpy(k.b + 6, &uv, 8);
     auto [it, added] = ids_.try_emplace(k, std::uint32_t(out.p.size()));
-    if (added) out.p.push_back(p), normals.push_back(n);
+    if (added) out.p.push_back(p), at.normals.push_back(n), at.uv.push_back(uv);
     return it->second;
   }
 
  private:
   struct Key {
-    std::uint32_t b[6];
+    std::uint32_t b[8];
     bool operator==(const Key& o) const { return std::memcmp(b, o.b, sizeof b) == 0; }
   };
   struct Hash {
@@ -48,13 +58,29 @@ class Joiner {
   std::unordered_map<Key, std::uint32_t, Hash> ids_;
 };
 
+// The mesh's first texture-coordinate set (u, v), or none: PLY's s, t (or u, v) vertex properties,
+// glTF's TEXCOORD_0 (which Assimp turns from glTF's top-left origin to OBJ's bottom-left one, v' = 1 - v).
+std::vector<Vec2> ai_uv(const std::string& file, const std::string& where, const aiMesh& m) {
+  if (!m.HasTextureCoords(0) || m.mNumUVComponents[0] < 2) return {};
+  std::vector<Vec2> uv(m.mNumVertices);
+  for (unsigned v = 0; v < m.mNumVertices; ++v) {
+    const aiVector3D& t = m.mTextureCoords[0][v];
+    if (!std::isfinite(t.x) || !std::isfinite(t.y))
+      fail_plain(file, where + " vertex " + std::to_string(v) + ": non-finite texture coordinates");
+    uv[v] = Vec2(t.x, t.y);
+  }
+  return uv;
+}
+
 // One Assimp mesh (under its node's transform `node`, then the shape's `tr`) appended to `out`.
 void add_ai_mesh(const std::string& file, const aiMesh& m, unsigned mi, const glm::dmat4& node, const Transform& tr,
-                 std::uint32_t material, Mesh& out, std::vector<Vec3>& normals, bool& all_normals) {
+                 std::uint32_t material, Mesh& out, Attributes& at) {
   const std::string where = "mesh " + std::to_string(mi) + (m.mName.length ? " ('" + shown(m.mName.C_Str()) + "')" : "");
   const glm::dmat4 full = tr.m * node;
   const glm::dmat3 nm = glm::transpose(glm::inverse(glm::dmat3(full)));  // normals: inverse transpose [pbrt-v4, sec. 3.10.1]
-  if (!m.mNormals) all_normals = false;
+  if (!m.mNormals) at.all_normals = false;
+  const std::vector<Vec2> uv = ai_uv(file, where, m);
+  if (uv.empty()) at.all_uv = false;
   std::vector<Vec3> p(m.mNumVertices), n(m.mNumVertices, Vec3(0.f));
   for (unsigned v = 0; v < m.mNumVertices; ++v) {
     const aiVector3D& a = m.mVertices[v];
@@ -79,7 +105,7 @@ void add_ai_mesh(const std::string& file, const aiMesh& m, unsigned mi, const gl
       if (i >= m.mNumVertices)
         fail_plain(file, where + " face " + std::to_string(f) + ": vertex index " + std::to_string(i) +
                              " out of range (the mesh has " + std::to_string(m.mNumVertices) + " vertices)");
-      if (ids[i] == 0xffffffffu) ids[i] = join.id(p[i], n[i], out, normals);
+      if (ids[i] == 0xffffffffu) ids[i] = join.id(p[i], n[i], uv.empty() ? Vec2(0.f) : uv[i], out, at);
       // A polygon as the fan (v0, v_k-1, v_k), as quad shapes split (docs/scene-format.md, "shapes").
       if (k < 2) c[k] = ids[i];
       else {
@@ -93,16 +119,15 @@ void add_ai_mesh(const std::string& file, const aiMesh& m, unsigned mi, const gl
 }
 
 void add_node(const std::string& file, const aiScene& sc, const aiNode& node, const glm::dmat4& parent,
-              const Transform& tr, std::uint32_t material, Mesh& out, std::vector<Vec3>& normals, bool& all_normals) {
+              const Transform& tr, std::uint32_t material, Mesh& out, Attributes& at) {
   const aiMatrix4x4& a = node.mTransformation;  // row-major: a[r][c]
   glm::dmat4 local;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) local[c][r] = a[r][c];
   const glm::dmat4 m = parent * local;
   for (unsigned i = 0; i < node.mNumMeshes; ++i)
-    add_ai_mesh(file, *sc.mMeshes[node.mMeshes[i]], node.mMeshes[i], m, tr, material, out, normals, all_normals);
-  for (unsigned i = 0; i < node.mNumChildren; ++i)
-    add_node(file, sc, *node.mChildren[i], m, tr, material, out, normals, all_normals);
+    add_ai_mesh(file, *sc.mMeshes[node.mMeshes[i]], node.mMeshes[i], m, tr, material, out, at);
+  for (unsigned i = 0; i < node.mNumChildren; ++i) add_node(file, sc, *node.mChildren[i], m, tr, material, out, at);
 }
 
 // Assimp's warnings and errors while one file loads (its global logger, attached for that load):
@@ -134,6 +159,14 @@ bool assimp_extension(const fs::path& p) {
   return e == ".ply" || e == ".stl" || e == ".gltf" || e == ".glb";
 }
 
+std::string missing_uv_reason(const fs::path& p) {
+  const std::string e = lower_ext(p);
+  if (e == ".ply") return "the PLY file has no vertex properties s, t (or u, v)";
+  if (e == ".gltf" || e == ".glb") return "a glTF primitive of it has no TEXCOORD_0 attribute";
+  if (e == ".stl") return "an STL file has none: use an OBJ with vt, a PLY with s, t or a glTF with TEXCOORD_0";
+  return "rendeq reads texture coordinates from OBJ (vt), PLY (s, t) and glTF (TEXCOORD_0) meshes";
+}
+
 Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t material, std::vector<std::string>& inputs,
                       std::vector<std::string>& warnings) {
   const std::string file = p.string();
@@ -153,10 +186,11 @@ Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t mate
   if (!sc || (sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !sc->mRootNode)
     fail_plain(file, std::string("cannot read the mesh: ") + (sc ? "the file is incomplete" : imp.GetErrorString()));
   Mesh out;
-  std::vector<Vec3> normals;
-  bool all_normals = sc->mNumMeshes > 0;
-  add_node(file, *sc, *sc->mRootNode, glm::dmat4(1.0), tr, material, out, normals, all_normals);
-  if (all_normals) out.n = std::move(normals);
+  Attributes at;
+  at.all_normals = at.all_uv = sc->mNumMeshes > 0;
+  add_node(file, *sc, *sc->mRootNode, glm::dmat4(1.0), tr, material, out, at);
+  if (at.all_normals) out.n = std::move(at.normals);
+  if (at.all_uv) out.uv = std::move(at.uv);  // the first texture-coordinate set, when every mesh has one
   std::size_t skipped = 0;
   for (unsigned i = 0; i < sc->mNumMeshes; ++i)
     for (unsigned f = 0; f < sc->mMeshes[i]->mNumFaces; ++f) skipped += sc->mMeshes[i]->mFaces[f].mNumIndices < 3;

@@ -13,8 +13,13 @@ namespace fs = std::filesystem;
 // True for the extensions Assimp reads for rendeq: .ply, .stl, .gltf, .glb (any case).
 bool assimp_extension(const fs::path& p);
 
+// Why a mesh file of this type read without texture coordinates has none, for the error of a textured
+// material on it (Loader::check_shape_uvs).
+std::string missing_uv_reason(const fs::path& p);
+
 // The file's triangles under `tr` (and glTF node transforms), in file order, every one with `material`;
-// vertex normals when every mesh has them. Bad input throws SceneError naming the file and element.
+// vertex normals and texture coordinates (the first set) when every mesh has them. Bad input throws
+// SceneError naming the file and element.
 Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t material, std::vector<std::string>& inputs,
                       std::vector<std::string>& warnings);
 

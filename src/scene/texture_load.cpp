@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include "rendeq/io/exr_read.hpp"
+#include "mesh_assimp.hpp"
 #include "scene_builder.hpp"
 #include "text_lines.hpp"
 
@@ -170,12 +171,12 @@ void Loader::check_shape_uvs(const Node& s, std::size_t first_mesh) {
     for (std::uint32_t id : m.material) {
       const Material& mat = scene.materials[id];
       if (!mat.textures || !mat.textures->needs_uv) continue;
-      std::string why = " (a triangles shape has none; use a quad, box, sphere or an OBJ mesh with vt)";
+      std::string why = " (a triangles shape has none; use a quad, box, sphere or a mesh with OBJ vt, PLY s, t or glTF TEXCOORD_0)";
       if (s.has("file")) {
         std::string ext = fs::path(s["file"].string()).extension().string();
         for (char& c : ext) c = char(std::tolower((unsigned char)c));
         why = ext == ".obj" ? " (its OBJ needs a 'vt' on every face)"
-                            : " (rendeq reads texture coordinates from .obj files only, not from " + shown(ext.empty() ? "this" : ext) + " files)";
+                            : " (" + missing_uv_reason(fs::path(s["file"].string())) + ")";  // mesh_assimp.cpp
       }
       s.error("material '" + shown(mat.name) + "' is textured but this shape has no texture coordinates" + why);
     }
