@@ -69,12 +69,14 @@ int checker_pixels(const Image& img, int& bad) {
 
 }  // namespace
 
-TEST_CASE("a textured material: path, direct and local read the texture, bdpt and lighttrace refuse it",
+TEST_CASE("a textured material: path, direct, local and bdpt read the texture, lighttrace renders it",
           "[interactions][texture]") {
   auto s = load_scene_from_string(flat_scene(kTexQuad), "test-scene.json");
   RenderSettings st;
   st.spp = 4, st.seed = 3, st.threads = 2;
-  for (IntegratorKind k : {IntegratorKind::kPath, IntegratorKind::kDirect, IntegratorKind::kLocal}) {
+  // bdpt: with an orthographic camera and a directional light only its s = 1 strategy sees the quad,
+  // weight 1, so it too is exact (its vertices carry the BRDF at the hit, bsdf_at).
+  for (IntegratorKind k : {IntegratorKind::kPath, IntegratorKind::kDirect, IntegratorKind::kLocal, IntegratorKind::kBdpt}) {
     st.integrator = k;
     int bad = 0;
     const int bright = checker_pixels(render(*s, st).image, bad);
@@ -92,17 +94,18 @@ TEST_CASE("a textured material: path, direct and local read the texture, bdpt an
   std::string pj = std::regex_replace(flat_scene(kTexQuad), std::regex(R"x("type": "orthographic", (.*)"height": 2)x"), "$1\"fov\": 30");
   pj = std::regex_replace(pj, std::regex(R"x(\{"type": "directional"[^}]*\})x"), R"({"type": "point", "position": [0,0,2], "intensity": 5})");
   auto pinhole = load_scene_from_string(pj, "test-scene.json");
+  // Their agreement with path on a textured scene: tests/test_bdpt_textures.cpp.
   for (IntegratorKind k : {IntegratorKind::kBdpt, IntegratorKind::kLightTrace}) {
     st.integrator = k;
     const std::string e = render_error(*pinhole, st);
     INFO(e);
-    CHECK(e.find("'tex' is textured") != std::string::npos);
+    CHECK(e.empty());
   }
 }
 
-TEST_CASE("integrator auto does not choose bdpt for a textured scene, nor for a material no shape uses",
+TEST_CASE("integrator auto chooses bdpt for caustics on a textured floor, not for a material no shape uses",
           "[interactions][auto]") {
-  // A point light and a mirror sphere: caustics, bdpt's case, but bdpt refuses the textured floor.
+  // A point light and a mirror sphere: caustics, bdpt's case, with a textured floor (bdpt reads textures).
   const std::string mirror = R"({"type": "sphere", "center": [0,0,0.5], "radius": 0.4, "material": "mirror"})";
   auto caustic = load_scene_from_string(
       R"({"camera": {"position": [0,-3,3], "look_at": [0,0,0], "fov": 40, "resolution": [8,8]},
@@ -112,11 +115,11 @@ TEST_CASE("integrator auto does not choose bdpt for a textured scene, nor for a 
       "test-scene.json");
   const IntegratorChoice c = choose_integrator(*caustic);
   INFO(c.reason);
-  CHECK(c.kind == IntegratorKind::kPath);
+  CHECK(c.kind == IntegratorKind::kBdpt);
   RenderSettings st;
   st.spp = 2, st.integrator = IntegratorKind::kAuto;
   CHECK(render_error(*caustic, st).empty());
-  // The same without the texture: bdpt (the rule is unchanged where bdpt can render the scene).
+  // The same without the texture: bdpt too.
   auto plain = load_scene_from_string(
       R"({"camera": {"position": [0,-3,3], "look_at": [0,0,0], "fov": 40, "resolution": [8,8]},
           "materials": {"mirror": {"type": "mirror"}},
@@ -230,8 +233,8 @@ std::string box_scene(const std::string& lights, const std::string& floor_materi
 }
 const char* kSun = R"({"type": "environment", "file": "sky.exr", "rotate": {"axis": [0,1,0], "angle": 20}})";
 
-// The scene without the texture: its shapes white, the textured material's definition gone (bdpt and
-// lighttrace refuse a scene with any textured material, check_bdpt_settings).
+// The scene without the texture: its shapes white, the textured material's definition gone (the
+// instance comparisons below test instances alone; textures under bdpt: tests/test_bdpt_textures.cpp).
 std::string untextured(std::string json) {
   json = std::regex_replace(json, std::regex(R"x("material": "(tex|shiny)")x"), R"("material": "white")");
   const std::string def = std::string(R"("tex": )") + kChecker + ", ";
@@ -376,22 +379,6 @@ TEST_CASE("rendeq render on a scene with textures, an environment map and instan
     CHECK(j["scene_load"]["environment_map"]["file"].get<std::string>().find("sky.exr") != std::string::npos);
     CHECK(j["scene_load"]["environment_map"]["width"] == 64);
   }
-}
-
-// bdpt and lighttrace refused a scene in which any material was textured, even one that no shape
-// uses (check_bdpt_settings looped over scene.materials); now over used_materials (bdpt.hpp).
-TEST_CASE("bdpt renders a scene whose only textured material no shape uses", "[interactions][bdpt]") {
-  auto s = load_scene_from_string(
-      R"({"camera": {"position": [0,0,4], "look_at": [0,0,0], "fov": 40, "resolution": [8,8]},
-          "materials": {"tex": )" + std::string(kChecker) + R"(},
-          "shapes": [{"type": "quad", "vertices": [[-1,-1,0],[1,-1,0],[1,1,0],[-1,1,0]]}],
-          "lights": [{"type": "point", "position": [0,1,2], "intensity": 5}]})",
-      "test-scene.json");
-  RenderSettings st;
-  st.spp = 2, st.integrator = IntegratorKind::kBdpt;
-  const std::string e = render_error(*s, st);
-  INFO(e);
-  CHECK(e.empty());
 }
 
 // integrator_warnings (src/integrators/bdpt.cpp) warned of every delta material for lighttrace, used or

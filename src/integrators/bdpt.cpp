@@ -131,7 +131,7 @@ class Connector {
   float bsdf_pdf(const Vertex& v, const Vec3& wi) const {
     Vec3 wo_l, wi_l;
     if (!local_pair(v, v.wo, wi, wo_l, wi_l)) return 0.f;
-    return std::visit([&](const auto& b) { return b.pdf(wo_l, wi_l); }, scene_.materials[v.material].bsdf);
+    return std::visit([&](const auto& b) { return b.pdf(wo_l, wi_l); }, v.bsdf);
   }
 
   const WalkContext& c_;
@@ -205,13 +205,6 @@ void check_bdpt_settings(const Scene& scene, const RenderSettings& st) {
   if (st.estimator != Estimator::kMis)
     throw std::invalid_argument(name + " weighs its own strategies: --estimator does not apply");
   if (st.integrator == IntegratorKind::kLightTrace) check_light_traceable(scene);
-  // Its vertices keep the material, not the BRDF at the hit: textures are the path tracer's and the
-  // local models' (docs/textures.md, "Where textures apply").
-  const std::vector<bool> used = used_materials(scene);
-  for (std::size_t i = 0; i < scene.materials.size(); ++i)
-    if (const Material& m = scene.materials[i]; used[i] && m.textures)
-      throw std::invalid_argument(scene.path + ": material '" + m.name + "' is textured: " + name +
-                                  " does not read textures yet (use --integrator path)");
 }
 
 namespace {

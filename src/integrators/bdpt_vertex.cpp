@@ -21,12 +21,12 @@ bool local_pair(const Vertex& v, const Vec3& wo, const Vec3& wi, Vec3& wo_l, Vec
   return go > 0.f && gi > 0.f && wo_l.z > 0.f && wi_l.z > 0.f;
 }
 
-Color surface_f(const Scene& scene, const Vertex& v, const Vec3& wi, TransportMode mode) {
+Color surface_f(const Scene& /*scene*/, const Vertex& v, const Vec3& wi, TransportMode mode) {
   Vec3 wo_l, wi_l;
   if (!local_pair(v, v.wo, wi, wo_l, wi_l)) return Color(0.f);
   // The mode: a BTDF scales radiance by eta^2 and importance not [Veach 1997, sec. 5.2].
   const BsdfContext ctx{kAllFlags, mode};
-  Color f = std::visit([&](const auto& b) { return b.eval(wo_l, wi_l, ctx); }, scene.materials[v.material].bsdf);
+  Color f = std::visit([&](const auto& b) { return b.eval(wo_l, wi_l, ctx); }, v.bsdf);
   if (mode == TransportMode::kImportance) {
     const float den = std::fabs(glm::dot(v.wo, v.ng)) * std::fabs(wi_l.z);
     if (!(den > 0.f)) return Color(0.f);
@@ -104,7 +104,7 @@ float pdf(const Scene& scene, const Vertex* prev, const Vertex& v, const Vertex&
   const Vec3 wp = prev ? glm::normalize(prev->p - v.p) : v.wo;
   Vec3 wo_l, wi_l;
   if (!local_pair(v, wp, wn, wo_l, wi_l)) return 0.f;
-  const float p = std::visit([&](const auto& b) { return b.pdf(wo_l, wi_l); }, scene.materials[v.material].bsdf);
+  const float p = std::visit([&](const auto& b) { return b.pdf(wo_l, wi_l); }, v.bsdf);
   return to_area(p, v, next);
 }
 

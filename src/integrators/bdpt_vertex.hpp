@@ -24,6 +24,9 @@ struct Vertex {
   float pdf_fwd = 0.f, pdf_rev = 0.f;
   std::uint32_t material = 0;
   std::int32_t light = -1;  // surface: the emitter it lies on (or -1); light vertex: its light
+  // surface: the BRDF at the hit, a textured material's at the hit's texture coordinates (bsdf_at,
+  // scene/texcoord.hpp, the path tracer's own); every evaluation at the vertex uses it.
+  Bsdf bsdf{};
 
   bool on_surface() const { return kind == Kind::kSurface || (kind == Kind::kLight && ng != Vec3(0.f)); }
   // A connection can end here: not a delta-lobe surface vertex.

@@ -5,6 +5,7 @@
 #include "rendeq/math/warp.hpp"
 #include "rendeq/scene/lights.hpp"
 
+#include "rendeq/scene/texcoord.hpp"
 namespace rendeq::bdpt {
 
 namespace {
@@ -17,15 +18,17 @@ constexpr int kRouletteStartBounce = 1;
 
 // The surface vertex of a hit reached along `ray`; false if the ray meets it edge-on.
 // A BSDF with transmission keeps the front face's frame (bsdf/dielectric.hpp: wo.z < 0 is inside).
-bool make_surface_vertex(const Scene& scene, const SurfaceHit& hit, const Ray& ray, const Color& beta, Vertex& v) {
+// Its BRDF: the one at the hit (bsdf_at, as the path tracer); the broken variant kUntextured keeps the
+// material's untextured BRDF (every texture at its largest), for the test that must catch it.
+bool make_surface_vertex(const WalkContext& c, const SurfaceHit& hit, const Ray& ray, const Color& beta, Vertex& v) {
   const Vec3 wo = -ray.d;
   const float side = glm::dot(hit.ng, wo);
   if (!(side != 0.f)) return false;
-  const bool transmits = std::visit([](const auto& b) { return (b.flags() & kTransmission) != 0u; },
-                                    scene.materials[hit.material].bsdf);
-  const float sign = transmits || side > 0.f ? 1.f : -1.f;
   v = Vertex{};
   v.kind = Vertex::Kind::kSurface;
+  v.bsdf = c.kp.bdpt_broken == BdptBroken::kUntextured ? c.scene.materials[hit.material].bsdf : bsdf_at(c.scene, hit);
+  const bool transmits = std::visit([](const auto& b) { return (b.flags() & kTransmission) != 0u; }, v.bsdf);
+  const float sign = transmits || side > 0.f ? 1.f : -1.f;
   v.p = hit.p, v.p_err = hit.p_err;
   v.ng = sign * hit.ng, v.ng_front = hit.ng;
   v.wo = wo;
@@ -47,7 +50,7 @@ struct Scatter {
   bool delta = false;
   float eta_scale = 1.f;  // radiance through a refraction: eta_p^2, which roulette undoes (random_walk)
 };
-bool scatter(const Scene& scene, const Vertex& v, TransportMode mode, const BounceSampler& rng, Scatter& sc) {
+bool scatter(const Vertex& v, TransportMode mode, const BounceSampler& rng, Scatter& sc) {
   const Vec3 wo_l = v.frame.to_local(v.wo);
   if (!(wo_l.z * glm::dot(v.wo, v.ng) > 0.f)) return false;  // wo below the shading horizon
   // The mode: a BTDF scales radiance by eta^2 and importance not [Veach 1997, sec. 5.2].
@@ -76,7 +79,7 @@ bool scatter(const Scene& scene, const Vertex& v, TransportMode mode, const Boun
         sc.pdf_rev = sc.delta ? 0.f : b.pdf(bs.wi, wo_l);
         return true;
       },
-      scene.materials[v.material].bsdf);
+      v.bsdf);
 }
 
 }  // namespace
@@ -97,12 +100,12 @@ int random_walk(const WalkContext& c, Ray ray, Color beta, float pdf_dir, Transp
     }
     Vertex& v = path[n];
     Vertex& prev = path[n - 1];
-    if (!make_surface_vertex(c.scene, hit, ray, beta, v)) break;
+    if (!make_surface_vertex(c, hit, ray, beta, v)) break;
     v.pdf_fwd = to_area(pdf_fwd, prev, v);
     if (++n >= max_vertices) break;
     const BounceSampler rng(c.kp.sampler, c.kp.seed, c.pixel, c.sample, bounce0 + std::uint32_t(b));
     Scatter sc;
-    if (!scatter(c.scene, v, mode, rng, sc)) break;
+    if (!scatter(v, mode, rng, sc)) break;
     v.delta = sc.delta;
     pdf_fwd = sc.pdf_fwd;
     prev.pdf_rev = to_area(sc.pdf_rev, v, prev);

@@ -55,14 +55,6 @@ std::string sharp_surface(const Scene& scene, const std::vector<bool>& used) {
 IntegratorChoice choose_integrator(const Scene& scene) {
   const std::vector<bool> used = used_materials(scene);
   const std::string light = small_light(scene), surface = sharp_surface(scene, used);
-  // bdpt refuses a scene where a shape uses a textured material (check_bdpt_settings; docs/textures.md,
-  // "Where textures apply"): auto does not choose it there.
-  std::string textured;
-  for (std::size_t i = 0; i < scene.materials.size(); ++i)
-    if (used[i] && scene.materials[i].textures && textured.empty()) textured = scene.materials[i].name;
-  if (!light.empty() && !surface.empty() && !textured.empty())
-    return {IntegratorKind::kPath, light + " and " + surface + " (caustics), but material '" + textured +
-                                   "' is textured and bdpt does not read textures yet"};
   if (!light.empty() && !surface.empty())
     return {IntegratorKind::kBdpt, light + " and " + surface + ": light reaches surfaces through it that only "
                                    "light paths find (caustics)"};

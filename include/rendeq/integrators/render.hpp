@@ -31,8 +31,9 @@ class SampleShare {
 
 // Deliberately broken variants of bdpt, for the tests that must catch them (tests/test_bdpt.cpp):
 // the connection's geometry term without the light-side cosine, or the connection to the camera
-// without the area-to-solid-angle Jacobian cos/d^2.
-enum class BdptBroken { kNone, kNoConnectionCosine, kNoCameraJacobian };
+// without the area-to-solid-angle Jacobian cos/d^2, or the vertices' BRDF without the textures, or the
+// split directly seen emission averaged without the sample's own estimate (sum / 3, not / 4).
+enum class BdptBroken { kNone, kNoConnectionCosine, kNoCameraJacobian, kUntextured, kSplitMean };
 // One bidirectional strategy alone, unweighted (tests only: each strategy must be unbiased on its
 // own, docs/bdpt.md, "Tests"): only the connection (s, t) is evaluated, with weight 1 instead of its
 // MIS weight. s < 0: every strategy, weighted (the normal bdpt).
