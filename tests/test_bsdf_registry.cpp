@@ -57,6 +57,12 @@ TEST_CASE("bsdf registry: defaults come from the parameter table only", "[bsdf][
     CHECK(none.to_string() == def.to_string());
     for (const ParamSpec& s : B::kParams) {
       INFO(s.name);
+      CHECK(std::string(s.doc).size() > 0);
+      // An optional parameter (an alternative to others) is absent unless given.
+      if (s.optional) {
+        CHECK(!def.has(s.name));
+        continue;
+      }
       REQUIRE(def.has(s.name));
       for (double v : def.values().at(s.name)) CHECK(float(v) == s.default_value);
       CHECK(std::string(s.doc).size() > 0);
@@ -78,7 +84,8 @@ TEST_CASE("bsdf registry: the JSON loader accepts every BRDF with its parameters
   for_each_bsdf_type([&]<class B>() {
     INFO(B::kName);
     std::string mat = R"({"type": ")" + std::string(B::kName) + "\"";
-    for (const ParamSpec& s : B::kParams) mat += ", \"" + std::string(s.name) + "\": " + json_value(s);
+    for (const ParamSpec& s : B::kParams)
+      if (!s.optional) mat += ", \"" + std::string(s.name) + "\": " + json_value(s);
     if (HasRenormalize<B>) mat += R"(, "renormalize": true)";
     mat += "}";
     const std::string text = "{" + kCamera + R"(, "materials": {"m": )" + mat +

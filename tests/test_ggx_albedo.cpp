@@ -43,7 +43,7 @@ struct GgxUncorrelatedG : ScaledGgx<GgxUncorrelatedG> {
   static constexpr std::string_view kName = "ggx_uncorrelated_g";
   static GgxUncorrelatedG from_params(const Params& p) { return {{Ggx::from_params(p)}}; }
   Color ratio(const Vec3& wo, const Vec3& wi) const {
-    const double lo = smith_lambda(alpha, wo), li = smith_lambda(alpha, wi);
+    const double lo = smith_lambda(alpha_x, wo), li = smith_lambda(alpha_x, wi);
     return Color(float((1.0 + lo + li) / ((1.0 + lo) * (1.0 + li))));
   }
 };

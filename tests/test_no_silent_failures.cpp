@@ -234,11 +234,11 @@ TEST_CASE("silent: an MTL metal of the PBR extension (Pm, Pr) is a GGX conductor
   // Pm 1: ggx, reflectance Kd (the base colour), alpha = Pr^2 [Burley 2012]; no warning.
   auto [metal, w] = red("newmtl red\nKd 0.9 0.6 0.5\nKs 0.04\nPr 0.5\nPm 1\n");
   REQUIRE(std::holds_alternative<Ggx>(metal));
-  CHECK(std::get<Ggx>(metal).alpha == 0.25f);
+  CHECK(std::get<Ggx>(metal).alpha_x == 0.25f);
   CHECK(std::get<Ggx>(metal).f0 == Color(0.9f, 0.6f, 0.5f));
   CHECK(w.empty());
   // Pr 0: the smallest roughness, not a division by zero.
-  CHECK(std::get<Ggx>(red("newmtl red\nKd 0.9\nPm 1\n").first).alpha == 1e-3f);
+  CHECK(std::get<Ggx>(red("newmtl red\nKd 0.9\nPm 1\n").first).alpha_x == 1e-3f);
   // Pm between 0 and 1 is taken as a metal, and says so with its line.
   auto [half, wh] = red("newmtl red\nKd 0.9\nPr 0.3\nPm 0.5\n");
   CHECK(std::holds_alternative<Ggx>(half));

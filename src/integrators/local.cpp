@@ -116,7 +116,8 @@ LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {
   if (set.lighting == LocalLighting::kCookTorrance ||
       (set.lighting == LocalLighting::kMaterial && c.cook_torrance && set.normalized_specular)) {
     m.cook_torrance = true;
-    m.ct.alpha = c.cook_torrance ? c.alpha : alpha_of_shininess(c.shininess, c.blinn);
+    m.ct.alpha_x = m.ct.alpha_y = c.cook_torrance ? c.alpha : alpha_of_shininess(c.shininess, c.blinn);
+    if (c.cook_torrance && c.alpha_y > 0.f) m.ct.alpha_y = c.alpha_y;  // anisotropic GGX
     m.ct.f0 = glm::clamp(c.ks, Color(0.f), Color(1.f));
     m.cs = m.ct.f0;
     return m;
@@ -142,6 +143,15 @@ Vec2 local_st(const Scene& scene, const Scene& geo, std::uint32_t mesh, const Ve
   if (mesh < scene.meshes.size() || &geo == &scene) return mesh_st;
   const Sphere& sp = scene.spheres[mesh - scene.meshes.size()];
   return sphere_st(sp.to_local * glm::normalize(p - Vec3(sp.center)));
+}
+
+// The surface tangent in `geo` as the path tracer's hit has it (dp/du: intersect, scene.cpp): the
+// triangle's edge p1 - p0, except on the meshes that tessellate the scene's spheres, which take the
+// exact sphere's dp/dphi (-n.y, n.x, 0) at their point.
+Vec3 local_tangent(const Scene& scene, const Scene& geo, std::uint32_t mesh, const Vec3& p, const Vec3& edge) {
+  if (mesh < scene.meshes.size() || &geo == &scene) return edge;
+  const Vec3 n = glm::normalize(p - Vec3(scene.spheres[mesh - scene.meshes.size()].center));
+  return Vec3(-n.y, n.x, 0.f);
 }
 
 // The local-model coefficients of material `id` at st: the precomputed ones unless it is textured
@@ -220,17 +230,18 @@ LocalModel::LocalModel(const Scene& scene, const LocalSettings& settings) : scen
           return material_at(*geo_, mats_, set_, m.material[t], local_st(scene_, *geo_, std::uint32_t(mi), p, st));
         };
         auto corner_st = [&](int k) { return m.uv.empty() ? Vec2(0.f) : m.uv[tri[k]]; };
+        auto tangent = [&](const Vec3& p) { return local_tangent(scene_, *geo_, std::uint32_t(mi), p, m.p[tri[1]] - m.p[tri[0]]); };
         for (int s = 0; s < 2; ++s) {
           const float sg = s == 0 ? 1.f : -1.f;
           if (flat) {
             Vec3 p = (m.p[tri[0]] + m.p[tri[1]] + m.p[tri[2]]) / 3.f;
             const LocalMaterial mat = mat_at(p, (corner_st(0) + corner_st(1) + corner_st(2)) / 3.f);
-            c[2 * t + s] = lighting(p, sg * ng, view_dir(p), sg * ng, mat);
+            c[2 * t + s] = lighting(p, sg * ng, view_dir(p), sg * ng, mat, tangent(p));
           } else {
             for (int k = 0; k < 3; ++k) {
               const Vec3& p = m.p[tri[k]];
               const LocalMaterial mat = mat_at(p, corner_st(k));
-              c[6 * t + 3 * s + k] = lighting(p, sg * corner_normal(m, tri[k], ng), view_dir(p), sg * ng, mat);
+              c[6 * t + 3 * s + k] = lighting(p, sg * corner_normal(m, tri[k], ng), view_dir(p), sg * ng, mat, tangent(p));
             }
           }
         }
@@ -246,13 +257,15 @@ Vec3 LocalModel::view_dir(const Vec3& p) const {
   return cam.type == Camera::Type::kOrthographic ? -cam.forward : glm::normalize(cam.position - p);
 }
 
-Color LocalModel::lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Vec3& ng, const LocalMaterial& m) const {
+Color LocalModel::lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Vec3& ng, const LocalMaterial& m,
+                           const Vec3& t) const {
   // Ambient c_a l_a [Phong 1975; Foley et al. 1990, eq. 16.1].
   Color Lo = m.ca * l_a_;
   if (glm::dot(n, v) <= 0.f) return Lo;  // seen from below its shading normal: no direct reflection
   const bool spec = !is_black(m.cs);
-  // Cook-Torrance evaluates GGX in the normal's frame: built once per point, not per light.
-  const Frame fr = m.cook_torrance ? Frame::from_z(n) : Frame{};
+  // Cook-Torrance evaluates GGX in the normal's frame: built once per point, not per light; an
+  // anisotropic lobe in the tangent frame of the path tracer (Frame::from_z_tangent, path.cpp).
+  const Frame fr = !m.cook_torrance ? Frame{} : m.ct.isotropic() ? Frame::from_z(n) : Frame::from_z_tangent(n, t);
   const Vec3 v_local = fr.to_local(v);
   for (const LocalLight& L : lights_) {
     Vec3 l;
@@ -308,7 +321,8 @@ Color LocalModel::shade_hit(const SurfaceHit& hit, const Vec3& wo) const {
     const Vec2 st = !tex ? Vec2(0.f)
                     : g.kind == GeomRef::Kind::kMesh ? local_st(scene_, *geo_, g.index, hit.p, hit_st(*geo_, hit))
                                                      : hit_st(*geo_, hit);
-    return lighting(hit.p, sg * hit.ns, wo, sg * hit.ng, material_at(*geo_, mats_, set_, hit.material, st));
+    const Vec3 t = g.kind == GeomRef::Kind::kMesh ? local_tangent(scene_, *geo_, g.index, hit.p, hit.dpdu) : hit.dpdu;
+    return lighting(hit.p, sg * hit.ns, wo, sg * hit.ng, material_at(*geo_, mats_, set_, hit.material, st), t);
   }
   const auto& c = cache_[g.index];
   const int s = side > 0.f ? 0 : 1;

@@ -157,6 +157,12 @@ Material Loader::textured_material(const std::string& type, const Params& p, con
   for_each_bsdf_type([&]<class T>() {
     if (!out && type == T::kName) {
       validate_params(T::kName, T::kParams.data(), T::kParams.size(), p);
+      if constexpr (HasKeyCheck<T>) {  // parameters that exclude each other, given as values or textures
+        std::set<std::string> keys;
+        for (const auto& kv : p.values()) keys.insert(kv.first);
+        for (const auto& u : uses) keys.insert(u.key);
+        T::check_keys(keys);
+      }
       out = bind<T>(p, uses, where, scene.warnings);
     }
   });

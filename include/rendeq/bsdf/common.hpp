@@ -71,6 +71,7 @@ struct LocalCoefficients {
   // blinn are then its Blinn-Phong counterpart, used under --lighting phong / blinn-phong.
   bool cook_torrance = false;
   float alpha = 1.f;
+  float alpha_y = 0.f;  // Cook-Torrance: anisotropic GGX's alpha along the bitangent (alpha: along the tangent); 0: alpha
 };
 
 enum class ParamKind { kColor, kScalar };
@@ -79,6 +80,9 @@ struct ParamSpec {
   ParamKind kind;
   float default_value;  // the only place a parameter's default is written
   const char* doc;      // what it means, shown in the loader's messages about it
+  // An optional parameter (an alternative to others, e.g. ggx's roughness_u): params() leaves it out
+  // unless it was given, and in a texture's values (Params::view) its default stands for "not given".
+  bool optional = false;
 };
 // The entry of `name` in a BRDF's parameter table; used in constant expressions, so a name that is
 // not in the table does not compile.

@@ -16,7 +16,7 @@
 // reflection) [eq. 16], as pbrt-v4's DielectricBxDF (sec. 9.7):
 //   reflection  f = D F G2 / (4 |cos_o cos_i|),
 //   refraction  f = D (1 - F) G2 |wi.h| |wo.h| / ((wi.h + wo.h / eta_p)^2 |cos_o cos_i|) [eq. 21], / eta_p^2 for radiance;
-// sampled by the visible normals of wo's side [Heitz 2018] (Ggx::sample_visible_normal), then
+// sampled by the visible normals of wo's side [Heitz 2018] (GgxMicrofacets::sample_visible_normal, bsdf/ggx_microfacet.hpp), then
 // reflection or refraction about h with probabilities F and 1 - F; the pdf is D_wo(h) times the
 // Jacobian 1 / (4 |wo.h|) [eq. 14] or |wi.h| / (wi.h + wo.h / eta_p)^2 [eq. 17].
 // Sample records of the delta lobes: pdf = the discrete probability of the lobe chosen (R or T,
@@ -140,11 +140,7 @@ struct Dielectric {
     pr = (lobes & kind) && (lobes & kReflection) ? F : 0.0;
     pt = (lobes & kind) && (lobes & kTransmission) ? 1.0 - F : 0.0;
   }
-  Ggx microfacets() const {
-    Ggx g;
-    g.alpha = alpha;
-    return g;
-  }
+  GgxMicrofacets microfacets() const { return {double(alpha), double(alpha)}; }
   // f and pdf of the rough interface (the formulas above), in double.
   BsdfEval rough_eval(const DVec3& wo_in, const DVec3& wi_in, const BsdfContext& ctx) const {
     const DVec3 wo = glm::normalize(wo_in), wi = glm::normalize(wi_in);
@@ -169,7 +165,7 @@ struct Dielectric {
     double pr, pt;
     lobe_probabilities(ctx.lobes, kGlossy, F, pr, pt);
     if (!((reflect ? pr : pt) > 0.0)) return {};
-    const Ggx g = microfacets();
+    const GgxMicrofacets g = microfacets();
     const double D = g.distribution(h), lo = g.lambda(wo), G2 = 1.0 / (1.0 + lo + g.lambda(wi));
     const double vndf = D * std::fabs(dwo) / ((1.0 + lo) * std::fabs(co));  // G1(wo) |wo.h| D / |cos_o| [Heitz 2018, eq. 3]
     BsdfEval e;

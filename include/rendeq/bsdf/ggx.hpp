@@ -3,20 +3,20 @@
 // through Rough Surfaces", EGSR]:
 //   f = D(h) F(wo.h) G2(wo, wi) / (4 cos(theta_o) cos(theta_i)),  h = (wo + wi) / |wo + wi|,
 // with
-//   D   the GGX distribution [Walter et al. 2007, eq. 33], written with the frame's x/y:
-//       D(h) = 1 / (pi ax ay (hx^2/ax^2 + hy^2/ay^2 + hz^2)^2)  (ax = ay = roughness: isotropic),
+//   D   the GGX distribution [Walter et al. 2007, eq. 33; anisotropic: Heitz 2014, eq. 85], in the
+//       shading frame (x the tangent dp/du, y the bitangent):
+//       D(h) = 1 / (pi ax ay (hx^2/ax^2 + hy^2/ay^2 + hz^2)^2), ax = ay = roughness (isotropic) or
+//       ax = roughness_u, ay = roughness_v (anisotropic),
 //   F   Schlick's approximation F0 + (1 - F0)(1 - wo.h)^5 [Schlick 1994], F0 = reflectance,
 //   G2  the height-correlated Smith masking-shadowing 1 / (1 + Lambda(wo) + Lambda(wi))
 //       [Heitz 2014, "Understanding the Masking-Shadowing Function in Microfacet-Based BRDFs",
 //       JCGT 3(2), eq. 99], with GGX's Lambda(w) = (-1 + sqrt(1 + a2)) / 2,
-//       a2 = (ax^2 wx^2 + ay^2 wy^2) / wz^2 [Heitz 2014, eq. 86], evaluated as a2 / (2 (1 + sqrt(1 + a2)))
-//       (no cancellation at small roughness or near normal incidence).
+//       a2 = (ax^2 wx^2 + ay^2 wy^2) / wz^2 [Heitz 2014, eq. 86 and sec. 5.3] (bsdf/ggx_microfacet.hpp).
 // Sampling: the distribution of visible normals D_wo(h) = G1(wo) max(0, wo.h) D(h) / cos(theta_o)
 // [Heitz 2018, "Sampling the GGX Distribution of Visible Normals", JCGT 7(4), eq. 3 and its listing],
 // wi = reflect(wo, h), so p(wi) = D_wo(h) / (4 |wo.h|) = G1(wo) D(h) / (4 cos(theta_o)) [eq. 17];
 // directions below the horizon are rejected. The weight f cos(theta_i) / p is F G2 / G1(wo) <= F.
-// Everything is computed in double from the float directions: at roughness 1e-3, D reaches 3e5 and
-// the terms (1 - hz^2)/ax^2 and Lambda at grazing angles would lose their digits in float.
+// Everything is computed in double from the float directions (bsdf/ggx_microfacet.hpp says why).
 // Single scattering loses energy at high roughness (no multiple-scattering compensation); the
 // tester's reference albedo is exact at roughness 1 (reference_albedo). A black reflectance is a
 // black surface (flags() = kNone, f = 0), not Schlick's grazing reflection of F0 = 0.
@@ -25,30 +25,59 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <set>
 #include "rendeq/bsdf/common.hpp"
+#include "rendeq/bsdf/ggx_microfacet.hpp"
 
 namespace rendeq {
 
 struct Ggx {
   static constexpr std::string_view kName = "ggx";
-  static constexpr std::array<ParamSpec, 2> kParams{{
-      {"roughness", ParamKind::kScalar, 0.3f, "GGX alpha in (0, 1] (alpha = 0 is a mirror: use `mirror`)"},
+  static constexpr std::array<ParamSpec, 4> kParams{{
+      {"roughness", ParamKind::kScalar, 0.3f, "GGX alpha in (0, 1] (alpha = 0 is a mirror: use `mirror`); or roughness_u and roughness_v"},
+      {"roughness_u", ParamKind::kScalar, 0.f, "anisotropic GGX: alpha_x in (0, 1] along the shading tangent dp/du, with roughness_v, instead of roughness", true},
+      {"roughness_v", ParamKind::kScalar, 0.f, "anisotropic GGX: alpha_y in (0, 1] along the bitangent n x dp/du, with roughness_u, instead of roughness", true},
       {"reflectance", ParamKind::kColor, 0.9f, "Schlick F0 (normal-incidence reflectance) in [0,1] per channel"}}};
 
-  float alpha = param_spec(kParams, "roughness").default_value;
+  float alpha_x = param_spec(kParams, "roughness").default_value;  // along the shading frame's x (the tangent)
+  float alpha_y = param_spec(kParams, "roughness").default_value;  // along its y (the bitangent)
   Color f0{param_spec(kParams, "reflectance").default_value};
 
+  // Which parameters go together (docs/scene-format.md, "materials"): `keys` are those given, as values
+  // or textures; the loader calls this for a textured material too (HasKeyCheck, bsdf/list.hpp).
+  static void check_keys(const std::set<std::string>& keys) {
+    const bool r = keys.count("roughness"), u = keys.count("roughness_u"), v = keys.count("roughness_v");
+    if (r && (u || v))
+      throw ParamError("ggx: give either 'roughness' (isotropic) or 'roughness_u' and 'roughness_v' (anisotropic), not both");
+    if (u != v) throw ParamError(std::string("ggx: '") + (u ? "roughness_u" : "roughness_v") + "' needs '" +
+                                 (u ? "roughness_v" : "roughness_u") + "' (anisotropic GGX takes both)");
+  }
+  // A parameter table's Params (a texture's view) holds the optional parameters at 0 when not given.
   static Ggx from_params(const Params& p) {
+    std::set<std::string> keys;
+    for (const auto& kv : p.values()) keys.insert(kv.first);
+    check_keys(keys);
     Ggx g;
-    g.alpha = p.scalar(param_spec(kParams, "roughness"));
+    const float u = p.scalar(param_spec(kParams, "roughness_u")), v = p.scalar(param_spec(kParams, "roughness_v"));
+    const bool aniso = keys.count("roughness_u") || u != 0.f || v != 0.f;
+    g.alpha_x = g.alpha_y = p.scalar(param_spec(kParams, "roughness"));
+    if (aniso) g.alpha_x = u, g.alpha_y = v;
     g.f0 = p.color(param_spec(kParams, "reflectance"));
-    if (!(g.alpha > 0.f))
-      throw ParamError("ggx: roughness must be > 0 (the GGX lobe degenerates to a delta at 0: use `mirror`)");
-    if (g.alpha > 1.f) throw ParamError("ggx: roughness > 1 is outside GGX's range (0, 1]");
+    for (auto [a, name] : {std::pair{g.alpha_x, aniso ? "roughness_u" : "roughness"}, std::pair{g.alpha_y, aniso ? "roughness_v" : "roughness"}}) {
+      if (!(a > 0.f))
+        throw ParamError(std::string("ggx: ") + name + " must be > 0 (the GGX lobe degenerates to a delta at 0: use `mirror`)");
+      if (a > 1.f) throw ParamError(std::string("ggx: ") + name + " > 1 is outside GGX's range (0, 1]");
+    }
     if (max_component(g.f0) > 1.f) throw ParamError("ggx: reflectance > 1 creates energy");
     return g;
   }
-  Params params() const { return make_params({{"roughness", {alpha}}, {"reflectance", rgb(f0)}}); }
+  bool isotropic() const { return alpha_x == alpha_y; }
+  Params params() const {
+    Params p = make_params({{"reflectance", rgb(f0)}});
+    if (isotropic()) p.set("roughness", {alpha_x});
+    else p.set("roughness_u", {alpha_x}), p.set("roughness_v", {alpha_y});
+    return p;
+  }
   // MTL's PBR extension for a metal (Pm > 0; docs/scene-format.md, "OBJ and MTL"): reflectance = the
   // base colour Kd, alpha = Pr^2 of the perceptual roughness Pr [Burley 2012, "Physically-Based Shading
   // at Disney", sec. 5.4], at least 1e-3 (Pr = 0 would be a mirror).
@@ -56,13 +85,17 @@ struct Ggx {
     return make_params({{"roughness", {std::clamp(double(m.Pr) * double(m.Pr), 1e-3, 1.0)}}, {"reflectance", rgb(m.Kd)}});
   }
   // The parameter grid of the statistical tests (docs/brdf-tests.md): roughness from nearly a mirror
-  // (1e-3) to the widest lobe (1), white (F = 1: only G2 loses energy) and copper-like F0.
+  // (1e-3) to the widest lobe (1), white (F = 1: only G2 loses energy) and copper-like F0; anisotropic
+  // (alpha_x x alpha_y): a narrow lobe stretched 10x along y, a wide one 10x narrower along y, and
+  // nearly a mirror along x against 1 along y, all white.
   static std::vector<Params> test_grid() {
     std::vector<Params> g;
     for (double a : {0.001, 0.01, 0.1, 0.3, 0.6, 1.0}) {
       g.push_back(make_params({{"roughness", {a}}, {"reflectance", {1.0}}}));
       g.push_back(make_params({{"roughness", {a}}, {"reflectance", {0.95, 0.64, 0.54}}}));
     }
+    for (auto [u, v] : {std::pair{0.05, 0.5}, std::pair{1.0, 0.1}, std::pair{0.001, 1.0}})
+      g.push_back(make_params({{"roughness_u", {u}}, {"roughness_v", {v}}, {"reflectance", {1.0}}}));
     return g;
   }
 
@@ -96,14 +129,15 @@ struct Ggx {
     return s;
   }
 
-  // The local model (docs/local-models.md, "The lighting models"): Cook-Torrance with this alpha and
-  // F0 (its own); under Phong/Blinn-Phong lighting no diffuse term, c_s = F0, and a Blinn-Phong
-  // (half-vector) exponent from the Beckmann/Phong correspondence n = 2 / alpha^2 - 2 [Walter et al.
-  // 2007, sec. 5.2] (GGX and Beckmann agree near the peak for the same alpha), clamped to n >= 0
-  // (alpha = 1 gives 0, a constant lobe).
+  // The local model (docs/local-models.md, "The lighting models"): Cook-Torrance with these alphas
+  // and F0 (its own: the same D and G, in the same tangent frame); under Phong/Blinn-Phong lighting no
+  // diffuse term, c_s = F0, and a Blinn-Phong (half-vector) exponent from the Beckmann/Phong
+  // correspondence n = 2 / alpha^2 - 2 [Walter et al. 2007, sec. 5.2] (GGX and Beckmann agree near the
+  // peak for the same alpha), clamped to n >= 0 (alpha = 1 gives 0, a constant lobe); an anisotropic
+  // lobe takes alpha^2 = alpha_x alpha_y there (those models are isotropic).
   LocalCoefficients local() const {
-    const double a = alpha;
-    return {Color(0.f), f0, float(std::max(0.0, 2.0 / (a * a) - 2.0)), true, true, alpha};
+    const double a2 = isotropic() ? double(alpha_x) * double(alpha_x) : double(alpha_x) * double(alpha_y);
+    return {Color(0.f), f0, float(std::max(0.0, 2.0 / a2 - 2.0)), true, true, alpha_x, alpha_y};
   }
   // Tester hook (bsdf/testing.hpp): the lobe is sampled through the half vector; histogram h around
   // the normal (where D peaks), with d(omega_i) = 4 |wo.h| d(omega_h).
@@ -112,12 +146,12 @@ struct Ggx {
   // eq. 33] and Lambda(w) = (1/cos - 1)/2 [Heitz 2014, eq. 86], so G2 = 2 mu_o mu_i / (mu_o + mu_i)
   // [eq. 99] and f cos_i = F(wo.h) mu_i / (2 pi (mu_o + mu_i)). With Schlick's F the albedo is
   // F0 A + (1 - F0) B: A = 1 - mu_o ln((1 + mu_o) / mu_o), the integral in closed form, and B that of
-  // (1 - wo.h)^5 mu_i / (2 pi (mu_o + mu_i)) by quadrature (albedo_b). An uncorrelated G or a
+  // (1 - wo.h)^5 mu_i / (2 pi (mu_o + mu_i)) by quadrature (ggx_albedo_b, bsdf/ggx_microfacet.hpp). An uncorrelated G or a
   // wrong Fresnel term changes it (tests/test_bsdf_broken.cpp).
   std::optional<Color> reference_albedo(const Vec3& wo) const {
-    if (alpha != 1.f || !(wo.z > 0.f)) return std::nullopt;
+    if (alpha_x != 1.f || alpha_y != 1.f || !(wo.z > 0.f)) return std::nullopt;
     const double mu = std::min(1.0, double(wo.z));
-    const double a = 1.0 - mu * std::log((1.0 + mu) / mu), b = f0 == Color(1.f) ? 0.0 : albedo_b(mu);
+    const double a = 1.0 - mu * std::log((1.0 + mu) / mu), b = f0 == Color(1.f) ? 0.0 : ggx_albedo_b(mu);
     return Color(f0) * float(a) + (Color(1.f) - f0) * float(b);
   }
 
@@ -130,19 +164,11 @@ struct Ggx {
   }
 
  public:
-  // The microfacet pieces, shared with the rough dielectric (bsdf/dielectric.hpp).
-  // Smith's Lambda for GGX, in the frame's x/y [Heitz 2014, eq. 86]; any w.z != 0 (even in w.z).
-  double lambda(const DVec3& w) const {
-    const double ax = alpha, ay = alpha;
-    const double a2 = (ax * ax * w.x * w.x + ay * ay * w.y * w.y) / (w.z * w.z);
-    return a2 / (2.0 * (1.0 + std::sqrt(1.0 + a2)));  // (sqrt(1 + a2) - 1) / 2 without cancellation
-  }
-  // The GGX distribution of the unit half vector h [Walter et al. 2007, eq. 33].
-  double distribution(const DVec3& h) const {
-    const double ax = alpha, ay = alpha;
-    const double e = h.x * h.x / (ax * ax) + h.y * h.y / (ay * ay) + h.z * h.z;
-    return 1.0 / (M_PI * ax * ay * e * e);
-  }
+  // The microfacet pieces (bsdf/ggx_microfacet.hpp), shared with the rough dielectric.
+  GgxMicrofacets microfacets() const { return {double(alpha_x), double(alpha_y)}; }
+  double lambda(const DVec3& w) const { return microfacets().lambda(w); }
+  double distribution(const DVec3& h) const { return microfacets().distribution(h); }
+  DVec3 sample_visible_normal(const DVec3& wo, Vec2 u) const { return microfacets().sample_visible_normal(wo, u); }
 
  private:
   Color fresnel(double cos_h) const {
@@ -165,49 +191,6 @@ struct Ggx {
     t.lambda_o = lambda(o);
     t.g2 = 1.0 / (1.0 + t.lambda_o + lambda(i));
     return std::isfinite(t.d) && t.d > 0.0;
-  }
-  // B(mu_o) above: tensor 8-point Gauss-Legendre [Abramowitz & Stegun, table 25.4] on 8 equal
-  // pieces of phi in [0, pi] (twice: the integrand is even in phi) and pieces of mu_i that double in
-  // length from mu_o / 16 (the integrand's scale near mu_i = 0 is mu_o). Relative error < 1e-7
-  // against adaptive quadrature at every tested angle (tests/test_bsdf_broken.cpp).
-  static double albedo_b(double mu_o) {
-    static constexpr double x[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
-    static constexpr double w[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
-    const double sin_o = std::sqrt(std::max(0.0, 1.0 - mu_o * mu_o));
-    auto g = [&](double mu_i, double phi) {
-      const double sin_i = std::sqrt(std::max(0.0, 1.0 - mu_i * mu_i));
-      const double c = std::sqrt(std::max(0.0, 0.5 * (1.0 + sin_o * sin_i * std::cos(phi) + mu_o * mu_i)));
-      const double m = 1.0 - c, m2 = m * m;
-      return m2 * m2 * m * mu_i / (2.0 * M_PI * (mu_o + mu_i));
-    };
-    double sum = 0.0;
-    for (double m0 = 0.0, m1 = mu_o / 16.0; m0 < 1.0; m0 = m1, m1 = std::min(1.0, 2.0 * m1))
-      for (int p = 0; p < 8; ++p) {
-        const double p0 = M_PI * p / 8.0, hp = M_PI / 16.0, cp = p0 + hp, hm = 0.5 * (m1 - m0), cm = 0.5 * (m0 + m1);
-        for (int i = 0; i < 8; ++i)
-          for (int j = 0; j < 8; ++j) {
-            const double xi = i < 4 ? -x[3 - i] : x[i - 4], wi = i < 4 ? w[3 - i] : w[i - 4];
-            const double xj = j < 4 ? -x[3 - j] : x[j - 4], wj = j < 4 ? w[3 - j] : w[j - 4];
-            sum += wi * wj * hm * hp * g(cm + hm * xi, cp + hp * xj);
-          }
-      }
-    return 2.0 * sum;
-  }
-
- public:
-  // A visible normal for wo (wo.z > 0) [Heitz 2018, listing 1]: stretch wo to the hemisphere
-  // configuration, sample a point on the projected hemisphere, unstretch.
-  DVec3 sample_visible_normal(const DVec3& wo, Vec2 u) const {
-    const double ax = alpha, ay = alpha;
-    const DVec3 vh = glm::normalize(DVec3(ax * wo.x, ay * wo.y, wo.z));
-    const double lensq = vh.x * vh.x + vh.y * vh.y;
-    const DVec3 t1 = lensq > 0.0 ? DVec3(-vh.y, vh.x, 0.0) / std::sqrt(lensq) : DVec3(1.0, 0.0, 0.0);
-    const DVec3 t2 = glm::cross(vh, t1);
-    const double r = std::sqrt(double(u.x)), phi = 2.0 * M_PI * double(u.y);
-    const double p1 = r * std::cos(phi), s = 0.5 * (1.0 + vh.z);
-    const double p2 = (1.0 - s) * std::sqrt(std::max(0.0, 1.0 - p1 * p1)) + s * r * std::sin(phi);
-    const DVec3 nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
-    return glm::normalize(DVec3(ax * nh.x, ay * nh.y, std::max(0.0, nh.z)));
   }
 };
 

@@ -5,12 +5,13 @@
 //   kName, kParams (names, kinds, defaults, docs), from_params (checks), params, test_grid,
 //   flags (lobes and reflection/transmission), eval / pdf / sample / eval_pdf with a BsdfContext,
 //   local (the classic local model's coefficients), reference_albedo and other tester hooks
-//   (bsdf/testing.hpp), and optionally from_mtl (it can be chosen by an MTL file's `rendeq_brdf`)
-//   and renormalize (it accepts "renormalize": true). A kd/ks mixture over one glossy lobe derives
+//   (bsdf/testing.hpp), and optionally from_mtl (it can be chosen by an MTL file's `rendeq_brdf`),
+//   renormalize (it accepts "renormalize": true) and check_keys (parameters that exclude each other). A kd/ks mixture over one glossy lobe derives
 //   from KdKsMixture (bsdf/kd_ks.hpp) and writes only its lobe.
 // The scene loader (JSON and MTL), the CLI (brdf-test), the local models and the test suite all
 // iterate this list; tests/test_bsdf_registry.cpp fails if one of them misses a BRDF.
 #include <optional>
+#include <set>
 #include <span>
 #include <tuple>
 #include <variant>
@@ -34,6 +35,9 @@ using Bsdf = detail::ToVariant<BsdfTypes>::type;
 // The optional parts of the contract.
 template <class T> concept HasMtlMapping = requires(const MtlValues& m) { { T::from_mtl(m) } -> std::same_as<Params>; };
 template <class T> concept HasRenormalize = requires(Params& p) { T::renormalize(p); };
+// Which parameters may be given together: check_keys(the keys given, as values or textures) throws a
+// ParamError for a bad combination (the loader calls it for a textured material, from_params otherwise).
+template <class T> concept HasKeyCheck = requires(const std::set<std::string>& k) { T::check_keys(k); };
 
 // Calls f.template operator()<T>() for every BRDF type T in the list, in order.
 template <class F> void for_each_bsdf_type(F&& f) {

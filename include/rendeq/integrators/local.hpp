@@ -72,8 +72,10 @@ class LocalModel {
   // Unit direction from p towards the eye (orthographic: -forward).
   Vec3 view_dir(const Vec3& p) const;
   // The lighting model at p: unit shading normal n, unit view direction v, the geometric normal ng
-  // on the viewer's side (light from below it is refused, as in the path tracer).
-  Color lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Vec3& ng, const LocalMaterial& m) const;
+  // on the viewer's side (light from below it is refused, as in the path tracer); t the surface
+  // tangent (dp/du, as the path tracer's), the x axis of an anisotropic Cook-Torrance lobe.
+  Color lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Vec3& ng, const LocalMaterial& m,
+                 const Vec3& t = Vec3(0.f)) const;
   // The colour seen along a camera ray: emission or background plus the shaded surface.
   Color shade(const Ray& ray) const;
   // Shading of the point with barycentrics (b0, b1, b2) of triangle `tri` of geometry() mesh `mesh`,
