@@ -1,6 +1,7 @@
 // The effect plan: rules that decide, from the scene alone, which parts of the estimator can
 // contribute, so the render dispatches once to a kernel without the rest (docs/effects.md, "Effect plan").
 #include "rendeq/integrators/effects.hpp"
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -150,6 +151,10 @@ void plan_shadows(const Scene& scene, const EffectLimits& limits, EffectPlan& p)
   } else if (!p.nee) {
     p.shadows = false;
     add_rule(p, "shadow rays", "off", "no next-event estimation");
+  } else if (single_convex && std::any_of(scene.materials.begin(), scene.materials.end(),
+                                          [](const Material& m) { return m.alpha != nullptr; })) {
+    // Light through the mask's holes reaches the inside (docs/textures.md, "Alpha masks").
+    add_rule(p, "shadow rays", "on", "one convex solid, but a material has an alpha mask (light reaches its inside)");
   } else if (single_convex && (p.lobes & kTransmission)) {
     // Light refracted into the solid reaches its inside, where its own surface can occlude.
     add_rule(p, "shadow rays", "on", "one convex solid, but its material transmits (light reaches its inside)");

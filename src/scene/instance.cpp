@@ -2,6 +2,7 @@
 // own (its BVH, built once), attached to the top-level scene once per instance under that instance's
 // transform; hits on an instance are reconstructed in world space with a conservative error box.
 #include "rendeq/scene/instance.hpp"
+#include "rendeq/scene/alpha.hpp"
 #include <algorithm>
 #include <stdexcept>
 #include "rendeq/scene/intersect.hpp"
@@ -27,13 +28,13 @@ void mesh_box(const Mesh& m, DVec3& lo, DVec3& hi) {
   for (const Vec3& v : m.p) lo = glm::min(lo, DVec3(v)), hi = glm::max(hi, DVec3(v));
 }
 
-RTCScene new_mesh_scene(RTCDevice device, Mesh& mesh, const BvhOptions& bvh) {
+RTCScene new_mesh_scene(RTCDevice device, Mesh& mesh, const BvhOptions& bvh, const Scene* alpha) {
   RTCScene sc = rtcNewScene(device);
   rtcSetSceneFlags(sc, bvh.compact ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(sc, bvh.quality == BvhOptions::Quality::kLow      ? RTC_BUILD_QUALITY_LOW
                               : bvh.quality == BvhOptions::Quality::kMedium ? RTC_BUILD_QUALITY_MEDIUM
                                                                             : RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry g = shared_triangle_geometry(device, mesh);
+  RTCGeometry g = shared_triangle_geometry(device, mesh, alpha);
   rtcAttachGeometry(sc, g);
   rtcReleaseGeometry(g);
   rtcCommitScene(sc);
@@ -42,7 +43,7 @@ RTCScene new_mesh_scene(RTCDevice device, Mesh& mesh, const BvhOptions& bvh) {
 
 }  // namespace
 
-RTCGeometry shared_triangle_geometry(RTCDevice device, Mesh& mesh) {
+RTCGeometry shared_triangle_geometry(RTCDevice device, Mesh& mesh, const Scene* alpha) {
   static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(std::uint32_t) == sizeof(unsigned));
   // Embree reads the last vertex with a 16-byte load: 4 bytes past the positions must be ours
   // [Embree 3 API, rtcSetSharedGeometryBuffer].
@@ -52,6 +53,7 @@ RTCGeometry shared_triangle_geometry(RTCDevice device, Mesh& mesh) {
                              mesh.p.size());
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.idx.data(), 0,
                              3 * sizeof(std::uint32_t), mesh.idx.size() / 3);
+  if (alpha) set_alpha_filters(g, alpha, !alpha->alpha_broken_shadows);
   rtcCommitGeometry(g);
   return g;
 }
@@ -99,7 +101,7 @@ void Scene::commit_instances() {
     const Instance& in = instances[i];
     Mesh& mesh = meshes.at(in.mesh);
     if (mesh.idx.empty()) continue;
-    if (!mesh_scenes_[in.mesh]) mesh_scenes_[in.mesh] = new_mesh_scene(device_, mesh, bvh);
+    if (!mesh_scenes_[in.mesh]) mesh_scenes_[in.mesh] = new_mesh_scene(device_, mesh, bvh, mesh_needs_alpha(*this, in.mesh) ? this : nullptr);
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(g, mesh_scenes_[in.mesh]);
     float xfm[12];  // 3x4, column-major: the three axes, then the translation

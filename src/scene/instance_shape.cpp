@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include "rendeq/scene/alpha.hpp"
 #include "scene_builder.hpp"
 
 namespace rendeq::detail {
@@ -70,9 +71,11 @@ Instance make_instance(Loader& ld, const Node& s, Boxes& boxes) {
     // As a shape's own material (Loader::check_shape_uvs): a texture needs the copied shape's texture
     // coordinates, else every hit would read the texel at (0, 0).
     const Material& mat = ld.scene.materials[*in.material];
-    if (mat.textures && mat.textures->needs_uv && ld.scene.meshes[in.mesh].uv.empty())
-      s["material"].error("material '" + shown(mat.name) + "' is textured but the shape this instance copies has no "
-                          "texture coordinates (a triangles shape or a mesh file without them; use a quad, box or a mesh with OBJ vt, PLY s, t or glTF TEXCOORD_0)");
+    const bool textured = mat.textures && mat.textures->needs_uv;
+    if ((textured || (mat.alpha && mat.alpha->needs_uv())) && ld.scene.meshes[in.mesh].uv.empty())
+      s["material"].error("material '" + shown(mat.name) + (textured ? "' is textured" : "' has an alpha texture") +
+                          " but the shape this instance copies has no texture coordinates (a triangles shape or "
+                          "a mesh file without them; use a quad, box or a mesh with OBJ vt, PLY s, t or glTF TEXCOORD_0)");
   }
   if (s.has("name")) in.name = s["name"].string();
   // The copy must stay within single precision, as a shape's vertices must (add_mesh).

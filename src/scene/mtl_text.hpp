@@ -7,7 +7,7 @@
 
 namespace rendeq::detail {
 
-// A texture line rendeq reads (map_Kd, map_Ks, map_Ns; docs/scene-format.md, "OBJ and MTL"): where it
+// A texture line rendeq reads (map_Kd, map_Ks, map_Ns, map_d; docs/scene-format.md, "OBJ and MTL"): where it
 // is and its tokens after the key (options, then the image's name).
 struct MtlTextureLine {
   std::string file;  // the MTL file

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include "rendeq/scene/alpha.hpp"
 #include "rendeq/scene/instance.hpp"
 #include "rendeq/scene/intersect.hpp"
 
@@ -16,8 +17,10 @@ void embree_error(void*, RTCError code, const char* str) {
 // Ray-sphere intersection in double precision with the numerically robust form of the quadratic's
 // discriminant, b^2 - 4ac = 4a (r^2 - |f - (f.d)d/|d|^2|^2) [Haines et al. 2019, "Precision
 // Improvements for Ray/Sphere Intersection", Ray Tracing Gems ch. 7; pbrt-v4 sec. 6.8.2].
-// Returns the nearest root in (tnear, tfar), or a negative number.
-double sphere_hit(const Sphere& s, const DVec3& o, const DVec3& d, double tnear, double tfar) {
+// Returns the nearest root in (tnear, tfar), with kAlpha the nearest that the sphere's alpha mask
+// keeps (scene/alpha.hpp), or a negative number.
+template <bool kAlpha>
+double sphere_hit(const Sphere& s, const DVec3& o, const DVec3& d, double tnear, double tfar, unsigned prim) {
   DVec3 f = o - s.center;
   double a = glm::dot(d, d);
   double b = -2.0 * glm::dot(f, d);  // = -b in the usual form
@@ -29,8 +32,8 @@ double sphere_hit(const Sphere& s, const DVec3& o, const DVec3& d, double tnear,
   double c = glm::dot(f, f) - s.radius * s.radius;
   double t0 = q / a, t1 = c / q;
   if (t0 > t1) std::swap(t0, t1);
-  if (t0 > tnear && t0 < tfar) return t0;
-  if (t1 > tnear && t1 < tfar) return t1;
+  if (t0 > tnear && t0 < tfar && (!kAlpha || !s.alpha || sphere_alpha_keeps(s, o, d, t0, prim, 0))) return t0;
+  if (t1 > tnear && t1 < tfar && (!kAlpha || !s.alpha || sphere_alpha_keeps(s, o, d, t1, prim, 1))) return t1;
   return -1.0;
 }
 
@@ -46,7 +49,7 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args) {
   b->upper_z = std::nextafter(float(s.center.z + pad), kInf);
 }
 
-void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
+template <bool kAlpha> void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
   const auto& spheres = *static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
   const Sphere& s = spheres[args->primID];
   RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
@@ -55,7 +58,7 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
     if (!args->valid[i]) continue;
     DVec3 o(RTCRayN_org_x(rays, args->N, i), RTCRayN_org_y(rays, args->N, i), RTCRayN_org_z(rays, args->N, i));
     DVec3 d(RTCRayN_dir_x(rays, args->N, i), RTCRayN_dir_y(rays, args->N, i), RTCRayN_dir_z(rays, args->N, i));
-    double t = sphere_hit(s, o, d, RTCRayN_tnear(rays, args->N, i), RTCRayN_tfar(rays, args->N, i));
+    double t = sphere_hit<kAlpha>(s, o, d, RTCRayN_tnear(rays, args->N, i), RTCRayN_tfar(rays, args->N, i), args->primID);
     if (t < 0.0) continue;
     DVec3 n = o + t * d - s.center;
     RTCRayN_tfar(rays, args->N, i) = float(t);
@@ -70,14 +73,15 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
   }
 }
 
-void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
+template <bool kAlpha> void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
   const auto& spheres = *static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
   const Sphere& s = spheres[args->primID];
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     DVec3 o(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i), RTCRayN_org_z(args->ray, args->N, i));
     DVec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i));
-    double t = sphere_hit(s, o, d, RTCRayN_tnear(args->ray, args->N, i), RTCRayN_tfar(args->ray, args->N, i));
+    double t = sphere_hit<kAlpha>(s, o, d, RTCRayN_tnear(args->ray, args->N, i), RTCRayN_tfar(args->ray, args->N, i),
+                                  args->primID);
     if (t >= 0.0) RTCRayN_tfar(args->ray, args->N, i) = -kInf;
   }
 }
@@ -122,7 +126,7 @@ void Scene::commit_meshes() {
   for (std::uint32_t m = 0; m < meshes.size(); ++m) {
     Mesh& mesh = meshes[m];
     if (mesh.idx.empty() || !mesh.visible || (m < mesh_scenes_.size() && mesh_scenes_[m])) continue;
-    RTCGeometry g = shared_triangle_geometry(device_, mesh);
+    RTCGeometry g = shared_triangle_geometry(device_, mesh, mesh_needs_alpha(*this, m) ? this : nullptr);
     unsigned id = rtcAttachGeometry(rtc_scene_, g);
     rtcReleaseGeometry(g);
     if (id != geoms_.size()) throw std::logic_error("Embree geometry ids are not consecutive");
@@ -153,8 +157,11 @@ void Scene::commit() {
     rtcSetGeometryUserPrimitiveCount(g, unsigned(spheres.size()));
     rtcSetGeometryUserData(g, &spheres);
     rtcSetGeometryBoundsFunction(g, sphere_bounds, &spheres);
-    rtcSetGeometryIntersectFunction(g, sphere_intersect);
-    rtcSetGeometryOccludedFunction(g, sphere_occluded);
+    // The alpha-testing kernels only where a sphere has a mask (docs/textures.md, "Alpha masks").
+    bool alpha = false;
+    for (Sphere& sp : spheres) alpha |= (sp.alpha = materials[sp.material].alpha.get()) != nullptr;
+    rtcSetGeometryIntersectFunction(g, alpha ? sphere_intersect<true> : sphere_intersect<false>);
+    rtcSetGeometryOccludedFunction(g, alpha && !alpha_broken_shadows ? sphere_occluded<true> : sphere_occluded<false>);
     rtcCommitGeometry(g);
     unsigned id = rtcAttachGeometry(rtc_scene_, g);
     rtcReleaseGeometry(g);

@@ -22,7 +22,7 @@ struct Loader {
   Scene& scene;
   std::map<std::string, std::uint32_t> material_ids;
 
-  std::uint32_t add_material(const std::string& name, Bsdf b) { return add_material(name, Material{"", std::move(b), nullptr}); }
+  std::uint32_t add_material(const std::string& name, Bsdf b) { return add_material(name, Material{"", std::move(b), nullptr, nullptr}); }
   std::uint32_t add_material(const std::string& name, Material m) {
     m.name = name;
     scene.materials.push_back(std::move(m));
@@ -41,11 +41,17 @@ struct Loader {
   std::shared_ptr<const TextureImage> texture_image(const fs::path& p, bool srgb, const std::function<void(const std::string&)>& err);
   Material textured_material(const std::string& type, const Params& p, const std::vector<TextureUse>& uses,
                              const std::string& where);
-  // An MTL material's BRDF with its map_Kd, map_Ks, map_Ns lines (those of material `name` in `lines`).
+  // An MTL material's BRDF with its map_Kd, map_Ks, map_Ns lines and its map_d mask (those of material `name` in `lines`).
   Material mtl_material(const std::string& type, const Params& p, const MtlValues& v, const std::string& obj,
                         const std::string& name, const std::vector<MtlTextureLine>& lines);
-  // A mesh made by shape `s` whose material is textured must have texture coordinates.
+  // A mesh made by shape `s` whose material is textured (or alpha-textured) must have texture coordinates.
   void check_shape_uvs(const Node& s, std::size_t first_mesh);
+  // Alpha masks (src/scene/alpha_load.cpp; docs/textures.md, "Alpha masks"): a material's "alpha", its
+  // images read once per file, and a shape's check (no emitter with a mask).
+  std::map<std::string, std::shared_ptr<const TextureImage>> alpha_images;
+  std::shared_ptr<const AlphaMask> parse_alpha(const Node& v);
+  std::shared_ptr<const TextureImage> alpha_image(const fs::path& p, const std::function<void(const std::string&)>& err);
+  void check_shape_alpha(const Node& s, std::size_t first_mesh, std::size_t first_sphere);
 
   Material parse_bsdf(const Node& m) {
     if (!m.j.is_object()) m.error("a material is an object with a 'type'");
@@ -59,15 +65,20 @@ struct Loader {
     bool renormalize = false;
     Params p;
     std::vector<TextureUse> uses;
+    std::shared_ptr<const AlphaMask> alpha;
     for (auto it = m.j.begin(); it != m.j.end(); ++it) {
       if (it.key() == "type") continue;
+      if (it.key() == "alpha") {
+        alpha = parse_alpha(m["alpha"]);
+        continue;
+      }
       if (it.key() == "renormalize" && can_renormalize) {
         renormalize = m["renormalize"].boolean();
         continue;
       }
       if (std::find(names.begin(), names.end(), it.key()) == names.end()) {
         auto all = names;
-        all.push_back("type");
+        all.push_back("type"), all.push_back("alpha");
         if (can_renormalize) all.push_back("renormalize");
         m[it.key()].error(unknown("key", it.key(), all, " for a " + type + " material"));
       }
@@ -83,8 +94,10 @@ struct Loader {
     }
     if (renormalize) renormalize_bsdf_params(type, p);
     try {
-      if (!uses.empty()) return textured_material(type, p, uses, file + ": " + m.ptr);
-      return Material{"", make_bsdf(type, p), nullptr};
+      Material out = uses.empty() ? Material{"", make_bsdf(type, p), nullptr, nullptr}
+                                  : textured_material(type, p, uses, file + ": " + m.ptr);
+      out.alpha = std::move(alpha);
+      return out;
     } catch (const ParamError& e) {
       std::string what = e.what();
       if (what.find("kd + ks > 1") != std::string::npos) what += "; add \"renormalize\": true to scale both down";
@@ -305,7 +318,7 @@ struct Loader {
     if (type == "instance") return name_shape(s, NamedShape::kInstance, 0);  // made by parse_instances
     Transform tr = s.has("transform") ? parse_transform(s["transform"]) : Transform{};
     auto em = parse_emission(s);
-    const std::size_t first_mesh = scene.meshes.size();
+    const std::size_t first_mesh = scene.meshes.size(), first_sphere = scene.spheres.size();
     if (k->second.make) {
       (this->*k->second.make)(s, tr, material_ref(s), em);
     } else {
@@ -314,6 +327,7 @@ struct Loader {
       shape_mesh(s, tr, mat, em);
     }
     check_shape_uvs(s, first_mesh);
+    check_shape_alpha(s, first_mesh, first_sphere);
     // The shape's label (docs/scene-format.md, "Scene format") stays with the one mesh or sphere it made.
     const bool sphere = k->second.make == &Loader::shape_sphere;
     if (s.has("name")) (sphere ? scene.spheres.back().name : scene.meshes.back().name) = s["name"].string();

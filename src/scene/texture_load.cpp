@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include "rendeq/io/exr_read.hpp"
+#include "rendeq/scene/alpha.hpp"
 #include "mesh_assimp.hpp"
 #include "scene_builder.hpp"
 #include "text_lines.hpp"
@@ -92,7 +93,7 @@ Material bind(const Params& p, const std::vector<Loader::TextureUse>& uses, cons
     top[b.slot] = h;
   }
   // The material's BRDF as the rest of rendeq sees it (lobes, effect plan): every texture at its largest.
-  Material m{"", T::from_params(Params::view(T::kParams, top.data())), nullptr};
+  Material m{"", T::from_params(Params::view(T::kParams, top.data())), nullptr, nullptr};
   mt->fallback = m.bsdf;
   m.textures = mt;
   return m;
@@ -176,7 +177,8 @@ void Loader::check_shape_uvs(const Node& s, std::size_t first_mesh) {
     if (!m.uv.empty()) continue;
     for (std::uint32_t id : m.material) {
       const Material& mat = scene.materials[id];
-      if (!mat.textures || !mat.textures->needs_uv) continue;
+      const bool textured = mat.textures && mat.textures->needs_uv;
+      if (!textured && !(mat.alpha && mat.alpha->needs_uv())) continue;
       std::string why = " (a triangles shape has none; use a quad, box, sphere or a mesh with OBJ vt, PLY s, t or glTF TEXCOORD_0)";
       if (s.has("file")) {
         std::string ext = fs::path(s["file"].string()).extension().string();
@@ -184,7 +186,8 @@ void Loader::check_shape_uvs(const Node& s, std::size_t first_mesh) {
         why = ext == ".obj" ? " (its OBJ needs a 'vt' on every face)"
                             : " (" + missing_uv_reason(fs::path(s["file"].string())) + ")";  // mesh_assimp.cpp
       }
-      s.error("material '" + shown(mat.name) + "' is textured but this shape has no texture coordinates" + why);
+      s.error("material '" + shown(mat.name) + (textured ? "' is textured" : "' has an alpha texture") +
+              " but this shape has no texture coordinates" + why);
     }
   }
 }
@@ -244,11 +247,25 @@ std::size_t mtl_options(const MtlTextureLine& l, Texture& t, const std::function
 Material Loader::mtl_material(const std::string& type, const Params& p, const MtlValues& v, const std::string& obj,
                               const std::string& name, const std::vector<MtlTextureLine>& lines) {
   std::vector<TextureUse> uses;
+  std::shared_ptr<AlphaMask> alpha;
   for (const MtlTextureLine& l : lines) {
     if (l.material != name) continue;
     const std::string where = l.file + ":" + std::to_string(l.line);
     auto err = [&](const std::string& what) { fail_plain(where, "'" + l.key + "' " + what); };
     std::string param;
+    if (l.key == "map_d") {  // the alpha mask (docs/textures.md, "Alpha masks"); the constant d stays ignored
+      Texture t;
+      std::vector<std::string> ignored;
+      fs::path img(l.args[mtl_options(l, t, err, ignored)]);
+      for (const auto& o : ignored)
+        scene.warnings.push_back(printable(where + ": 'map_d' option '" + o + "' is ignored (rendeq reads -s and -clamp)"));
+      if (!img.is_absolute()) img = fs::path(l.file).parent_path() / img;
+      t.image = alpha_image(img, err);
+      t.source = img.string();
+      alpha = std::make_shared<AlphaMask>();
+      alpha->tex = t;
+      continue;
+    }
     if (!mtl_parameter(type, l.key, param)) {
       scene.warnings.push_back(printable(where + ": '" + l.key + "' is ignored: material '" + name + "' is a " + type +
                                          ", which takes no parameter from " + l.key.substr(4)));
@@ -269,8 +286,10 @@ Material Loader::mtl_material(const std::string& type, const Params& p, const Mt
     t.source = img.string();
     uses.push_back({param, t});
   }
-  if (uses.empty()) return Material{"", make_bsdf(type, p), nullptr};
-  return textured_material(type, p, uses, obj + ": material '" + shown(name) + "'");
+  Material m = uses.empty() ? Material{"", make_bsdf(type, p), nullptr, nullptr}
+                            : textured_material(type, p, uses, obj + ": material '" + shown(name) + "'");
+  m.alpha = std::move(alpha);
+  return m;
 }
 
 }  // namespace rendeq::detail

@@ -15,7 +15,8 @@ inline constexpr double kMaxInstanceCondition = 1e6;
 
 // A committed Embree triangle geometry that reads the mesh's positions and indices in place (shared
 // buffers, no copies); the caller attaches and releases it. May grow the positions' capacity by one.
-RTCGeometry shared_triangle_geometry(RTCDevice device, Mesh& mesh);
+// `alpha`: the scene, when the mesh needs the alpha-mask filters (scene/alpha.hpp, mesh_needs_alpha).
+RTCGeometry shared_triangle_geometry(RTCDevice device, Mesh& mesh, const Scene* alpha = nullptr);
 
 // The world-space box of every instance (the transformed corners of each mesh's box); lo > hi if none.
 void instance_bounds(const Scene& s, DVec3& lo, DVec3& hi);

@@ -15,12 +15,15 @@
 namespace rendeq {
 
 class EnvironmentMap;  // scene/envmap.hpp
+struct AlphaMask;      // scene/alpha.hpp
 
 struct Material {
   std::string name;
   Bsdf bsdf;
   // Textured parameters (docs/scene-format.md, "Textures"), or null: then bsdf is the BRDF everywhere.
   std::shared_ptr<const MaterialTextures> textures;
+  // Its alpha mask ("alpha", MTL map_d; docs/textures.md, "Alpha masks"), or null: opaque.
+  std::shared_ptr<const AlphaMask> alpha;
   // The BRDF at a hit with texture coordinates st: bsdf itself when untextured.
   Bsdf at(Vec2 st) const { return textures ? textures->at(st) : bsdf; }
 };
@@ -55,6 +58,7 @@ struct Sphere {
   // World to the sphere's own frame: the inverse of its transform's rotation, so that its texture
   // turns with it (scene/texcoord.hpp).
   glm::mat3 to_local{1.f};
+  const AlphaMask* alpha = nullptr;  // its material's mask (set by Scene::commit), or null
 };
 
 struct Light {
@@ -135,6 +139,9 @@ class Scene {
   float bsphere_radius = 0.f;
   BvhOptions bvh;
   SceneCost cost;
+  // Tests only: shadow rays ignore alpha masks (no occlusion filter), the broken variant that
+  // tests/test_alpha.cpp must catch; read by commit().
+  bool alpha_broken_shadows = false;
 
   // Builds the Embree scene and the light distribution; call after the arrays are filled. Embree reads
   // the meshes' positions and indices in place (shared buffers): they must not change afterwards.
