@@ -13,6 +13,9 @@
                                         copy (scripts/bench_mesh.py)
   scripts/bench.py textures [--runs 7]  the textured Cornell box against the plain one, interleaved
                                         (docs/textures.md, "Speed")
+  scripts/bench.py bdpt    [--seeds 3] [--variants path,bdpt] [--bdpt-spp 16,64,256] [--target 0.05]
+                                        time to 5 % relative RMSE and MSE x time, path against bdpt
+                                        (scripts/bench_bdpt.py; docs/bdpt.md, "Measured")
 
 Every mode runs `--bin` (default build/rendeq).
 
@@ -394,7 +397,7 @@ def sampling(args):
 
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh", "instances", "textures"])
+ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh", "instances", "textures", "bdpt"])
 ap.add_argument("--runs", type=int, default=5)
 ap.add_argument("--spp", type=int, default=64)
 ap.add_argument("--bin", default=BIN, help="the rendeq binary (default: build/rendeq)")
@@ -409,6 +412,9 @@ ap.add_argument("--triangles", default="2", help="mesh: comma-separated sizes in
 ap.add_argument("--probe", default="", help="mesh: the probe binary (default: built next to --bin)")
 ap.add_argument("--scenes", default="cornell-box,cornell-box-spheres",
                 help="sampling: comma-separated scene names (scenes/NAME.json, reference/NAME.exr) or paths")
+ap.add_argument("--variants", default="path,bdpt", help="bdpt: INTEGRATOR[@BINARY],... (the first is the baseline)")
+ap.add_argument("--bdpt-spp", default="16,64,256", help="bdpt: the spp of the sweep")
+ap.add_argument("--target", type=float, default=0.05, help="bdpt: the relative RMSE to reach")
 a = ap.parse_args()
 BIN = os.path.abspath(a.bin)
 if a.what == "sampling" and (a.seeds < 1 or a.max_spp < 16):
@@ -417,5 +423,9 @@ if a.what in ("mesh", "instances"):
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import bench_mesh
     (bench_mesh.mesh if a.what == "mesh" else bench_mesh.instances)(a, BIN)
+elif a.what == "bdpt":
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bench_bdpt
+    bench_bdpt.bdpt(a, sys.modules[__name__], BIN)
 else:
     {"speed": speed, "effects": effects, "mpi": mpi, "sampling": sampling, "textures": textures}[a.what](a)
