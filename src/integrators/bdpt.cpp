@@ -168,6 +168,14 @@ std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind 
                     "the local models have no transmission and light it as its Fresnel reflection at normal " +
                     "incidence only (docs/local-models.md, \"The lighting models\")");
     }
+  if (k == IntegratorKind::kLocal)
+    for (const Sphere& sp : scene.spheres)
+      if (const Material& m = scene.materials[sp.material]; m.alpha && m.alpha->needs_uv()) {
+        w.push_back(scene.path + ": material '" + m.name + "' has an alpha texture on a sphere: the local models " +
+                    "read it only with --shading phong and no --tessellation (a tessellated sphere has no texture " +
+                    "coordinates: its mask is read at (0, 0); docs/textures.md, \"Alpha masks\")");
+        break;
+      }
   if (k != IntegratorKind::kLightTrace) return w;
   for (std::size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
@@ -190,14 +198,6 @@ void check_light_traceable(const Scene& scene) {
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const Light::Type t = scene.lights[i].type;
     if (t == Light::Type::kDirectional || t == Light::Type::kEnvironment)
-  if (k == IntegratorKind::kLocal)
-    for (const Sphere& sp : scene.spheres)
-      if (const Material& m = scene.materials[sp.material]; m.alpha && m.alpha->needs_uv()) {
-        w.push_back(scene.path + ": material '" + m.name + "' has an alpha texture on a sphere: the local models " +
-                    "read it only with --shading phong and no --tessellation (a tessellated sphere has no texture " +
-                    "coordinates: its mask is read at (0, 0); docs/textures.md, \"Alpha masks\")");
-        break;
-      }
       throw std::invalid_argument(scene.path + ": light " + std::to_string(i) + " is " +
                                   (t == Light::Type::kDirectional ? "directional" : "the environment") +
                                   ": --integrator lighttrace starts paths on point and area lights only");

@@ -4,8 +4,8 @@
 #include "rendeq/math/rng.hpp"
 #include "rendeq/math/warp.hpp"
 #include "rendeq/scene/lights.hpp"
-
 #include "rendeq/scene/texcoord.hpp"
+
 namespace rendeq::bdpt {
 
 namespace {
