@@ -88,6 +88,10 @@ if(benchmark_FOUND)
   add_executable(bsdf_bench EXCLUDE_FROM_ALL bench/bsdf_bench.cpp)
   target_link_libraries(bsdf_bench PRIVATE rendeq_lib benchmark::benchmark)
 endif()
+# The mip-mapping study (docs/textures.md, "Mip-mapping"): error and cost of bilinear and trilinear
+# lookups on scenes/minified-floor.json, built on request (cmake --build B --target mipmap_study).
+add_executable(mipmap_study EXCLUDE_FROM_ALL bench/mipmap_study.cpp)
+target_link_libraries(mipmap_study PRIVATE rendeq_lib)
 
 include(CTest)
 # The Python module `rendeq` (pybind11, for Debian's /usr/bin/python3; docs/python.md). Not in the

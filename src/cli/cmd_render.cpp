@@ -79,6 +79,7 @@ RenderSettings make_settings(const RenderArgs& a) {
   st.max_depth = min_depth(a.max_depth, effects.max_depth.value_or(-1));
   if ((a.time > 0 || a.target_error > 0) && !a.spp_given) st.spp = 0;  // open-ended
   st.adaptive = a.adaptive;
+  st.texture_filter = enum_option<TextureFilter>("--texture-filter", a.texture_filter);
   if (st.integrator == IntegratorKind::kLocal) st.local = make_local_settings(a);
   return st;
 }
@@ -279,6 +280,10 @@ Command add_render_command(CLI::App& app) {
       c->add_option("--ambient", a->ambient, "local: l_a from the scene's \"local\" block (scene) or the environment")
           ->check(CLI::IsMember(enum_names<LocalAmbient>())),
       c->add_flag("--classic-specular", a->classic_specular, "local: c_s = ks (unnormalized) instead of ks N(sigma)")};
+  c->add_option("--texture-filter", a->texture_filter,
+                "image textures at camera hits: auto (default: trilinear for local, bilinear otherwise), bilinear "
+                "or trilinear (mip-mapped over the pixel's footprint; docs/textures.md)")
+      ->check(CLI::IsMember(enum_names<TextureFilter>()));
   c->add_option("--max-depth", a->max_depth, "maximum path depth (-1 unlimited, 0 emission, 1 direct)")
       ->check(CLI::Range(-1, 1 << 20));
   c->add_option("--png", a->png, "also write a tonemapped sRGB PNG preview");

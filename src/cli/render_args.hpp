@@ -27,6 +27,7 @@ struct RenderArgs {
   std::string effects, kernel = "planned";
   bool explain = false, debug_nan = false;
   std::string checkpoint, resume;  // docs/accuracy.md, "Checkpoints and resume"
+  std::string texture_filter = "auto";  // docs/textures.md, "Mip-mapping"
   double checkpoint_every = 300;
   // --integrator local (docs/local-models.md)
   std::string lighting = "material", shading = "phong", ambient = "scene";

@@ -17,7 +17,8 @@ std::string sample_key(const Scene& scene, const RenderArgs& a, const RenderSett
   return render_key(scene, std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height) + "|" +
                                enum_name(st.integrator) + "|" + enum_name(st.estimator) + "|" +
                                std::to_string(st.max_depth) + "|" + a.effects + "|" + a.kernel + "|" +
-                               sampler_name(st.sampler) + "|" + local_description(st) + "|" + RENDEQ_VERSION);
+                               sampler_name(st.sampler) + "|" + local_description(st) + "|" +
+                               enum_name(texture_filter(st)) + "|" + RENDEQ_VERSION);
 }
 
 }  // namespace

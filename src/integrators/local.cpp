@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include "rendeq/math/frame.hpp"
 #include "rendeq/math/rng.hpp"
+#include "rendeq/scene/footprint.hpp"
 #include "rendeq/scene/intersect.hpp"
 #include "rendeq/scene/lights.hpp"
 #include "rendeq/scene/tessellate.hpp"
@@ -155,11 +156,20 @@ Vec3 local_tangent(const Scene& scene, const Scene& geo, std::uint32_t mesh, con
 }
 
 // The local-model coefficients of material `id` at st: the precomputed ones unless it is textured
-// (docs/local-models.md, "Textures").
+// (docs/local-models.md, "Textures"), looked up over footprint fp when given.
 LocalMaterial material_at(const Scene& scene, const std::vector<LocalMaterial>& mats, const LocalSettings& set,
-                          std::uint32_t id, Vec2 st) {
+                          std::uint32_t id, Vec2 st, const TexFootprint* fp = nullptr) {
   const Material& m = scene.materials[id];
-  return m.textures ? map_material(m.textures->at(st), set) : mats[id];
+  return m.textures ? map_material(m.textures->at(st, fp), set) : mats[id];
+}
+
+// The footprint of camera ray r's hit in `geo` (scene/footprint.hpp), on a tessellated sphere that of
+// the exact sphere's texture coordinates (as local_st).
+TexFootprint local_footprint(const Scene& scene, const Scene& geo, const GeomRef& g, const SurfaceHit& hit,
+                             const Ray& r, Vec2 st) {
+  if (g.kind == GeomRef::Kind::kMesh && g.index >= scene.meshes.size() && &geo != &scene)
+    return sphere_footprint(geo.camera, r, hit, scene.spheres[g.index - scene.meshes.size()], st);
+  return camera_footprint(geo, hit, r, st);
 }
 
 }  // namespace
@@ -309,7 +319,7 @@ Color LocalModel::lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Ve
   return Lo;
 }
 
-Color LocalModel::shade_hit(const SurfaceHit& hit, const Vec3& wo) const {
+Color LocalModel::shade_hit(const SurfaceHit& hit, const Vec3& wo, const Ray* camera_ray) const {
   const float side = glm::dot(hit.ng, wo);
   if (!(side != 0.f)) return Color(0.f);  // grazing exactly or degenerate, as in the path tracer
   const float sg = side > 0.f ? 1.f : -1.f;
@@ -322,7 +332,10 @@ Color LocalModel::shade_hit(const SurfaceHit& hit, const Vec3& wo) const {
                     : g.kind == GeomRef::Kind::kMesh ? local_st(scene_, *geo_, g.index, hit.p, hit_st(*geo_, hit))
                                                      : hit_st(*geo_, hit);
     const Vec3 t = g.kind == GeomRef::Kind::kMesh ? local_tangent(scene_, *geo_, g.index, hit.p, hit.dpdu) : hit.dpdu;
-    return lighting(hit.p, sg * hit.ns, wo, sg * hit.ng, material_at(*geo_, mats_, set_, hit.material, st), t);
+    TexFootprint fp;
+    if (tex && camera_ray) fp = local_footprint(scene_, *geo_, g, hit, *camera_ray, st);
+    const LocalMaterial mat = material_at(*geo_, mats_, set_, hit.material, st, tex && camera_ray ? &fp : nullptr);
+    return lighting(hit.p, sg * hit.ns, wo, sg * hit.ng, mat, t);
   }
   const auto& c = cache_[g.index];
   const int s = side > 0.f ? 0 : 1;
@@ -333,7 +346,7 @@ Color LocalModel::shade_hit(const SurfaceHit& hit, const Vec3& wo) const {
   return b0 * cc[0] + b1 * cc[1] + b2 * cc[2];
 }
 
-Color LocalModel::shade(const Ray& ray) const {
+Color LocalModel::shade(const Ray& ray, bool footprint) const {
   SurfaceHit hit;
   if (!intersect(*geo_, ray, hit))
     return environment_radiance(scene_, ray.d);  // the map, or the constant
@@ -341,7 +354,7 @@ Color LocalModel::shade(const Ray& ray) const {
   Color L(0.f);
   // Emitters seen directly show their radiance (the path tracer's depth-0 term).
   if (hit.light >= 0) L += area_emission(geo_->lights[hit.light], hit.ng, wo);
-  L += shade_hit(hit, wo);
+  L += shade_hit(hit, wo, footprint ? &ray : nullptr);
   return L;
 }
 
@@ -370,7 +383,7 @@ namespace {
 // The kernel of the render loop for the local models: the colour the model gives a camera ray.
 Color shade_camera_ray(const Scene&, const KernelParams& kp, std::uint64_t, std::uint64_t, const Ray& ray,
                        PathCounters&) {
-  return kp.local->shade(ray);
+  return kp.local->shade(ray, kp.texture_footprint);
 }
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/math/warp.hpp"
+#include "rendeq/scene/footprint.hpp"
 #include "rendeq/scene/intersect.hpp"
 #include "rendeq/scene/texcoord.hpp"
 #include "rendeq/scene/lights.hpp"
@@ -108,7 +109,7 @@ class PathTracer {
       // A textured material's BRDF at the hit's texture coordinates (scene/texcoord.hpp); else its own.
       const Material& mat = scene_.materials[hit.material];
       Bsdf textured;
-      const Bsdf& bsdf = mat.textures ? (textured = mat.textures->at(hit_st(scene_, hit))) : mat.bsdf;
+      const Bsdf& bsdf = mat.textures ? (textured = textured_bsdf(*mat.textures, hit, depth)) : mat.bsdf;
       const bool transmits = std::visit([](const auto& b) { return (b.flags() & kTransmission) != 0u; }, bsdf);
       ShadingPoint sp;
       if (!make_shading_point(hit, wo, transmits, sp)) break;
@@ -131,6 +132,14 @@ class PathTracer {
     if constexpr (!kNee) return 1.f;
     else if constexpr (!kMis) return 0.f;
     else return warp::power_heuristic(prev_bsdf_pdf_, light_pdf());
+  }
+  // The BRDF at the hit's texture coordinates: trilinear over the camera ray's footprint at the first hit
+  // when the render asks for it (docs/textures.md, "Mip-mapping"), bilinear elsewhere.
+  Bsdf textured_bsdf(const MaterialTextures& t, const SurfaceHit& hit, int depth) const {
+    const Vec2 st = hit_st(scene_, hit);
+    if (depth > 0 || !kp_.texture_footprint) return t.at(st);
+    const TexFootprint fp = camera_footprint(scene_, hit, ray_, st);
+    return t.at(st, &fp);
   }
   void add_environment(int depth) {
     if (scene_.environment < 0) return;

@@ -172,6 +172,9 @@ void image_of(const Film& film, int done, const Setup& su, SamplerKind sampler, 
 // them), with a splat film for its connections to the camera.
 Setup make_bdpt_setup(const Scene& scene, const RenderSettings& st, Setup su) {
   check_bdpt_settings(scene, st);
+  if (st.texture_filter == TextureFilter::kTrilinear)
+    throw std::invalid_argument("render(): bdpt and lighttrace have no camera-ray footprint: the trilinear texture filter "
+                                "is for the path tracer and the local models (docs/textures.md, \"Mip-mapping\")");
   su.kp.light_only = st.integrator == IntegratorKind::kLightTrace;
   su.kernel = bdpt_kernel;
   su.kp.seed = st.seed;
@@ -195,6 +198,7 @@ Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel*
     su.kp.seed = st.seed;
     su.kp.sampler = st.sampler;
     su.kp.local = local;
+    su.kp.texture_footprint = texture_filter(st) == TextureFilter::kTrilinear;
     return su;
   }
   const EffectLimits& limits = st.effects;
@@ -204,6 +208,7 @@ Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel*
     return make_bdpt_setup(scene, st, std::move(su));
   su.kp.seed = st.seed;
   su.kp.sampler = st.sampler;
+  su.kp.texture_footprint = texture_filter(st) == TextureFilter::kTrilinear;
   su.kp.continue_lobes = su.plan.continue_lobes;
   su.kp.debug_nan = st.debug_nan;
   if (st.general_kernel) {

@@ -1,7 +1,9 @@
 #include "rendeq/io/stats.hpp"
+#include <set>
 #include "rendeq/film/film.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/envmap.hpp"
+#include "rendeq/scene/mipmap.hpp"
 
 namespace rendeq {
 
@@ -19,6 +21,24 @@ void make_utf8(nlohmann::json& j) {
     j = std::move(out);
   }
 }
+
+namespace {
+
+// The texels of the scene's image textures (each image once), level 0 and its mip levels
+// (docs/textures.md, "Mip-mapping").
+std::pair<std::uint64_t, std::uint64_t> texture_memory(const Scene& scene) {
+  std::set<const TextureImage*> seen;
+  std::uint64_t base = 0, mips = 0;
+  for (const Material& m : scene.materials) {
+    if (!m.textures) continue;
+    for (const TextureBinding& b : m.textures->bindings)
+      if (b.tex.image && seen.insert(b.tex.image.get()).second)
+        base += texel_bytes(*b.tex.image), mips += mip_bytes(*b.tex.image);
+  }
+  return {base, mips};
+}
+
+}  // namespace
 
 nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const Scene& scene) {
   nlohmann::json j;
@@ -51,11 +71,13 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
   j["integrator"] = enum_name(st.integrator);
   j["max_depth"] = depth_limit(st);  // the effective limit: --max-depth, --effects max-depth=D, direct
   j["estimator"] = enum_name(st.estimator);
+  j["texture_filter"] = enum_name(texture_filter(st));  // auto resolved (docs/textures.md, "Mip-mapping")
   j["resolution"] = {scene.camera.width, scene.camera.height};
   j["scene"] = scene.path;
   j["version"] = RENDEQ_VERSION;
   // docs/rendering.md, "Stats JSON": what the scene cost to load and holds in memory.
   const SceneCost& c = scene.cost;
+  const auto tex_bytes = texture_memory(scene);
   const std::uint64_t film = std::uint64_t(scene.camera.width) * std::uint64_t(scene.camera.height) * sizeof(PixelSums);
   j["scene_load"] = {{"triangles", c.triangles}, {"vertices", c.vertices}, {"instances", c.instances},
                 {"instanced_triangles", c.instanced_triangles}, {"load_seconds", c.load_seconds},
@@ -65,7 +87,8 @@ nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const 
                                                                                     : "high"},
                 {"compact_bvh", scene.bvh.compact},
                 {"memory", {{"geometry_bytes", c.geometry_bytes}, {"embree_bytes", c.embree_bytes},
-                            {"embree_peak_bytes", c.embree_peak_bytes}, {"film_bytes", film}}}};
+                            {"embree_peak_bytes", c.embree_peak_bytes}, {"film_bytes", film},
+                            {"texture_bytes", tex_bytes.first}, {"mipmap_bytes", tex_bytes.second}}}};
   if (scene.environment_map) {  // docs/lights.md, "Environment maps": the map and its distribution's build time
     const EnvironmentMap& m = *scene.environment_map;
     j["scene_load"]["environment_map"] = {{"file", m.file()}, {"width", m.width()}, {"height", m.height()},

@@ -7,6 +7,7 @@
 #include <memory>
 #include "rendeq/io/exr_read.hpp"
 #include "rendeq/scene/input.hpp"
+#include "rendeq/scene/mipmap.hpp"
 
 namespace rendeq {
 
@@ -68,11 +69,11 @@ void Texture::range(Color& lo, Color& hi) const {
   lo *= factor, hi *= factor;
 }
 
-Bsdf MaterialTextures::at(Vec2 st) const {
+Bsdf MaterialTextures::at(Vec2 st, const TexFootprint* fp) const {
   Color v[16];
   std::copy(base.begin(), base.end(), v);
   for (const TextureBinding& b : bindings) {
-    Color c = b.tex.eval(st);
+    Color c = fp ? b.tex.eval(st, *fp) : b.tex.eval(st);
     if (b.scalar) c = Color((c.x + c.y + c.z) * (1.f / 3.f));
     v[b.slot] = glm::clamp(c, b.lo, b.hi);
   }
@@ -151,11 +152,14 @@ std::shared_ptr<const TextureImage> read_texture_image(const std::string& path, 
     Image exr = read_exr_input(path);
     TextureImage im;
     im.width = exr.width, im.height = exr.height, im.linear = std::move(exr.px);
+    build_mip_levels(im);
     return std::make_shared<const TextureImage>(std::move(im));
   }
   if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
     throw ImageInputError("is too large for stb_image (2 GiB)");
-  return std::make_shared<const TextureImage>(decode_stb(bytes, srgb));
+  TextureImage im = decode_stb(bytes, srgb);
+  build_mip_levels(im);  // scene/mipmap.hpp
+  return std::make_shared<const TextureImage>(std::move(im));
 }
 
 }  // namespace rendeq

@@ -1,7 +1,7 @@
 #pragma once
 // What kind of render: the integrator and the estimator (used by render.hpp and effects.hpp), and
 // one name table per enum of the render settings (sampler, integrator, estimator, the local models'
-// lighting, shading and ambient). The CLI parses its options with these tables and the stats JSON,
+// lighting, shading and ambient; the texture filter). The CLI parses its options with these tables and the stats JSON,
 // EXR headers and sample keys print with them, so a name is spelled in one place.
 #include <array>
 #include <optional>
@@ -23,6 +23,12 @@ enum class IntegratorKind { kPath, kDirect, kLocal, kBdpt, kLightTrace, kAuto };
 //         directly or through a chain of delta (mirror) bounces;
 //  kBsdf: BSDF sampling only; emission counts when a ray hits it; delta lights are never reached.
 enum class Estimator { kMis, kNee, kBsdf };
+
+// Texture lookups at camera-ray hits (docs/textures.md, "Mip-mapping"): kBilinear at every hit;
+// kTrilinear over the mip pyramid with the ray-differential footprint at the camera hit (later path
+// vertices stay bilinear); kAuto: trilinear for the local models (the classic rasterizer's filtering),
+// bilinear for the path tracer (its pixel average filters the footprint without bias).
+enum class TextureFilter { kAuto, kBilinear, kTrilinear };
 
 template <class E> struct EnumName {
   E value;
@@ -59,6 +65,11 @@ template <> struct NameTable<LocalShading> {
 template <> struct NameTable<LocalAmbient> {
   static constexpr std::array<EnumName<LocalAmbient>, 2> kNames{
       {{LocalAmbient::kScene, "scene"}, {LocalAmbient::kEnvironment, "environment"}}};
+};
+
+template <> struct NameTable<TextureFilter> {
+  static constexpr std::array<EnumName<TextureFilter>, 3> kNames{
+      {{TextureFilter::kAuto, "auto"}, {TextureFilter::kBilinear, "bilinear"}, {TextureFilter::kTrilinear, "trilinear"}}};
 };
 
 // The name of a value ("?" for a value outside the table).

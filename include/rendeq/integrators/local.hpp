@@ -76,14 +76,16 @@ class LocalModel {
   // tangent (dp/du, as the path tracer's), the x axis of an anisotropic Cook-Torrance lobe.
   Color lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Vec3& ng, const LocalMaterial& m,
                  const Vec3& t = Vec3(0.f)) const;
-  // The colour seen along a camera ray: emission or background plus the shaded surface.
-  Color shade(const Ray& ray) const;
+  // The colour seen along a camera ray: emission or background plus the shaded surface; with
+  // `footprint`, Phong shading reads image textures trilinearly over the ray's pixel footprint
+  // (docs/textures.md, "Mip-mapping"), else bilinearly.
+  Color shade(const Ray& ray, bool footprint = false) const;
   // Shading of the point with barycentrics (b0, b1, b2) of triangle `tri` of geometry() mesh `mesh`,
   // seen along -wo (the ray direction) with the current shading mode (reflected light only).
   Color shade_triangle(std::uint32_t mesh, std::uint32_t tri, const Vec3& bary, const Vec3& wo) const;
 
  private:
-  Color shade_hit(const SurfaceHit& hit, const Vec3& wo) const;
+  Color shade_hit(const SurfaceHit& hit, const Vec3& wo, const Ray* camera_ray = nullptr) const;
   const Scene& scene_;
   LocalSettings set_;
   std::unique_ptr<Scene> own_geo_;

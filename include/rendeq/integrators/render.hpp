@@ -54,6 +54,7 @@ struct RenderSettings {
   bool adaptive = false;
   int max_depth = -1;         // -1: unlimited. 0: emission seen directly, 1: direct lighting, 2: one bounce...
   LocalSettings local;        // IntegratorKind::kLocal: the lighting model, shading, ...
+  TextureFilter texture_filter = TextureFilter::kAuto;  // image textures at camera hits (kinds.hpp)
   EffectLimits effects;       // restrictions of the effect plan (--effects)
   bool general_kernel = false;  // true: ignore the plan's specialisation (everything-on kernel)
   double time_budget = 0;     // seconds; > 0: stop after the pass that reaches it (at least one pass)
@@ -120,6 +121,11 @@ RenderResult render(const Scene& scene, const RenderSettings& settings);
 // The depth limit of the settings ("direct" means depth 1) and the effect plan render() uses for
 // them (the CLI's --explain prints this same plan).
 int depth_limit(const RenderSettings& st);
+// The texture filter of the settings with kAuto resolved: trilinear for the local models, else bilinear.
+inline TextureFilter texture_filter(const RenderSettings& st) {
+  if (st.texture_filter != TextureFilter::kAuto) return st.texture_filter;
+  return st.integrator == IntegratorKind::kLocal ? TextureFilter::kTrilinear : TextureFilter::kBilinear;
+}
 EffectPlan render_plan(const Scene& scene, const RenderSettings& st);
 
 // The per-pixel variance of the mean that measures the error of a film of n samples (indices
@@ -138,6 +144,7 @@ struct KernelParams {
   unsigned continue_lobes = kDiffuse | kGlossy | kSpecular;
   bool debug_nan = false;
   const LocalModel* local = nullptr;  // IntegratorKind::kLocal: the model the kernel shades with
+  bool texture_footprint = false;     // trilinear texture lookups at camera hits (docs/textures.md, "Mip-mapping")
   SplatFilm* splats = nullptr;        // IntegratorKind::kBdpt: where connections to the camera land
   BdptBroken bdpt_broken = BdptBroken::kNone;
   BdptStrategy bdpt_strategy;

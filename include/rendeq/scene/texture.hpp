@@ -28,12 +28,23 @@ struct TextureImage {
   std::vector<Color> linear;        // float texels, row-major from the top-left (empty for 8 bits)
   std::vector<std::uint8_t> codes;  // 8-bit texels, R G B per texel, decoded by lut
   std::array<float, 256> lut{};
+  // The mip pyramid's coarser levels 1, 2, ... down to 1 x 1 (this image is level 0), built at load,
+  // box-filtered, in the same texel format (scene/mipmap.hpp; docs/textures.md, "Mip-mapping").
+  std::vector<TextureImage> mips;
+  const TextureImage& level(int l) const { return l <= 0 ? *this : mips[std::size_t(l - 1)]; }
+  int levels() const { return 1 + int(mips.size()); }
   Color at(int x, int y) const {
     const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
     if (codes.empty()) return linear[i];
     const std::uint8_t* c = &codes[3 * i];
     return Color(lut[c[0]], lut[c[1]], lut[c[2]]);
   }
+};
+
+// The footprint of a lookup: the change of the texture coordinates st per pixel step along the image's
+// x and y (from ray differentials at a camera hit, scene/footprint.hpp).
+struct TexFootprint {
+  Vec2 dst_dx{0.f}, dst_dy{0.f};
 };
 
 // One use of a texture: the image (shared by every use of the same file) or a checkerboard, the
@@ -47,6 +58,9 @@ struct Texture {
   std::string source;  // the file as opened, or "checker" (for messages)
 
   Color eval(Vec2 st) const;
+  // Trilinear over the mip pyramid for the footprint fp (an image; the checkerboard is point-sampled):
+  // scene/mipmap.cpp.
+  Color eval(Vec2 st, const TexFootprint& fp) const;
   // The smallest and largest value eval can return, per channel (over the texels times factor).
   void range(Color& lo, Color& hi) const;
 };
@@ -74,8 +88,8 @@ struct MaterialTextures {
   Bsdf fallback;  // the untextured BRDF, returned if build refuses a value (not expected after the checks)
   bool needs_uv = true;
 
-  // The BRDF at texture coordinates st.
-  Bsdf at(Vec2 st) const;
+  // The BRDF at texture coordinates st: bilinear lookups, or trilinear ones over footprint fp.
+  Bsdf at(Vec2 st, const TexFootprint* fp = nullptr) const;
 };
 
 template <class T> Bsdf build_bsdf_from_values(const Color* v) { return T::from_params(Params::view(T::kParams, v)); }
