@@ -119,6 +119,7 @@ LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {
     m.cook_torrance = true;
     m.ct.alpha_x = m.ct.alpha_y = c.cook_torrance ? c.alpha : alpha_of_shininess(c.shininess, c.blinn);
     if (c.cook_torrance && c.alpha_y > 0.f) m.ct.alpha_y = c.alpha_y;  // anisotropic GGX
+    if (c.cook_torrance) m.ct.eta = c.eta, m.ct.k = c.k;                 // a conductor's own Fresnel term
     m.ct.f0 = glm::clamp(c.ks, Color(0.f), Color(1.f));
     m.cs = m.ct.f0;
     return m;

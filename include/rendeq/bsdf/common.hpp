@@ -72,6 +72,7 @@ struct LocalCoefficients {
   bool cook_torrance = false;
   float alpha = 1.f;
   float alpha_y = 0.f;  // Cook-Torrance: anisotropic GGX's alpha along the bitangent (alpha: along the tangent); 0: alpha
+  Color eta{0.f}, k{0.f};  // Cook-Torrance: a conductor's complex index (eta > 0) for its exact Fresnel term; else Schlick's F0 = ks
 };
 
 enum class ParamKind { kColor, kScalar };

@@ -7,7 +7,9 @@
 //       shading frame (x the tangent dp/du, y the bitangent):
 //       D(h) = 1 / (pi ax ay (hx^2/ax^2 + hy^2/ay^2 + hz^2)^2), ax = ay = roughness (isotropic) or
 //       ax = roughness_u, ay = roughness_v (anisotropic),
-//   F   Schlick's approximation F0 + (1 - F0)(1 - wo.h)^5 [Schlick 1994], F0 = reflectance,
+//   F   Schlick's approximation F0 + (1 - F0)(1 - wo.h)^5 [Schlick 1994], F0 = reflectance, or with
+//       `eta` and `k` the exact unpolarised Fresnel reflectance of a conductor of complex index eta + i k
+//       per channel [pbrt-v4, sec. 9.3.6] (fresnel_conductor, bsdf/ggx_microfacet.hpp),
 //   G2  the height-correlated Smith masking-shadowing 1 / (1 + Lambda(wo) + Lambda(wi))
 //       [Heitz 2014, "Understanding the Masking-Shadowing Function in Microfacet-Based BRDFs",
 //       JCGT 3(2), eq. 99], with GGX's Lambda(w) = (-1 + sqrt(1 + a2)) / 2,
@@ -33,15 +35,18 @@ namespace rendeq {
 
 struct Ggx {
   static constexpr std::string_view kName = "ggx";
-  static constexpr std::array<ParamSpec, 4> kParams{{
+  static constexpr std::array<ParamSpec, 6> kParams{{
       {"roughness", ParamKind::kScalar, 0.3f, "GGX alpha in (0, 1] (alpha = 0 is a mirror: use `mirror`); or roughness_u and roughness_v"},
       {"roughness_u", ParamKind::kScalar, 0.f, "anisotropic GGX: alpha_x in (0, 1] along the shading tangent dp/du, with roughness_v, instead of roughness", true},
       {"roughness_v", ParamKind::kScalar, 0.f, "anisotropic GGX: alpha_y in (0, 1] along the bitangent n x dp/du, with roughness_u, instead of roughness", true},
-      {"reflectance", ParamKind::kColor, 0.9f, "Schlick F0 (normal-incidence reflectance) in [0,1] per channel"}}};
+      {"reflectance", ParamKind::kColor, 0.9f, "Schlick F0 (normal-incidence reflectance) in [0,1] per channel; or eta and k"},
+      {"eta", ParamKind::kColor, 0.f, "a conductor's complex index eta + i k, real part > 0 per channel, instead of reflectance: the exact Fresnel term", true},
+      {"k", ParamKind::kColor, 0.f, "the complex index's imaginary part (extinction) >= 0 per channel, with eta (default 0)", true}}};
 
   float alpha_x = param_spec(kParams, "roughness").default_value;  // along the shading frame's x (the tangent)
   float alpha_y = param_spec(kParams, "roughness").default_value;  // along its y (the bitangent)
   Color f0{param_spec(kParams, "reflectance").default_value};
+  Color eta{0.f}, k{0.f};  // eta > 0: the conductor's Fresnel term instead of Schlick's (f0 unused)
 
   // Which parameters go together (docs/scene-format.md, "materials"): `keys` are those given, as values
   // or textures; the loader calls this for a textured material too (HasKeyCheck, bsdf/list.hpp).
@@ -51,6 +56,10 @@ struct Ggx {
       throw ParamError("ggx: give either 'roughness' (isotropic) or 'roughness_u' and 'roughness_v' (anisotropic), not both");
     if (u != v) throw ParamError(std::string("ggx: '") + (u ? "roughness_u" : "roughness_v") + "' needs '" +
                                  (u ? "roughness_v" : "roughness_u") + "' (anisotropic GGX takes both)");
+    const bool f = keys.count("reflectance"), e = keys.count("eta"), k = keys.count("k");
+    if (f && (e || k))
+      throw ParamError("ggx: give either 'reflectance' (Schlick's F0) or 'eta' and 'k' (a conductor's complex index), not both");
+    if (k && !e) throw ParamError("ggx: 'k' needs 'eta' (the complex index eta + i k)");
   }
   // A parameter table's Params (a texture's view) holds the optional parameters at 0 when not given.
   static Ggx from_params(const Params& p) {
@@ -69,11 +78,22 @@ struct Ggx {
       if (a > 1.f) throw ParamError(std::string("ggx: ") + name + " > 1 is outside GGX's range (0, 1]");
     }
     if (max_component(g.f0) > 1.f) throw ParamError("ggx: reflectance > 1 creates energy");
+    g.eta = p.color(param_spec(kParams, "eta")), g.k = p.color(param_spec(kParams, "k"));
+    if (keys.count("eta") || !is_black(g.eta) || !is_black(g.k)) {
+      for (int c = 0; c < 3; ++c) {
+        if (!(g.eta[c] > 0.f) || !std::isfinite(g.eta[c]))
+          throw ParamError("ggx: eta must be > 0 and finite in every channel (the real part of a conductor's index), got " +
+                           std::to_string(g.eta[c]));
+        if (!(g.k[c] >= 0.f) || !std::isfinite(g.k[c]))
+          throw ParamError("ggx: k must be >= 0 and finite in every channel, got " + std::to_string(g.k[c]));
+      }
+    }
     return g;
   }
+  bool conductor() const { return eta.x > 0.f; }
   bool isotropic() const { return alpha_x == alpha_y; }
   Params params() const {
-    Params p = make_params({{"reflectance", rgb(f0)}});
+    Params p = conductor() ? make_params({{"eta", rgb(eta)}, {"k", rgb(k)}}) : make_params({{"reflectance", rgb(f0)}});
     if (isotropic()) p.set("roughness", {alpha_x});
     else p.set("roughness_u", {alpha_x}), p.set("roughness_v", {alpha_y});
     return p;
@@ -96,10 +116,16 @@ struct Ggx {
     }
     for (auto [u, v] : {std::pair{0.05, 0.5}, std::pair{1.0, 0.1}, std::pair{0.001, 1.0}})
       g.push_back(make_params({{"roughness_u", {u}}, {"roughness_v", {v}}, {"reflectance", {1.0}}}));
+    // Conductors (eta, k): a gold-like RGB index (the values commonly used for gold in RGB renderers),
+    // and a weak absorber (1.5, 0.1), nearly a dielectric, whose Fresnel term varies the most.
+    for (double a : {0.01, 0.3, 1.0}) {
+      g.push_back(make_params({{"roughness", {a}}, {"eta", {0.143, 0.374, 1.442}}, {"k", {3.983, 2.385, 1.603}}}));
+      g.push_back(make_params({{"roughness", {a}}, {"eta", {1.5}}, {"k", {0.1}}}));
+    }
     return g;
   }
 
-  BsdfFlags flags() const { return is_black(f0) ? kNone : kGlossy | kReflection; }
+  BsdfFlags flags() const { return black() ? kNone : kGlossy | kReflection; }
 
   Color eval(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const { return eval_pdf(wo, wi, ctx).f; }
   float pdf(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const { return eval_pdf(wo, wi, ctx).pdf; }
@@ -137,7 +163,10 @@ struct Ggx {
   // lobe takes alpha^2 = alpha_x alpha_y there (those models are isotropic).
   LocalCoefficients local() const {
     const double a2 = isotropic() ? double(alpha_x) * double(alpha_x) : double(alpha_x) * double(alpha_y);
-    return {Color(0.f), f0, float(std::max(0.0, 2.0 / a2 - 2.0)), true, true, alpha_x, alpha_y};
+    LocalCoefficients c{Color(0.f), conductor() ? fresnel(1.0) : f0, float(std::max(0.0, 2.0 / a2 - 2.0)), true, true,
+                        alpha_x, alpha_y};
+    c.eta = eta, c.k = k;  // a conductor's c_s is its normal-incidence reflectance, Cook-Torrance its own F
+    return c;
   }
   // Tester hook (bsdf/testing.hpp): the lobe is sampled through the half vector; histogram h around
   // the normal (where D peaks), with d(omega_i) = 4 |wo.h| d(omega_h).
@@ -149,7 +178,7 @@ struct Ggx {
   // (1 - wo.h)^5 mu_i / (2 pi (mu_o + mu_i)) by quadrature (ggx_albedo_b, bsdf/ggx_microfacet.hpp). An uncorrelated G or a
   // wrong Fresnel term changes it (tests/test_bsdf_broken.cpp).
   std::optional<Color> reference_albedo(const Vec3& wo) const {
-    if (alpha_x != 1.f || alpha_y != 1.f || !(wo.z > 0.f)) return std::nullopt;
+    if (alpha_x != 1.f || alpha_y != 1.f || conductor() || !(wo.z > 0.f)) return std::nullopt;
     const double mu = std::min(1.0, double(wo.z));
     const double a = 1.0 - mu * std::log((1.0 + mu) / mu), b = f0 == Color(1.f) ? 0.0 : ggx_albedo_b(mu);
     return Color(f0) * float(a) + (Color(1.f) - f0) * float(b);
@@ -160,8 +189,9 @@ struct Ggx {
     double d = 0.0, g2 = 0.0, lambda_o = 0.0, cos_h = 0.0;
   };
   bool active(const Vec3& wo, const BsdfContext& ctx) const {
-    return wo.z > 0.f && ctx.reflects(kGlossy) && !is_black(f0);
+    return wo.z > 0.f && ctx.reflects(kGlossy) && !black();
   }
+  bool black() const { return !conductor() && is_black(f0); }
 
  public:
   // The microfacet pieces (bsdf/ggx_microfacet.hpp), shared with the rough dielectric.
@@ -172,6 +202,9 @@ struct Ggx {
 
  private:
   Color fresnel(double cos_h) const {
+    if (conductor())
+      return Color(float(fresnel_conductor(cos_h, eta.x, k.x)), float(fresnel_conductor(cos_h, eta.y, k.y)),
+                   float(fresnel_conductor(cos_h, eta.z, k.z)));
     const double m = std::clamp(1.0 - cos_h, 0.0, 1.0), m2 = m * m;
     const float w = float(m2 * m2 * m);
     return f0 + (Color(1.f) - f0) * w;

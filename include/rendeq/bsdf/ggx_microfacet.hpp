@@ -7,6 +7,7 @@
 // at grazing angles would lose their digits in float.
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include "rendeq/math/vec.hpp"
 
 namespace rendeq {
@@ -45,6 +46,22 @@ struct GgxMicrofacets {
     return glm::normalize(DVec3(ax * nh.x, ay * nh.y, std::max(0.0, nh.z)));
   }
 };
+
+// The exact unpolarised Fresnel reflectance of a conductor of complex index eta + i k (relative to the
+// outside) for light at cos(theta_i) = c in [0, 1]: Snell's law and the Fresnel equations with complex
+// eta, R = (|r_par|^2 + |r_perp|^2) / 2, r_par = (eta c - c_t) / (eta c + c_t), r_perp = (c - eta c_t) /
+// (c + eta c_t), c_t = sqrt(1 - sin^2(theta_i) / eta^2) [pbrt-v4, sec. 9.3.6, FrComplex, eq. 9.4-9.5 with
+// complex eta; Born & Wolf, "Principles of Optics", sec. 14.2]. At normal incidence R = ((n - 1)^2 + k^2) /
+// ((n + 1)^2 + k^2); R -> 1 at grazing incidence.
+inline double fresnel_conductor(double c, double eta, double k) {
+  using C = std::complex<double>;
+  c = std::clamp(c, 0.0, 1.0);
+  const C e(eta, k);
+  const double sin2_i = 1.0 - c * c;
+  const C sin2_t = sin2_i / (e * e), ct = std::sqrt(C(1.0) - sin2_t);
+  const C r_par = (e * c - ct) / (e * c + ct), r_perp = (c - e * ct) / (c + e * ct);
+  return 0.5 * (std::norm(r_par) + std::norm(r_perp));
+}
 
 // B(mu_o) of Ggx::reference_albedo: the integral of (1 - wo.h)^5 mu_i / (2 pi (mu_o + mu_i)) over the
 // hemisphere of wi, by tensor 8-point Gauss-Legendre [Abramowitz & Stegun, table 25.4] on 8 equal
