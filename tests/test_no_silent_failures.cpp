@@ -172,18 +172,22 @@ TEST_CASE("silent: MTL lines that are not rendered as written warn with file and
   INFO(w);
   CHECK(w.find(m + ":4: 'map_Ka' is ignored: rendeq reads map_Kd, map_Ks, map_Ns and map_d only (the constant Ka is used) (and on 1 more line)") !=
         std::string::npos);
-  CHECK(w.find(m + ":5: 'd 0.5' is ignored: no transparency") != std::string::npos);
-  CHECK(w.find(m + ":6: illum 4 (transparency) is rendered as illum 2") != std::string::npos);
+  // d 0.5 and illum 4 make red glass (a dielectric): what glass does not render warns, illum 4 does not.
+  CHECK(w.find(m + ":5: 'd 0.5' makes the material glass (a dielectric): its partial opacity is not rendered") != std::string::npos);
+  CHECK(w.find(m + ":3: 'Kd' is ignored: a dielectric has no colour (clear glass)") != std::string::npos);
+  CHECK(w.find(m + ":1: glass of ior 1 (no 'Ni': the MTL default 1) is index-matched") != std::string::npos);
+  CHECK(w.find("illum 4") == std::string::npos);
   CHECK(w.find(m + ":7: unknown MTL key 'Kx' is ignored (did you mean 'Ka'?)") != std::string::npos);
   CHECK(w.find(m + ":9: 'Ka' is ignored") != std::string::npos);
   // Default values lose nothing: Ka 0, d 1, illum 2, Ni (used only by refraction) do not warn.
-  CHECK(scene->warnings.size() == 5);
+  CHECK(scene->warnings.size() == 6);
   // The render prints them; the stats have them.
   Run r = run_in(t, "render s.json --spp 1 -q -o o.exr --stats o.json");
   INFO(r.out);
   REQUIRE(r.rc == 0);
-  CHECK(r.has("rendeq: warning: m.mtl:6: illum 4"));
-  CHECK(read_json(t.path("o.json"))["warnings"].size() == 5);
+  CHECK(r.has("rendeq: warning: m.mtl:5: 'd 0.5' makes the material glass"));
+  // and a seventh after the render: the one triangle is glass of ior 1, invisible, so the image is black.
+  CHECK(read_json(t.path("o.json"))["warnings"].size() == 7);
   // A material on the shape overrides the MTL: its lines do not matter, nothing to say.
   write_mesh(t, "newmtl red\nmap_Kd tex.png\n", "red", R"(, "material": {"type": "lambert", "albedo": 0.5})");
   CHECK(load(t)->warnings.empty());
@@ -214,11 +218,13 @@ TEST_CASE("silent: an MTL selects its BRDF with rendeq_brdf, illum maps to mirro
   auto [idx, w] = bsdf_of("newmtl red\nKd 0.5\nKs 0.3\nillum 7\nrendeq_brdf blinn_phong\n");
   CHECK(idx == index_of("blinn_phong"));
   CHECK(w.empty());
-  CHECK(bsdf_of("newmtl red\nKs 0.9\nillum 7\n").second.find(":3: illum 7 (refraction and Fresnel reflection) is "
-                                                             "rendered as a mirror") != std::string::npos);
+  // illum 7 (refraction and Fresnel reflection) is glass (tests/test_mtl_glass.cpp); its Ks is not rendered.
+  auto [glass, wg] = bsdf_of("newmtl red\nKs 0.9\nillum 7\n");
+  CHECK(glass == index_of("dielectric"));
+  CHECK(wg.find(":2: 'Ks' is ignored: a dielectric has no colour") != std::string::npos);
   write_mesh(t, "newmtl red\nrendeq_brdf blin_phong\n");
   CHECK(load_error(t) == t.path("m.mtl") + ":2: 'rendeq_brdf' must be one of lambert, phong, blinn_phong, mirror, ggx, "
-                                           "got 'blin_phong' (did you mean 'blinn_phong'?)");
+                                           "dielectric, got 'blin_phong' (did you mean 'blinn_phong'?)");
 }
 
 TEST_CASE("silent: an MTL metal of the PBR extension (Pm, Pr) is a GGX conductor, what is not rendered warns", "[silent]") {
@@ -246,7 +252,7 @@ TEST_CASE("silent: an MTL metal of the PBR extension (Pm, Pr) is a GGX conductor
   // Pr without Pm is not rendered (a plastic stays phong): the warning names the material.
   auto [plastic, wp] = red("newmtl red\nKd 0.5\nKs 0.3\nNs 40\nPr 0.3\n");
   CHECK(std::holds_alternative<Phong>(plastic));
-  CHECK(wp.find("material 'red': 'Pr' is ignored: only a metal (Pm > 0) maps to a rough BRDF (ggx); this one is phong") !=
+  CHECK(wp.find("material 'red': 'Pr' is ignored: only a metal (Pm > 0) or glass maps to a rough BRDF (ggx, dielectric); this one is phong") !=
         std::string::npos);
   // rendeq_brdf overrides Pm.
   CHECK(std::holds_alternative<Lambert>(red("newmtl red\nKd 0.5\nPm 1\nrendeq_brdf lambert\n").first));

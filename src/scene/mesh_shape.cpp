@@ -13,9 +13,11 @@ namespace fs = std::filesystem;
 namespace {
 
 // The BRDF of an MTL material: the `rendeq_brdf` line if there is one (checked by mtl_text against
-// mtl_bsdf_names()), else a metal of the PBR extension (Pm > 0) -> ggx, else the MTL format's own
-// meaning: illum 3, 5 or 7 (ray-traced reflection) -> mirror, Ks = 0 -> lambert, else phong
-// [Wavefront MTL specification, "illum"].
+// mtl_bsdf_names()), else a metal of the PBR extension (Pm > 0) -> ggx, else glass -> dielectric when
+// it is transparent (d < 1, or Tr > 0: tinyobjloader's dissolve) or its illum is 4, 6 or 7 (transparency,
+// refraction), else the MTL format's own meaning: illum 3 or 5 (ray-traced reflection) -> mirror, Ks = 0
+// -> lambert, else phong [Wavefront MTL specification, "illum"]. mtl_text.cpp's MtlMaterial::glass is
+// the same rule, for its warnings.
 std::string mtl_brdf(const tinyobj::material_t& m) {
   auto it = m.unknown_parameter.find("rendeq_brdf");
   if (it != m.unknown_parameter.end()) {
@@ -25,7 +27,8 @@ std::string mtl_brdf(const tinyobj::material_t& m) {
     return name;
   }
   if (m.metallic > 0.f) return "ggx";
-  if (m.illum == 3 || m.illum == 5 || m.illum == 7) return "mirror";
+  if (m.dissolve < 1.f || m.illum == 4 || m.illum == 6 || m.illum == 7) return "dielectric";
+  if (m.illum == 3 || m.illum == 5) return "mirror";
   const bool no_ks = m.specular[0] == 0.f && m.specular[1] == 0.f && m.specular[2] == 0.f;
   return no_ks ? "lambert" : "phong";
 }
@@ -34,7 +37,7 @@ std::string mtl_brdf(const tinyobj::material_t& m) {
 // Kd->kd, Ks->ks, Ns->shininess; docs/scene-format.md, "OBJ and MTL"), renormalized on request.
 Params mtl_params(const tinyobj::material_t& m, const std::string& type, bool renormalize) {
   MtlValues v{Color(m.diffuse[0], m.diffuse[1], m.diffuse[2]), Color(m.specular[0], m.specular[1], m.specular[2]),
-              m.shininess, m.roughness, m.metallic};
+              m.shininess, m.roughness, m.metallic, m.ior};
   std::optional<Params> prm = bsdf_params_from_mtl(type, v);
   if (!prm) throw ParamError("BRDF '" + type + "' has no MTL mapping");  // not reached: obj_text checks the name
   if (renormalize) renormalize_bsdf_params(type, *prm);
@@ -54,12 +57,12 @@ MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::ve
   for (const auto& m : mtls) {
     Color ke(m.emission[0], m.emission[1], m.emission[2]);
     const std::string type = mtl_brdf(m);
-    if (m.roughness != 0.f && type != "ggx")
+    if (m.roughness != 0.f && type != "ggx" && type != "dielectric")
       out.warnings.push_back(printable(obj + ": material '" + shown(m.name) + "': 'Pr' is ignored: only a metal " +
-                                       "(Pm > 0) maps to a rough BRDF (ggx); this one is " + type));
+                                       "(Pm > 0) or glass maps to a rough BRDF (ggx, dielectric); this one is " + type));
     try {
       const MtlValues v{Color(m.diffuse[0], m.diffuse[1], m.diffuse[2]), Color(m.specular[0], m.specular[1], m.specular[2]),
-                        m.shininess, m.roughness, m.metallic};
+                        m.shininess, m.roughness, m.metallic, m.ior};
       const Params p = mtl_params(m, type, renormalize);
       out.ids.push_back(ld.add_material(m.name, textures ? ld.mtl_material(type, p, v, obj, m.name, *textures)
                                                          : Material{"", make_bsdf(type, p), nullptr, nullptr}));

@@ -34,10 +34,7 @@ std::string mtl_ignored(const std::string& k, const std::vector<double>& v) {
   if (k == "Ka" && nonzero())
     return "'Ka' is ignored: a path tracer has no ambient term (the local models take theirs from the scene's "
            "\"local\": {\"ambient\"})";
-  if ((k == "d" && v[0] < 1.0) || (k == "Tr" && v[0] > 0.0))
-    return "'" + k + " " + (std::ostringstream() << v[0]).str() +
-           "' is ignored: no transparency (the material is rendered opaque)";
-  if ((k == "Tf" || k == "Kt") && nonzero()) return "'" + k + "' is ignored: no transmission (the material is rendered opaque)";
+  // d, Tr, Tf, Kt and illum 4, 6, 7 depend on whether the material is glass (MtlMaterial::warn).
   // Pr and Pm: a metal (Pm > 0) is a ggx conductor (mesh_shape.cpp, which warns of a Pr it ignores).
   if (k == "Pm" && v[0] > 0.0 && v[0] < 1.0)
     return "'Pm " + (std::ostringstream() << v[0]).str() + "' is taken as 1: rendeq has no blend of metal and " +
@@ -49,10 +46,10 @@ std::string mtl_ignored(const std::string& k, const std::vector<double>& v) {
     static const char* what[11] = {"", "", "", "", "transparency", "Fresnel reflection", "refraction",
                                    "refraction and Fresnel reflection", "reflection without ray tracing",
                                    "transparency without ray tracing", "shadows on invisible surfaces"};
-    if (n == 5 || n == 7)
-      return "illum " + std::to_string(n) + " (" + what[n] + ") is rendered as a mirror of reflectance Ks (" +
-             (n == 5 ? "no Fresnel term)" : "no refraction, no Fresnel term)");
-    if (n == 4 || n == 6 || (n >= 8 && n <= 10))
+    if (n == 5) return "illum 5 (Fresnel reflection) is rendered as a mirror of reflectance Ks (no Fresnel term)";
+    if (n == 4 || n == 6 || n == 7)
+      return "illum " + std::to_string(n) + " (" + what[n] + ") is ignored: the material is not glass (Pm > 0 makes it a ggx metal)";
+    if (n >= 8 && n <= 10)
       return "illum " + std::to_string(n) + " (" + what[n] + ") is rendered as illum 2 (opaque, Kd and Ks)";
     if (n > 10) return "illum " + std::to_string(n) + " is not an MTL illumination model (0 to 10): rendered as illum 2";
   }
@@ -75,6 +72,54 @@ struct MtlWarnings {
   }
 };
 
+// What one material's lines say about glass (docs/scene-format.md, "OBJ and MTL"): it is a dielectric when
+// its rendeq_brdf says so, or without rendeq_brdf and Pm > 0 when d < 1 (else Tr > 0: d wins, as in
+// tinyobjloader) or illum is 4, 6 or 7, the same rule as mesh_shape.cpp's mtl_brdf. Lines whose
+// meaning depends on that warn at the end of the material.
+struct MtlMaterial {
+  int newmtl_line = 0;
+  std::pair<int, double> d{0, 1.0}, tr{0, 0.0}, ni{0, 1.0};
+  std::pair<int, std::vector<double>> tf, kt, kd, ks;
+  std::pair<int, int> illum{0, 0};
+  std::string illum_why, brdf;
+  bool metal = false;
+  // d, else 1 - Tr (tinyobjloader's dissolve), 1 without either.
+  double opacity() const { return d.first ? d.second : tr.first ? 1.0 - tr.second : 1.0; }
+  bool transparent() const { return opacity() < 1.0; }
+  bool glass() const {
+    if (!brdf.empty()) return brdf == "dielectric";
+    return !metal && (transparent() || illum.second == 4 || illum.second == 6 || illum.second == 7);
+  }
+  static std::string num(double x) { return (std::ostringstream() << x).str(); }
+  template <class W> void warn(W& w) const {
+    const bool g = glass();
+    const auto& t = d.first ? d : tr;
+    const std::string key = d.first ? "d" : "Tr";
+    auto colour = [](const std::vector<double>& v, double x) { return std::all_of(v.begin(), v.end(), [&](double y) { return y == x; }); };
+    if (t.first && transparent() && !g)
+      w.add(t.first, "'" + key + " " + num(t.second) + "' is ignored: no transparency (the material is rendered opaque: " +
+                         (brdf.empty() ? "Pm > 0 makes it a ggx metal)" : "its rendeq_brdf is " + brdf + ")"));
+    if (t.first && g && opacity() > 0.0 && opacity() < 1.0)
+      w.add(t.first, "'" + key + " " + num(t.second) + "' makes the material glass (a dielectric): its partial opacity is not "
+                     "rendered (the glass reflects and transmits as its Fresnel term says)");
+    for (const auto* c : {&tf, &kt}) {
+      const std::string k = c == &tf ? "Tf" : "Kt";
+      if (!c->first) continue;
+      if (!g && !colour(c->second, 0.0)) w.add(c->first, "'" + k + "' is ignored: no transmission (the material is rendered opaque)");
+      if (g && !colour(c->second, 1.0))
+        w.add(c->first, "'" + k + "' is ignored: the dielectric has no transmittance tint (clear glass, as " + k + " 1 1 1)");
+    }
+    if (g)
+      for (const auto* c : {&kd, &ks})
+        if (c->first && !colour(c->second, 0.0))
+          w.add(c->first, std::string("'") + (c == &kd ? "Kd" : "Ks") + "' is ignored: a dielectric has no colour (clear glass)");
+    if (g && ni.second == 1.0)
+      w.add(ni.first ? ni.first : newmtl_line, std::string("glass of ior 1 (") + (ni.first ? "'Ni 1'" : "no 'Ni': the MTL default 1") +
+                                                   ") is index-matched: it refracts nothing and reflects nothing, it is invisible");
+    if (!illum_why.empty() && brdf.empty() && !(g && illum.second >= 4 && illum.second <= 7)) w.add(illum.first, illum_why);
+  }
+};
+
 void check_mtl_brdf(const std::function<void(const std::string&)>& err, const Tokens& t) {
   const std::vector<std::string> types = mtl_bsdf_names();
   std::string list;
@@ -93,12 +138,13 @@ void check_mtl_text(const std::string& file, const std::string& text, std::vecto
                     std::vector<MtlTextureLine>* textures) {
   std::string material;
   MtlWarnings warn;
-  // An illum that is not rendered as written warns unless the material's rendeq_brdf overrides it.
-  std::pair<int, std::string> illum;
-  bool brdf = false;
-  auto end_material = [&] {
-    if (!illum.second.empty() && !brdf) warn.add(illum.first, illum.second);
-    illum = {}, brdf = false;
+  // An illum that is not rendered as written warns unless the material's rendeq_brdf overrides it;
+  // the lines about transparency warn by whether the material is glass.
+  MtlMaterial cur;
+  auto end_material = [&](int line) {
+    cur.warn(warn);
+    cur = MtlMaterial{};
+    cur.newmtl_line = line;
   };
   for_each_line(text, [&](int ln, const Tokens& t) {
     auto err = [&](const std::string& what) { fail_plain(file + ":" + std::to_string(ln), what); };
@@ -107,11 +153,11 @@ void check_mtl_text(const std::string& file, const std::string& text, std::vecto
     if (k == "newmtl") {
       if (t.size() < 2) err("newmtl without a name");
       material = std::string(t[1]);
-      return end_material();
+      return end_material(ln);
     }
     if (k == "rendeq_brdf") {
       check_mtl_brdf(err, t);
-      brdf = true;
+      cur.brdf = std::string(t[1]);
       return;
     }
     if (textures && (k == "map_Kd" || k == "map_Ks" || k == "map_Ns" || k == "map_d")) {
@@ -139,12 +185,21 @@ void check_mtl_text(const std::string& file, const std::string& text, std::vecto
         err("'Ke' value " + std::string(t[i]) + " is above the limit of 1e30 for emitted radiance (every sample would overflow)");
       values.push_back(v);
     }
+    if (k == "d") cur.d = {ln, values[0]};
+    if (k == "Tr") cur.tr = {ln, values[0]};
+    if (k == "Ni") cur.ni = {ln, values[0]};
+    if (k == "Pm") cur.metal = values[0] > 0.0;
+    if (k == "Tf") cur.tf = {ln, values};
+    if (k == "Kt") cur.kt = {ln, values};
+    if (k == "Kd") cur.kd = {ln, values};
+    if (k == "Ks") cur.ks = {ln, values};
+    if (k == "illum") cur.illum = {ln, int(values[0])};
     const std::string why = mtl_ignored(k, values);
     if (why.empty()) return;
-    if (k == "illum") illum = {ln, why};
+    if (k == "illum") cur.illum_why = why;
     else warn.add(ln, why);
   });
-  end_material();
+  end_material(0);
   warn.flush(file, warnings);
 }
 

@@ -99,6 +99,7 @@ struct MtlValues {
   Color Kd{0.f}, Ks{0.f};
   float Ns = 0.f;
   float Pr = 0.f, Pm = 0.f;  // the PBR extension's roughness and metallic (0 when absent)
+  float Ni = 1.f;            // the index of refraction (1 when absent, as tinyobjloader reads it)
 };
 
 // Named parameter values of one BRDF instance, from a scene file or the command line. A colour

@@ -85,6 +85,12 @@ struct Dielectric {
     return d;
   }
   Params params() const { return make_params({{"ior", {eta}}, {"roughness", {alpha}}}); }
+  // MTL glass (docs/scene-format.md, "OBJ and MTL"; which materials are glass: mesh_shape.cpp): ior =
+  // Ni, roughness alpha = Pr^2 of the perceptual roughness Pr [Burley 2012, sec. 5.4], as ggx's (Pr 0:
+  // smooth glass).
+  static Params from_mtl(const MtlValues& m) {
+    return make_params({{"ior", {m.Ni}}, {"roughness", {std::min(1.0, double(m.Pr) * double(m.Pr))}}});
+  }
   // The parameter grid of the statistical tests (docs/brdf-tests.md). Smooth: index-matched (1) and
   // nearly (1.0001), glass (1.5), diamond (2.4), and a bubble in glass (1/1.5). Rough: alpha from
   // nearly smooth (1e-3) to 1 for glass, diamond and the bubble; at ior 1.0001 only alpha 0.3 and 1:
