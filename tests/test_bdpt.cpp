@@ -135,7 +135,8 @@ TEST_CASE("bdpt and path agree with an orthographic camera, GGX, Phong, a mirror
 
 TEST_CASE("broken bdpt variants are caught by the agreement test", "[bdpt][broken]") {
   auto scene = load_small(read_text(source_path("scenes/cornell-box.json")), 32, 32);
-  for (BdptBroken broken : {BdptBroken::kNoConnectionCosine, BdptBroken::kNoCameraJacobian}) {
+  // kSplitMean: the emission seen directly (the light) 4/3 too bright (docs/bdpt.md, "The estimator").
+  for (BdptBroken broken : {BdptBroken::kNoConnectionCosine, BdptBroken::kNoCameraJacobian, BdptBroken::kSplitMean}) {
     const auto [w, level] = compare(*scene, 32, 64, 8, 8, broken);
     INFO("variant " << int(broken) << ": smallest p " << w.p_min << " level " << level);
     CHECK(w.p_min < level);

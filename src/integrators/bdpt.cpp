@@ -148,6 +148,28 @@ struct Storage {
   std::vector<Vertex> camera = std::vector<Vertex>(kMaxVertices), light = std::vector<Vertex>(kMaxVertices);
 };
 
+// Splitting [Arvo & Kirk 1990, sec. 4; Veach 1997, sec. 10.4.1 on sample allocation]: the emission
+// seen directly or through delta bounces is sampled by the pixel jitter alone (the light's edge, its
+// mirror image) and only the s = 0 strategy reaches it (weight 1), so kDirectRays more camera rays,
+// a fraction of a bdpt sample's cost, estimate it with the sample's own; the mean of the 1 +
+// kDirectRays estimates is unbiased. The extra rays of sample i are the points kDirectRays * (i / 2)
+// + j of one Sobol sequence per replica (bounces from kDirectBounce0), so the pixel's N samples
+// place (1 + kDirectRays) N stratified points (docs/bdpt.md, "The estimator").
+constexpr int kDirectRays = 3;
+constexpr std::uint32_t kDirectBounce0 = 2u << 20;
+Color split_direct(const WalkContext& c, const Color& own) {
+  const Camera& cam = c.scene.camera;
+  const int x = int(c.pixel % std::uint64_t(cam.width)), y = int(c.pixel / std::uint64_t(cam.width));
+  Color sum = own;
+  for (int j = 0; j < kDirectRays; ++j) {
+    const std::uint64_t sj = ((c.sample / kReplicas) * kDirectRays + std::uint64_t(j)) * kReplicas + c.sample % kReplicas;
+    const BounceSampler film(c.kp.sampler, c.kp.seed, c.pixel, sj, kDirectBounce0);
+    const Vec2 u = film.get2(kDimFilmX);
+    sum += delta_chain_emission(c, cam.generate(float(x) + u.x, float(y) + u.y), sj, kDirectBounce0 + 1u);
+  }
+  return sum / float(c.kp.bdpt_broken == BdptBroken::kSplitMean ? kDirectRays : 1 + kDirectRays);
+}
+
 bool valid(const Color& c) { return is_finite(c) && c.x >= 0.f && c.y >= 0.f && c.z >= 0.f; }
 
 }  // namespace
@@ -252,14 +274,20 @@ Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixe
   const int nc = camera_subpath(c, camera_ray, st.camera.data(), max_cam, escape);
   const int nl = scene.lights.empty() ? 0 : light_subpath(c, st.light.data(), max_light);
   Connector con(c, st.light.data(), nl, st.camera.data(), nc);
-  Color L = con.environment(escape);
+  // The emission seen directly or through delta bounces (camera[1 .. chain - 1] delta) goes to Ld,
+  // averaged with that of kDirectRays more camera rays (split_direct); the rest to L.
+  const int split = kp.bdpt_strategy.all() ? kDirectRays : 0;
+  int chain = 1;
+  while (chain < nc && st.camera[chain].delta) ++chain;
+  Color L(0.f), Ld(0.f);
+  (split > 0 && chain >= nc ? Ld : L) += con.environment(escape);
   for (int t = 1; t <= nc; ++t) {
     for (int s = 0; s <= std::max(nl, 1); ++s) {
       const int d = s + t - 2;
       if ((s == 1 && t == 1) || d < 0 || (depth >= 0 && d > depth)) continue;
       if (!kp.bdpt_strategy.all() && (s != kp.bdpt_strategy.s || t != kp.bdpt_strategy.t)) continue;
       if (s == 0) {
-        if (t >= 2) L += con.emitted(t);
+        if (t >= 2) (split > 0 && t <= chain + 1 ? Ld : L) += con.emitted(t);
       } else if (s == 1) {
         if (!scene.lights.empty()) L += con.next_event(t);
       } else if (s > nl) {
@@ -275,6 +303,7 @@ Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixe
       }
     }
   }
+  if (split > 0) L += split_direct(c, Ld);
   if (kp.debug_nan && counters.nan_vertex < 0 && !is_finite(L)) counters.nan_vertex = nc - 1;
   return L;
 }

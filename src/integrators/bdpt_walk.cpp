@@ -1,6 +1,7 @@
 // Camera and light subpaths (bdpt_walk.hpp).
 #include "bdpt_walk.hpp"
 #include <variant>
+#include "rendeq/integrators/roulette.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/math/warp.hpp"
 #include "rendeq/scene/lights.hpp"
@@ -10,10 +11,10 @@ namespace rendeq::bdpt {
 
 namespace {
 
-// Russian roulette from the second bounce: survival probability the subpath's scattering throughput
-// capped at 0.95, dividing by it [pbrt-v4, sec. 13.4.4] (the path tracer's older rule; path.cpp now
-// survives with min(2 x throughput, 0.95), not yet measured for bdpt).
-constexpr float kMaxSurvival = 0.95f;
+// Russian roulette from the second bounce (integrators/roulette.hpp): survival min(throughput, 0.95).
+// The path tracer's scale 2 was measured here too: 19-25 % more CPU time for 0.84-0.95 of the MSE,
+// no gain at equal time (docs/bdpt.md, "Measured: path against bdpt"): bdpt keeps 1.
+constexpr float kRouletteScale = 1.f;
 constexpr int kRouletteStartBounce = 1;
 
 // The surface vertex of a hit reached along `ray`; false if the ray meets it edge-on.
@@ -113,7 +114,7 @@ int random_walk(const WalkContext& c, Ray ray, Color beta, float pdf_dir, Transp
     throughput *= sc.weight;
     eta_scale *= sc.eta_scale;
     if (b >= kRouletteStartBounce) {
-      const float q = std::min(max_component(throughput) * eta_scale, kMaxSurvival);
+      const float q = roulette_survival(max_component(throughput) * eta_scale, kRouletteScale);
       if (!(rng.get(kDimRoulette) < q)) break;
       beta /= q;
       throughput /= q;
@@ -123,6 +124,31 @@ int random_walk(const WalkContext& c, Ray ray, Color beta, float pdf_dir, Transp
     ray = Ray{offset_ray_origin(v.p, v.p_err, v.ng, sc.wi), sc.wi, kInf};
   }
   return n;
+}
+
+Color delta_chain_emission(const WalkContext& c, Ray ray, std::uint64_t sample, std::uint32_t bounce0) {
+  const Scene& scene = c.scene;
+  const int depth = c.kp.max_depth;
+  Color beta(1.f), L(0.f);
+  for (int d = 0; d < kMaxVertices - 2; ++d) {
+    SurfaceHit hit;
+    if (!intersect(scene, ray, hit)) {
+      if (scene.environment >= 0) L += beta * environment_radiance(scene, ray.d);
+      break;
+    }
+    if (hit.light >= 0) L += beta * area_emission(scene.lights[hit.light], hit.ng, -ray.d);
+    if (depth >= 0 && d >= depth) break;
+    Vertex v;
+    if (!make_surface_vertex(c, hit, ray, beta, v)) break;
+    const BounceSampler rng(c.kp.sampler, c.kp.seed, c.pixel, sample, bounce0 + std::uint32_t(d));
+    Scatter sc;
+    if (!scatter(v, TransportMode::kRadiance, rng, sc) || !sc.delta) break;
+    beta *= sc.weight;
+    if (is_black(beta)) break;
+    ++c.counters.extension_rays;
+    ray = Ray{offset_ray_origin(v.p, v.p_err, v.ng, sc.wi), sc.wi, kInf};
+  }
+  return L;
 }
 
 int camera_subpath(const WalkContext& c, const Ray& ray, Vertex* camera, int max_vertices, Escape& escape) {

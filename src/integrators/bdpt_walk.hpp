@@ -13,7 +13,7 @@ namespace rendeq::bdpt {
 
 inline constexpr std::uint32_t kLightBounce0 = 1u << 20;
 // The most vertices of a subpath: with no depth limit, paths longer than this are cut (a bias below
-// kMaxSurvival^(kMaxVertices - 2), the roulette's survival, which the docs state).
+// kRouletteMaxSurvival^(kMaxVertices - 2), the roulette's survival, which the docs state).
 inline constexpr int kMaxVertices = 256;
 
 // Where a camera subpath left the scene (for the environment light).
@@ -38,6 +38,10 @@ int random_walk(const WalkContext& c, Ray ray, Color beta, float pdf_dir, Transp
 
 // The camera subpath of a camera ray (camera[0] is the camera).
 int camera_subpath(const WalkContext& c, const Ray& ray, Vertex* camera, int max_vertices, Escape& escape);
+// The emission a camera ray finds directly or through delta bounces only (area lights, the
+// environment; at most --max-depth bounces), its random numbers those of `sample` from bounce0 on:
+// paths that only the s = 0 strategy samples (MIS weight 1), split off by bdpt_kernel.
+Color delta_chain_emission(const WalkContext& c, Ray ray, std::uint64_t sample, std::uint32_t bounce0);
 // The light subpath (light[0] on the light); 0 vertices when the light picked is directional or the
 // environment (those are reached by s <= 1 strategies only, docs/bdpt.md).
 int light_subpath(const WalkContext& c, Vertex* light, int max_vertices);

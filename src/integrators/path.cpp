@@ -4,6 +4,7 @@
 // pbrt-v4's PathIntegrator::Li (sec. 13.4). Template parameters switch whole features off at
 // compile time for the effect plan (docs/effects.md, "Effect plan").
 #include "rendeq/integrators/render.hpp"
+#include "rendeq/integrators/roulette.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/math/warp.hpp"
 #include "rendeq/scene/footprint.hpp"
@@ -21,7 +22,7 @@ namespace {
 // lighting is not noisier. Survival = throughput (pbrt-v4's rule) cuts paths whose expected
 // contribution is still worth their cost [Rath et al. 2022, "EARS: Efficiency-Aware Russian Roulette
 // and Splitting", sec. 3]; the factor 2 was measured (docs/path-tracer.md, "Russian roulette").
-constexpr float kMaxSurvival = 0.95f;
+// The rule is integrators/roulette.hpp's, shared with bdpt.
 constexpr float kRouletteScale = 2.f;
 constexpr int kRouletteStartVertex = 1;
 
@@ -211,7 +212,7 @@ class PathTracer {
 
   // From beta_le, not beta: a ray traced only for its emission (beta 0) must survive too.
   bool survives_roulette(BounceSampler& rng) {
-    const float q = std::min(kRouletteScale * max_component(beta_le_) * eta_scale_, kMaxSurvival);
+    const float q = roulette_survival(max_component(beta_le_) * eta_scale_, kRouletteScale);
     if (!(rng.get(kDimRoulette) < q)) return false;
     beta_ /= q;
     beta_le_ /= q;
