@@ -15,7 +15,8 @@
                                         (docs/textures.md, "Speed")
   scripts/bench.py bdpt    [--seeds 3] [--variants path,bdpt] [--bdpt-spp 16,64,256] [--target 0.05]
                                         time to 5 % relative RMSE and MSE x time, path against bdpt
-                                        (scripts/bench_bdpt.py; docs/bdpt.md, "Measured")
+                                        (scripts/bench_bdpt.py; docs/bdpt.md,
+                                        "Measured: path against bdpt")
 
 Every mode runs `--bin` (default build/rendeq).
 

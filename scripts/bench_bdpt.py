@@ -1,4 +1,5 @@
-"""scripts/bench.py bdpt: path against bdpt at equal error (issue 16's targets; docs/bdpt.md, "Measured").
+"""scripts/bench.py bdpt: path against bdpt at equal error (issue 16's targets; docs/bdpt.md,
+"Measured: path against bdpt").
 
 For each scene of --scenes (scenes/NAME.json against reference/NAME.exr; 256x256, 2 threads, sampler
 sobol for every variant) and each seed k of --seeds (seeds 9000000 + k, never the references' seed):

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """docs/figures/bdpt-equal-time.png: the box with spheres at equal time, path | bdpt | lighttrace
-(README.md; docs/bdpt.md, "Measured").
+(README.md; docs/bdpt.md, "Measured: path against bdpt").
 
 Each integrator renders scenes/cornell-box-spheres.json (256x256, 2 threads, seed 1, sobol) for
 --seconds of render loop (`rendeq render --time`), one after the other; their tonemapped PNG previews
