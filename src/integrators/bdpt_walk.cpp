@@ -12,7 +12,7 @@ namespace rendeq::bdpt {
 namespace {
 
 // Russian roulette from the second bounce (integrators/roulette.hpp): survival min(throughput, 0.95).
-// The path tracer's scale 2 was measured here too: 19-25 % more CPU time for 0.84-0.95 of the MSE,
+// The path tracer's scale 2 was measured here too: 19-25 % more CPU time for 0.83-0.95 of the MSE,
 // no gain at equal time (docs/bdpt.md, "Measured: path against bdpt"): bdpt keeps 1.
 constexpr float kRouletteScale = 1.f;
 constexpr int kRouletteStartBounce = 1;
