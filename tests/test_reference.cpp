@@ -15,9 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr int kBlock = 32;
-// Blocks x channels over all five shipped references as tested (the box with spheres and the sweep
-// at half resolution, below; the sky 192 x 128): (8x8 + 4x4 + 8x4 + 4x4 + 6x4) x 3.
-constexpr double kTests = (64 + 16 + 32 + 16 + 24) * 3;
+// Blocks x channels over all six shipped references as tested (the box with spheres and the sweep
+// at half resolution, below; the sky 192 x 128; the box with glass 8x8): (8x8 + 4x4 + 8x4 + 4x4 + 6x4 + 8x8) x 3.
+constexpr double kTests = (64 + 16 + 32 + 16 + 24 + 64) * 3;
 
 // The quick render against the reference, block by block (support.hpp).
 BlockZ compare_blocks(const RenderResult& q, const Image& ref, const Image& ref_var) {
@@ -77,7 +77,8 @@ constexpr int kHeavySpp = 256, kHeavyDownsample = 2;
 TEST_CASE("quick renders agree with the references in reference/, block by block", "[reference][render]") {
   const double thr = z_threshold(sidak(0.01, kTests));
   const std::pair<const char*, int> refs[] = {
-      {"cornell-box", 64}, {"cornell-box-spheres", 64}, {"shininess-sweep", 32}, {"furnace", 64}, {"sky", 64}};
+      {"cornell-box", 64}, {"cornell-box-spheres", 64}, {"shininess-sweep", 32}, {"furnace", 64}, {"sky", 64},
+      {"cornell-box-glass", 64}};
   for (auto [name, spp] : refs) {
     const std::string exr = source_path(std::string("reference/") + name + ".exr");
     if (!fs::exists(exr)) FAIL("missing reference " << exr << " (scripts/make-references.sh " << name << ")");
