@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 #include "rendeq/bsdf/testing.hpp"
+#include "bsdf_test_support.hpp"
 #include "rendeq/math/frame.hpp"
 
 using namespace rendeq;
@@ -246,14 +247,6 @@ struct MirrorTooBright : Mirror {
   std::optional<Color> reference_albedo(const Vec3&) const { return std::nullopt; }
 };
 
-bool flagged(const CaseResult& r, const std::string& what) {
-  return std::find(r.failures.begin(), r.failures.end(), what) != r.failures.end();
-}
-std::string rows(const std::vector<CaseResult>& res) {
-  std::ostringstream os;
-  for (const auto& r : res) os << table_row(r) << "\n";
-  return os.str();
-}
 Params ggx(double roughness) {
   Params p;
   p.set("roughness", {roughness});

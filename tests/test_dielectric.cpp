@@ -4,15 +4,13 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include "rendeq/bsdf/testing.hpp"
+#include "bsdf_test_support.hpp"
 
 using namespace rendeq;
 using namespace rendeq::bsdftest;
 
 namespace {
 
-bool flagged(const CaseResult& r, const std::string& what) {
-  return std::find(r.failures.begin(), r.failures.end(), what) != r.failures.end();
-}
 TestOptions options(std::vector<double> thetas) {
   TestOptions o;
   o.thetas_deg = std::move(thetas);

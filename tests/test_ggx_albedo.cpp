@@ -10,6 +10,7 @@
 #include <sstream>
 #include "rendeq/bsdf/ggx.hpp"
 #include "rendeq/bsdf/testing.hpp"
+#include "bsdf_test_support.hpp"
 
 using namespace rendeq;
 using namespace rendeq::bsdftest;
@@ -68,9 +69,6 @@ Params ggx(double roughness, Color f0) {
 }
 const Color kWhite(1.f), kCopper(0.95f, 0.64f, 0.54f);
 
-bool flagged(const CaseResult& r, const std::string& what) {
-  return std::find(r.failures.begin(), r.failures.end(), what) != r.failures.end();
-}
 
 Vec3 direction(double theta_deg) {
   const double t = theta_deg * M_PI / 180.0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 #include "rendeq/bsdf/testing.hpp"
+#include "bsdf_test_support.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "support.hpp"
 
@@ -54,14 +55,6 @@ template <int kKind> struct GgxVariant : Ggx {
   std::optional<Color> reference_albedo(const Vec3&) const { return std::nullopt; }
 };
 
-bool flagged(const CaseResult& r, const std::string& what) {
-  return std::find(r.failures.begin(), r.failures.end(), what) != r.failures.end();
-}
-std::string rows(const std::vector<CaseResult>& res) {
-  std::ostringstream os;
-  for (const auto& r : res) os << table_row(r) << "\n";
-  return os.str();
-}
 TestOptions options() {
   TestOptions o;  // the suite's family size and level, as for the built-in BRDFs
   o.thetas_deg = {0.0, 60.0, 89.9};
