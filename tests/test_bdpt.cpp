@@ -150,12 +150,8 @@ namespace {
 // receives the light directly and from its mirror image at height 2H - h = 3:
 // E = I h / (h^2 + r^2)^(3/2) + R I h' / (h'^2 + r^2)^(3/2) [the inverse-square law with the cosine,
 // pbrt-v4, sec. 12.1; the virtual source of a planar mirror], L = rho / pi E.
-const char* kMirrorImage = R"({
-    "camera": {"position": [0,1.5,0], "look_at": [0,0,0], "up": [0,0,1], "fov": 60, "resolution": [16,16]},
-    "materials": {"floor": {"type": "lambert", "albedo": 0.5}, "mirror": {"type": "mirror", "reflectance": 0.8}},
-    "shapes": [{"type": "quad", "vertices": [[-10,0,-10],[-10,0,10],[10,0,10],[10,0,-10]], "material": "floor"},
-               {"type": "quad", "vertices": [[-10,2,-10],[10,2,-10],[10,2,10],[-10,2,10]], "material": "mirror"}],
-    "lights": [{"type": "point", "position": [0,1,0], "intensity": 10}]})";
+// The shipped scene scenes/point-light-mirror.json (128 x 128; the tests render it smaller).
+const std::string kMirrorImage = read_text(source_path("scenes/point-light-mirror.json"));
 
 // The image's mean radiance by the formula above, averaged over each pixel (the box filter) with a
 // 32 x 32 midpoint rule; `mirror` false: the direct term alone.
@@ -284,7 +280,7 @@ double weight_sum(const Scene& scene, const std::vector<Vertex>& X, bool broken 
 }  // namespace
 
 TEST_CASE("MIS: the weights of all strategies that can sample a path sum to 1", "[bdpt][mis]") {
-  for (const char* json : {kMirrorImage, kPointInSphere}) {
+  for (const std::string& json : {kMirrorImage, std::string(kPointInSphere)}) {
     auto scene = load_small(json, 16, 16);
     int paths = 0;
     double worst = 0;
