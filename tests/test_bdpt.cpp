@@ -238,10 +238,31 @@ bool full_path(const Scene& scene, std::uint64_t pixel, std::uint64_t sample, st
   return true;
 }
 
+// The densities of connection (s, t) passed to mis_weight, `known` = 1: as the kernel does, from
+// surface_eval at its surface ends (ConnectionPdfs); 2: the same with forward and reverse swapped
+// (the broken case); 0: none, mis_weight evaluates them.
+bdpt::ConnectionPdfs known_pdfs(const std::vector<Vertex>& C, int t, const std::vector<Vertex>& L, int s, int known) {
+  bdpt::ConnectionPdfs k;
+  if (known == 0 || s == 0) return k;
+  const Vertex* pt = t >= 2 ? &C[t - 1] : nullptr;
+  const Vertex* qs = s >= 2 ? &L[s - 1] : nullptr;
+  const Vec3 w = glm::normalize((s == 1 ? L[0].p : L[s - 1].p) - C[t - 1].p);  // from pt towards qs
+  if (pt) {
+    const bdpt::SurfaceEval e = bdpt::surface_eval(*pt, w, TransportMode::kRadiance);
+    k.pt_fwd = e.pdf_fwd, k.pt_rev = e.pdf_rev;
+  }
+  if (qs) {
+    const bdpt::SurfaceEval e = bdpt::surface_eval(*qs, -w, TransportMode::kImportance);
+    k.qs_fwd = e.pdf_fwd, k.qs_rev = e.pdf_rev;
+  }
+  if (known == 2) std::swap(k.pt_fwd, k.pt_rev), std::swap(k.qs_fwd, k.qs_rev);
+  return k;
+}
+
 // The sum over the strategies (s, t), s + t = k + 1, that can sample the path of their MIS weights.
 // `broken`: the camera subpath's reverse densities left per unit solid angle, without the
-// area-to-solid-angle Jacobian cos / d^2 (the broken case).
-double weight_sum(const Scene& scene, const std::vector<Vertex>& X, bool broken = false) {
+// area-to-solid-angle Jacobian cos / d^2 (the broken case); `known`: as known_pdfs.
+double weight_sum(const Scene& scene, const std::vector<Vertex>& X, bool broken = false, int known = 0) {
   const int N = int(X.size());
   double sum = 0;
   for (int s = 0; s < N; ++s) {
@@ -272,7 +293,7 @@ double weight_sum(const Scene& scene, const std::vector<Vertex>& X, bool broken 
     if ((t > 0 && C[t - 1].kind == Vertex::Kind::kSurface && C[t - 1].delta) || (s > 1 && L[s - 1].delta)) continue;
     L.resize(std::max(s, 1));
     const Vertex sampled = s == 1 ? L[0] : C[0];
-    sum += bdpt::mis_weight(scene, L.data(), s, C.data(), t, sampled);
+    sum += bdpt::mis_weight(scene, L.data(), s, C.data(), t, sampled, known_pdfs(C, t, L, s, known));
   }
   return sum;
 }
@@ -289,26 +310,32 @@ TEST_CASE("MIS: the weights of all strategies that can sample a path sum to 1", 
       if (!full_path(*scene, (k * 37) % 256, k, X)) continue;
       ++paths;
       worst = std::max(worst, std::fabs(weight_sum(*scene, X) - 1.0));
+      worst = std::max(worst, std::fabs(weight_sum(*scene, X, false, 1) - 1.0));
     }
-    INFO(paths << " paths, largest |sum - 1| " << worst);
+    INFO(paths << " paths, largest |sum - 1| " << worst << " (densities evaluated by mis_weight and known)");
     CHECK(paths > 100);
     CHECK(worst < 1e-4);
   }
   auto box = load_small(read_text(source_path("scenes/cornell-box-spheres.json")), 32, 32);
   int paths = 0;
-  double worst = 0, skewed = 0;
+  double worst = 0, skewed = 0, swapped = 0;
   for (std::uint64_t k = 0; k < 400; ++k) {
     std::vector<Vertex> X;
     if (!full_path(*box, (k * 131) % 1024, k, X)) continue;
     ++paths;
     worst = std::max(worst, std::fabs(weight_sum(*box, X) - 1.0));
+    worst = std::max(worst, std::fabs(weight_sum(*box, X, false, 1) - 1.0));
     skewed = std::max(skewed, std::fabs(weight_sum(*box, X, true) - 1.0));
+    swapped = std::max(swapped, std::fabs(weight_sum(*box, X, false, 2) - 1.0));
   }
-  INFO("box with spheres: " << paths << " paths, largest |sum - 1| " << worst << ", without the Jacobian " << skewed);
+  INFO("box with spheres: " << paths << " paths, largest |sum - 1| " << worst << ", without the Jacobian " << skewed
+                            << ", known densities swapped " << swapped);
   CHECK(paths > 100);
   CHECK(worst < 1e-4);
-  // The broken case: reverse densities without the area-to-solid-angle Jacobian no longer sum to 1.
+  // The broken cases: reverse densities without the area-to-solid-angle Jacobian, or the known
+  // densities of the connection's ends swapped (forward for reverse), no longer sum to 1.
   CHECK(skewed > 0.05);
+  CHECK(swapped > 0.05);
 }
 
 TEST_CASE("bdpt and lighttrace images are bit-identical for any thread count and sample split", "[bdpt][determinism]") {

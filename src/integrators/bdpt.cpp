@@ -51,15 +51,15 @@ class Connector {
     const int li = scene_.lights.size() == 1 ? 0 : scene_.pick_light(rng.get(kDimLightPick));
     LightSample ls;
     if (!sample_light(scene_, li, pt.p, rng.get2(kDimLightU), ls)) return Color(0.f);
-    const Color f = surface_f(scene_, pt, ls.wi, TransportMode::kRadiance);
-    if (is_black(f)) return Color(0.f);
+    const SurfaceEval e = surface_eval(pt, ls.wi, TransportMode::kRadiance);
+    if (is_black(e.f)) return Color(0.f);
     const float pmf = scene_.light_pmf(li);
-    const Color L = pt.beta * f * (std::fabs(glm::dot(ls.wi, pt.frame.z)) / (pmf * ls.pdf)) * ls.Li;
+    const Color L = pt.beta * e.f * (std::fabs(glm::dot(ls.wi, pt.frame.z)) / (pmf * ls.pdf)) * ls.Li;
     if (ls.infinite) {
       ++c_.counters.shadow_rays;
       if (occluded(scene_, offset_ray_origin(pt.p, pt.p_err, pt.ng, ls.wi), ls.wi, kInf)) return Color(0.f);
       // Directional: the only strategy; environment: against the escaping BSDF sample (s = 0).
-      return ls.delta || !c_.kp.bdpt_strategy.all() ? L : L * balance(pmf * ls.pdf, bsdf_pdf(pt, ls.wi));
+      return ls.delta || !c_.kp.bdpt_strategy.all() ? L : L * balance(pmf * ls.pdf, e.pdf_fwd);
     }
     Vertex q;
     q.kind = Vertex::Kind::kLight;
@@ -67,7 +67,7 @@ class Connector {
     q.light = li;
     q.pdf_fwd = light_origin_pdf(scene_, li);
     if (!unoccluded(scene_, pt, q, c_.counters)) return Color(0.f);
-    return L * weight(1, t, q);
+    return L * weight(1, t, q, ConnectionPdfs{e.pdf_fwd, e.pdf_rev, -1.f, -1.f});
   }
 
   // s >= 2, t >= 2: the two subpaths' last vertices joined by a segment.
@@ -78,14 +78,17 @@ class Connector {
     const float d2 = glm::dot(d, d);
     if (!(d2 > 0.f)) return Color(0.f);
     const Vec3 w = d / std::sqrt(d2);
-    const Color f = surface_f(scene_, pt, w, TransportMode::kRadiance) * surface_f(scene_, qs, -w, TransportMode::kImportance);
+    const SurfaceEval ep = surface_eval(pt, w, TransportMode::kRadiance);
+    if (is_black(ep.f)) return Color(0.f);
+    const SurfaceEval eq = surface_eval(qs, -w, TransportMode::kImportance);
+    const Color f = ep.f * eq.f;
     if (is_black(f)) return Color(0.f);
     // The geometry term |cos_pt| |cos_qs| / d^2 [Veach 1997, eq. 8.3], shading cosines as pbrt-v3's G.
     const float cos_qs = c_.kp.bdpt_broken == BdptBroken::kNoConnectionCosine ? 1.f : std::fabs(glm::dot(w, qs.frame.z));
     const float G = std::fabs(glm::dot(w, pt.frame.z)) * cos_qs / d2;
     const Color L = qs.beta * f * pt.beta * G;
     if (is_black(L) || !is_finite(L) || !unoccluded(scene_, pt, qs, c_.counters)) return Color(0.f);
-    return L * weight(s, t, Vertex{});
+    return L * weight(s, t, Vertex{}, ConnectionPdfs{ep.pdf_fwd, ep.pdf_rev, eq.pdf_fwd, eq.pdf_rev});
   }
 
   // t = 1: the light subpath's last vertex seen by the camera; returns the splat and its pixel.
@@ -97,7 +100,11 @@ class Connector {
     CameraHit ch;
     if (!camera_hit(cam, qs.p, ch)) return Color(0.f);
     Color f(1.f);  // a point light's vertex: beta is already I / p
-    if (qs.kind == Vertex::Kind::kSurface) f = surface_f(scene_, qs, ch.wi, TransportMode::kImportance);
+    ConnectionPdfs known;
+    if (qs.kind == Vertex::Kind::kSurface) {
+      const SurfaceEval e = surface_eval(qs, ch.wi, TransportMode::kImportance);
+      f = e.f, known.qs_fwd = e.pdf_fwd, known.qs_rev = e.pdf_rev;
+    }
     else if (qs.on_surface() && is_black(area_emission(scene_.lights[qs.light], qs.ng, ch.wi))) return Color(0.f);
     if (is_black(f)) return Color(0.f);
     if (c_.kp.bdpt_broken == BdptBroken::kNoCameraJacobian) ch.importance *= ch.dist * ch.dist / std::fabs(glm::dot(ch.wi, cam.forward));
@@ -110,7 +117,7 @@ class Connector {
     if (is_black(L) || !unoccluded(scene_, qs, cv, c_.counters)) return Color(0.f);
     const int x = std::min(int(ch.fx), cam.width - 1), y = std::min(int(ch.fy), cam.height - 1);
     pixel = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
-    return alone ? L : L * weight(s, 1, cv);
+    return alone ? L : L * weight(s, 1, cv, known);
   }
 
   // The environment seen by an escaping camera subpath, against NEE of the environment (s = 1).
@@ -125,14 +132,9 @@ class Connector {
 
  private:
   // The strategy's MIS weight, or 1 when it is rendered alone (RenderSettings::bdpt_strategy).
-  float weight(int s, int t, const Vertex& sampled) {
-    return c_.kp.bdpt_strategy.all() ? mis_weight(scene_, light_, s, camera_, t, sampled) : 1.f;
-  }
-
-  float bsdf_pdf(const Vertex& v, const Vec3& wi) const {
-    Vec3 wo_l, wi_l;
-    if (!local_pair(v, v.wo, wi, wo_l, wi_l)) return 0.f;
-    return std::visit([&](const auto& b) { return b.pdf(wo_l, wi_l); }, v.bsdf);
+  // `known`: the densities the connection evaluated with f (surface_eval), not evaluated again.
+  float weight(int s, int t, const Vertex& sampled, const ConnectionPdfs& known = {}) {
+    return c_.kp.bdpt_strategy.all() ? mis_weight(scene_, light_, s, camera_, t, sampled, known) : 1.f;
   }
 
   const WalkContext& c_;

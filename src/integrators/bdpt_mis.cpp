@@ -39,7 +39,8 @@ float ratio_sum(const Scene& scene, const Vertex* light, int s, const Vertex* ca
 
 }  // namespace
 
-float mis_weight(const Scene& scene, Vertex* light, int s, Vertex* camera, int t, const Vertex& sampled) {
+float mis_weight(const Scene& scene, Vertex* light, int s, Vertex* camera, int t, const Vertex& sampled,
+                 const ConnectionPdfs& known) {
   if (s + t == 2) return 1.f;  // a light seen directly: only s = 0 renders it (no (1, 1) strategy)
   // The s = 1 and t = 1 strategies sampled their endpoint anew: put it in place.
   Vertex* replaced = s == 1 ? &light[0] : t == 1 ? &camera[0] : nullptr;
@@ -56,11 +57,15 @@ float mis_weight(const Scene& scene, Vertex* light, int s, Vertex* camera, int t
 
   // The connection vertices are not delta (the connection reached them), and their reverse
   // densities, and those of their predecessors, are those of the other subpath continued.
+  // A density the connection already evaluated (known, per solid angle) is only converted to area.
+  const auto area = [&](float sa, const Vertex* prev, const Vertex& v, const Vertex& next) {
+    return sa >= 0.f ? to_area(sa, v, next) : pdf(scene, prev, v, next);
+  };
   float rev[4];
-  rev[0] = pt ? (s > 0 ? pdf(scene, qs_prev, *qs, *pt) : light_origin_pdf(scene, pt->light)) : 0.f;
-  rev[1] = pt_prev ? (s > 0 ? pdf(scene, qs, *pt, *pt_prev) : light_dir_pdf_area(scene, *pt, *pt_prev)) : 0.f;
-  rev[2] = qs ? pdf(scene, pt_prev, *pt, *qs) : 0.f;
-  rev[3] = qs_prev ? pdf(scene, pt, *qs, *qs_prev) : 0.f;
+  rev[0] = pt ? (s > 0 ? area(known.qs_fwd, qs_prev, *qs, *pt) : light_origin_pdf(scene, pt->light)) : 0.f;
+  rev[1] = pt_prev ? (s > 0 ? area(known.pt_rev, qs, *pt, *pt_prev) : light_dir_pdf_area(scene, *pt, *pt_prev)) : 0.f;
+  rev[2] = qs ? area(known.pt_fwd, pt_prev, *pt, *qs) : 0.f;
+  rev[3] = qs_prev ? area(known.qs_rev, pt, *qs, *qs_prev) : 0.f;
   if (pt) pt->pdf_rev = rev[0], pt->delta = false;
   if (pt_prev) pt_prev->pdf_rev = rev[1];
   if (qs) qs->pdf_rev = rev[2], qs->delta = false;

@@ -35,6 +35,25 @@ Color surface_f(const Scene& /*scene*/, const Vertex& v, const Vec3& wi, Transpo
   return f;
 }
 
+SurfaceEval surface_eval(const Vertex& v, const Vec3& wi, TransportMode mode) {
+  SurfaceEval e;
+  Vec3 wo_l, wi_l;
+  if (!local_pair(v, v.wo, wi, wo_l, wi_l)) return e;
+  const BsdfContext ctx{kAllFlags, mode};
+  std::visit(
+      [&](const auto& b) {
+        const BsdfEval fp = b.eval_pdf(wo_l, wi_l, ctx);
+        e.f = fp.f, e.pdf_fwd = fp.pdf, e.pdf_rev = b.pdf(wi_l, wo_l);
+      },
+      v.bsdf);
+  if (mode == TransportMode::kImportance) {  // the shading-normal correction, as surface_f
+    const float den = std::fabs(glm::dot(v.wo, v.ng)) * std::fabs(wi_l.z);
+    if (!(den > 0.f)) return SurfaceEval{};
+    e.f *= std::fabs(wo_l.z) * std::fabs(glm::dot(wi, v.ng)) / den;
+  }
+  return e;
+}
+
 float emit_dir_pdf(const Light& l, const Vec3& n_front, const Vec3& w) {
   if (l.type == Light::Type::kPoint) return warp::uniform_sphere_pdf();
   const float c = glm::dot(n_front, w);

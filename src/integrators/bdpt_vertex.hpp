@@ -47,6 +47,23 @@ bool local_pair(const Vertex& v, const Vec3& wo, const Vec3& wi, Vec3& wo_l, Vec
 // |wo.ns||wi.ng| / (|wo.ng||wi.ns|) [Veach 1997, sec. 5.3, eq. 5.19].
 Color surface_f(const Scene& scene, const Vertex& v, const Vec3& wi, TransportMode mode);
 
+// surface_f with the BSDF's solid-angle densities of the same direction pair, from one query
+// (eval_pdf): pdf_fwd of sampling wi from v.wo, pdf_rev of sampling v.wo from wi; all zero where
+// surface_f is. The MIS weight of a connection needs exactly these two at each surface end
+// (ConnectionPdfs), so they are not evaluated again [pbrt-v3, sec. 16.3.4 recomputes them by Pdf].
+struct SurfaceEval {
+  Color f{0.f};
+  float pdf_fwd = 0.f, pdf_rev = 0.f;
+};
+SurfaceEval surface_eval(const Vertex& v, const Vec3& wi, TransportMode mode);
+
+// The densities a connection (s, t) already has from surface_eval at its surface ends, pt = camera[t-1]
+// and qs = light[s-1]: towards the other end (fwd) and back towards their own subpath (rev), per unit
+// solid angle; negative: not known, mis_weight evaluates it.
+struct ConnectionPdfs {
+  float pt_fwd = -1.f, pt_rev = -1.f, qs_fwd = -1.f, qs_rev = -1.f;
+};
+
 // The area density at `next` of sampling it from v, given the vertex `prev` before v (null for a
 // camera or light endpoint): BSDF, camera or emission sampling [pbrt-v3, sec. 16.3.2, Vertex::Pdf].
 float pdf(const Scene& scene, const Vertex* prev, const Vertex& v, const Vertex& next);
@@ -77,6 +94,8 @@ bool camera_is_pinhole(const Camera& cam);
 // heuristic over every strategy that could have sampled the same path [Veach 1997, sec. 10.2-10.3;
 // pbrt-v3, sec. 16.3.4, MISWeight]. `sampled` is the vertex the s = 1 or t = 1 strategy sampled in
 // place of light[0] or camera[0]. The vertices are changed while it runs and restored.
-float mis_weight(const Scene& scene, Vertex* light, int s, Vertex* camera, int t, const Vertex& sampled);
+// `known`: the connection's densities already evaluated (the others are computed).
+float mis_weight(const Scene& scene, Vertex* light, int s, Vertex* camera, int t, const Vertex& sampled,
+                 const ConnectionPdfs& known = {});
 
 }  // namespace rendeq::bdpt

@@ -138,6 +138,10 @@ Color delta_chain_emission(const WalkContext& c, Ray ray, std::uint64_t sample, 
     }
     if (hit.light >= 0) L += beta * area_emission(scene.lights[hit.light], hit.ng, -ray.d);
     if (depth >= 0 && d >= depth) break;
+    // A material with no delta lobe ends the chain, as its BSDF sample would (textured ones are
+    // sampled: their lobes may vary over the surface); the same images, without the sample's cost.
+    const Material& m = scene.materials[hit.material];
+    if (!m.textures && !(std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf) & kSpecular)) break;
     Vertex v;
     if (!make_surface_vertex(c, hit, ray, beta, v)) break;
     const BounceSampler rng(c.kp.sampler, c.kp.seed, c.pixel, sample, bounce0 + std::uint32_t(d));
