@@ -19,8 +19,9 @@ std::size_t bdpt_bytes_per_thread();
 // "Warnings"): lighttrace and surfaces with a delta BSDF, which no light path connects to the camera.
 std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k);
 
-// --integrator auto: bdpt when the scene has light that unidirectional sampling reaches poorly (a
-// delta or small light, and a specular or sharply glossy surface), path otherwise, and why.
+// --integrator auto: bdpt when the scene has light that unidirectional sampling reaches poorly and
+// light subpaths bring (a point light and a delta surface, or a small area light and a mirror), path
+// otherwise, and why (src/integrators/choose.cpp; docs/bdpt.md, "Choosing the integrator").
 struct IntegratorChoice {
   IntegratorKind kind;
   std::string reason;
