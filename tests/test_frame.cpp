@@ -1,14 +1,18 @@
 // The shading frame (math/frame.hpp) and the tangent every hit carries (scene/intersect.hpp): the
 // frame is orthonormal and right-handed for any normal and tangent, keeps the tangent's direction,
 // falls back to the tangent-free frame when the tangent is unusable, and a hit's dp/du lies in its
-// surface (spheres: around the z axis; triangles: along the first edge).
+// surface (spheres: around the z axis; triangles: dp/du of their texture coordinates, shared by a
+// quad's two triangles and by an instance and its copy, and none on a mesh without uvs).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <pcg_random.hpp>
 #include "rendeq/math/frame.hpp"
 #include "rendeq/math/rng.hpp"
 #include "rendeq/math/warp.hpp"
 #include "rendeq/scene/intersect.hpp"
 #include "rendeq/scene/loader.hpp"
+#include "rendeq/scene/texcoord.hpp"
+#include "cli_support.hpp"
 
 using namespace rendeq;
 
@@ -80,4 +84,75 @@ TEST_CASE("frame: a hit's dp/du lies in its surface", "[frame][sanitize]") {
   }
   CHECK(spheres > 100);
   CHECK(quads > 100);
+}
+
+TEST_CASE("frame: a quad's two triangles share their tangent, dp/du of the quad's uvs", "[frame][aniso]") {
+  // A tilted quad, split along v0-v2 into (v0, v1, v2) and (v0, v2, v3), uv (0,0) (1,0) (1,1) (0,1) at
+  // its corners: dp/du is v1 - v0 on the first triangle and v2 - v3 on the second, the same direction
+  // on a parallelogram (the first edge would give the diagonal v2 - v0 on the second: the seam of an
+  // anisotropic BRDF). First a parallelogram, then a non-planar quad.
+  const Vec3 v0(-1.f, -1.2f, -0.3f), a(2.1f, 0.3f, 0.5f), b(-0.05f, 2.f, -0.3f);
+  const Vec3 corners[2][4] = {{v0, v0 + a, v0 + a + b, v0 + b},
+                              {v0, v0 + a, v0 + a + b + Vec3(0.1f, 0.f, 0.4f), v0 + b}};
+  for (const auto& v : corners) {
+    auto point = [](const Vec3& p) { return "[" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) + "]"; };
+    const std::string text = R"({"camera": {"type": "pinhole", "position": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0],
+        "fov": 40, "resolution": [8, 8]},
+      "shapes": [{"type": "quad", "vertices": [)" + point(v[0]) + ", " + point(v[1]) + ", " + point(v[2]) + ", " + point(v[3]) + "]}]}";
+    auto scene = load_scene_from_string(text, "quad.json");
+    int hits[2] = {0, 0};
+    pcg32 rng(9);
+    auto u = [&] { return to_unit_float(rng()); };
+    for (int i = 0; i < 400; ++i) {
+      SurfaceHit hit;
+      const Vec3 target(2.f * u() - 1.f, 2.f * u() - 1.f, 0.f);
+      if (!intersect(*scene, Ray{Vec3(0.f, 0.f, 5.f), glm::normalize(target - Vec3(0.f, 0.f, 5.f)), kInf}, hit)) continue;
+      ++hits[hit.prim & 1];
+      INFO("triangle " << hit.prim);
+      const Vec3 want = glm::normalize(hit.prim == 0 ? v[1] - v[0] : v[2] - v[3]);
+      CHECK(glm::dot(glm::normalize(hit.dpdu), want) > 1.f - 1e-5f);
+      if (v[2] == v0 + a + b) CHECK(glm::dot(glm::normalize(hit.dpdu), glm::normalize(a)) > 1.f - 1e-5f);
+    }
+    CHECK(hits[0] > 50);
+    CHECK(hits[1] > 50);
+  }
+}
+
+TEST_CASE("frame: dp/du of a triangle's uvs, and none for a mesh without uvs", "[frame][aniso]") {
+  // p = p2 + (u - u2) dp/du + (v - v2) dp/dv with dp/du = (2, 0, 0), dp/dv = (0, 0, 3), uvs in any order.
+  const Vec3 dpdu(2.f, 0.f, 0.f), dpdv(0.f, 0.f, 3.f), o(1.f, 2.f, 3.f);
+  const Vec2 uv[3] = {Vec2(0.1f, 0.7f), Vec2(0.9f, 0.2f), Vec2(0.4f, 0.95f)};
+  Vec3 p[3];
+  for (int k = 0; k < 3; ++k) p[k] = o + uv[k].x * dpdu + uv[k].y * dpdv;
+  const Vec3 got = triangle_dpdu(p[0], p[1], p[2], uv[0], uv[1], uv[2]);
+  CHECK(got.x == Approx(2.f).epsilon(1e-5));
+  CHECK(std::abs(got.y) < 1e-5f);
+  CHECK(std::abs(got.z) < 1e-5f);
+  // Collinear uvs: no tangent (the frame falls back to the normal's).
+  CHECK(triangle_dpdu(p[0], p[1], p[2], Vec2(0.f), Vec2(0.5f), Vec2(1.f)) == Vec3(0.f));
+  // A mesh without uvs: no tangent on any triangle, so coplanar triangles share their frame.
+  rendeq::testing::TempDir t("frame-no-uv");
+  t.write("m.obj", "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n");
+  const std::string path = t.write("s.json", R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "resolution": [8, 8]},
+    "shapes": [{"type": "mesh", "file": "m.obj"}]})");
+  auto scene = load_scene(path);
+  for (float x : {0.5f, -0.5f}) {
+    SurfaceHit hit;
+    REQUIRE(intersect(*scene, Ray{Vec3(x, -0.2f * x, 5.f), Vec3(0.f, 0.f, -1.f), kInf}, hit));
+    CHECK(hit.dpdu == Vec3(0.f));
+  }
+  auto others = [](const Scene& sc) {  // warnings besides "no lights" (these scenes have none)
+    return std::count_if(sc.warnings.begin(), sc.warnings.end(), [](const std::string& w) { return w.find("no lights") == std::string::npos; });
+  };
+  CHECK(others(*scene) == 0);
+  // An anisotropic material there is said to turn arbitrarily; on a quad (it has uvs) it is not.
+  const std::string aniso = R"({"type": "ggx", "roughness_u": 0.1, "roughness_v": 0.3})";
+  auto warned = load_scene(t.write("a.json", R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "resolution": [8, 8]},
+    "shapes": [{"type": "mesh", "file": "m.obj", "material": )" + aniso + "}]}"));
+  REQUIRE(others(*warned) == 1);
+  CHECK(warned->warnings[0].find("/shapes/0: material") != std::string::npos);
+  CHECK(warned->warnings[0].find("is anisotropic but this shape has no texture coordinates") != std::string::npos);
+  auto quad = load_scene(t.write("q.json", R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "resolution": [8, 8]},
+    "shapes": [{"type": "quad", "vertices": [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], "material": )" + aniso + "}]}"));
+  CHECK(others(*quad) == 0);
 }

@@ -15,9 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr int kBlock = 32;
-// Blocks x channels over all six shipped references as tested (the box with spheres and the sweep
-// at half resolution, below; the sky 192 x 128; the box with glass 8x8): (8x8 + 4x4 + 8x4 + 4x4 + 6x4 + 8x8) x 3.
-constexpr double kTests = (64 + 16 + 32 + 16 + 24 + 64) * 3;
+// Blocks x channels over all six shipped references as tested (the box with spheres, the sweep and
+// the box with glass at half resolution, below; the sky 192 x 128): (8x8 + 4x4 + 8x4 + 4x4 + 6x4 + 4x4) x 3.
+constexpr double kTests = (64 + 16 + 32 + 16 + 24 + 16) * 3;
 
 // The quick render against the reference, block by block (support.hpp).
 BlockZ compare_blocks(const RenderResult& q, const Image& ref, const Image& ref_var) {
@@ -65,9 +65,14 @@ Image downsample(const Image& img, int k, bool var) {
 // half the resolution (the cost of 64 spp at full): over 6 seeds x 2 samplers the max |z| exceeded
 // the threshold in 2 of 12 runs for the sweep and 1 of 12 for the spheres — still heavier than
 // normal, which issue 16 (bidirectional) is to remove. The light-3%-too-bright test below shows
-// the setting keeps its power.
+// the setting keeps its power. The box with glass (caustics through the smooth glass sphere) too: at
+// 64 spp, full resolution, 4 randomizations, over 6 seeds (4242, 1-5) the independent sampler's max
+// |z| was 2.6-5.3, over the threshold at 2 (4242: 4.43, 4: 5.31; chi2/dof 0.84-1.39), sobol's
+// 2.4-3.5; at 256 spp and half the resolution 1.6-3.4 (independent) and 1.7-4.0 (sobol), none over.
+// (Measured when the triangles' tangents became dp/du of their uvs, which turns the isotropic BRDFs'
+// sampling frames on half the quads' triangles about the normal: another draw of the same expectation.)
 namespace {
-const char* const kHeavyTailed[] = {"cornell-box-spheres", "shininess-sweep"};
+const char* const kHeavyTailed[] = {"cornell-box-spheres", "shininess-sweep", "cornell-box-glass"};
 bool heavy_tailed(const std::string& name) {
   return std::find(std::begin(kHeavyTailed), std::end(kHeavyTailed), name) != std::end(kHeavyTailed);
 }

@@ -148,10 +148,10 @@ Vec2 local_st(const Scene& scene, const Scene& geo, std::uint32_t mesh, const Ve
 }
 
 // The surface tangent in `geo` as the path tracer's hit has it (dp/du: intersect, scene.cpp): the
-// triangle's edge p1 - p0, except on the meshes that tessellate the scene's spheres, which take the
-// exact sphere's dp/dphi (-n.y, n.x, 0) at their point.
-Vec3 local_tangent(const Scene& scene, const Scene& geo, std::uint32_t mesh, const Vec3& p, const Vec3& edge) {
-  if (mesh < scene.meshes.size() || &geo == &scene) return edge;
+// triangle's dp/du from its uvs (mesh_dpdu), except on the meshes that tessellate the scene's spheres,
+// which take the exact sphere's dp/dphi (-n.y, n.x, 0) at their point.
+Vec3 local_tangent(const Scene& scene, const Scene& geo, std::uint32_t mesh, const Vec3& p, const Vec3& dpdu) {
+  if (mesh < scene.meshes.size() || &geo == &scene) return dpdu;
   const Vec3 n = glm::normalize(p - Vec3(scene.spheres[mesh - scene.meshes.size()].center));
   return Vec3(-n.y, n.x, 0.f);
 }
@@ -241,7 +241,8 @@ LocalModel::LocalModel(const Scene& scene, const LocalSettings& settings) : scen
           return material_at(*geo_, mats_, set_, m.material[t], local_st(scene_, *geo_, std::uint32_t(mi), p, st));
         };
         auto corner_st = [&](int k) { return m.uv.empty() ? Vec2(0.f) : m.uv[tri[k]]; };
-        auto tangent = [&](const Vec3& p) { return local_tangent(scene_, *geo_, std::uint32_t(mi), p, m.p[tri[1]] - m.p[tri[0]]); };
+        const Vec3 dpdu = mesh_dpdu(m, std::uint32_t(t), m.p[tri[0]], m.p[tri[1]], m.p[tri[2]]);
+        auto tangent = [&](const Vec3& p) { return local_tangent(scene_, *geo_, std::uint32_t(mi), p, dpdu); };
         for (int s = 0; s < 2; ++s) {
           const float sg = s == 0 ? 1.f : -1.f;
           if (flat) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include "rendeq/scene/intersect.hpp"
+#include "rendeq/scene/texcoord.hpp"
 
 namespace rendeq {
 
@@ -159,7 +160,7 @@ void instance_hit(const std::vector<Mesh>& meshes, const Instance& in, std::uint
     len = glm::length(n);
   }
   hit.ng = len > 0.0 ? Vec3(n / len) : Vec3(0.f);
-  hit.dpdu = P[1] - P[0];
+  hit.dpdu = mesh_dpdu(m, prim, P[0], P[1], P[2]);
   hit.ns = hit.ng;
   if (!m.n.empty()) {
     // Vertex normals by the inverse transpose [pbrt-v4, sec. 3.10.1], interpolated as shading_normal does.

@@ -5,6 +5,7 @@
 #include "rendeq/scene/alpha.hpp"
 #include "rendeq/scene/instance.hpp"
 #include "rendeq/scene/intersect.hpp"
+#include "rendeq/scene/texcoord.hpp"
 
 namespace rendeq {
 
@@ -216,7 +217,7 @@ void mesh_hit(const Mesh& m, std::uint32_t prim, const Vec2& uv, const Vec3& d, 
   hit.p = b0 * p0 + b1 * p1 + b2 * p2;
   hit.p_err = interpolation_error(glm::abs(b0 * p0), glm::abs(b1 * p1), glm::abs(b2 * p2));
   hit.ng = m.ng[prim];
-  hit.dpdu = p1 - p0;  // dp/db1 of p = p0 + b1 (p1 - p0) + b2 (p2 - p0): the triangle's own u (no UVs yet)
+  hit.dpdu = mesh_dpdu(m, prim, p0, p1, p2);
   hit.ns = shading_normal(m, prim, b0, b1, b2, hit.ng);
   if (!m.n.empty()) bend_shading_normal(hit, -d);
   hit.material = m.material[prim];

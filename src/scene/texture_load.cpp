@@ -175,8 +175,16 @@ void Loader::check_shape_uvs(const Node& s, std::size_t first_mesh) {
   for (std::size_t i = first_mesh; i < scene.meshes.size(); ++i) {
     const Mesh& m = scene.meshes[i];
     if (!m.uv.empty()) continue;
+    bool warned = false;
     for (std::uint32_t id : m.material) {
       const Material& mat = scene.materials[id];
+      const Ggx* g = std::get_if<Ggx>(&mat.bsdf);
+      if (g && g->alpha_x != g->alpha_y && !warned) {  // docs/scene-format.md, "Tangents"
+        warned = true;
+        scene.warnings.push_back(file + ": " + shown_pointer(s.ptr) + ": material '" + shown(mat.name) +
+                                 "' is anisotropic but this shape has no texture coordinates: its tangent, and so the "
+                                 "direction of the anisotropy, is an arbitrary one from the normal (give it uvs)");
+      }
       const bool textured = mat.textures && mat.textures->needs_uv;
       if (!textured && !(mat.alpha && mat.alpha->needs_uv())) continue;
       std::string why = " (a triangles shape has none; use a quad, box, sphere or a mesh with OBJ vt, PLY s, t or glTF TEXCOORD_0)";
