@@ -13,6 +13,21 @@ namespace {
 
 float remap0(float f) { return f != 0.f ? f : 1.f; }
 
+// What the densities and ratio_sum read of an endpoint (a camera or light vertex): swapped in for the
+// vertex the s = 1 or t = 1 strategy sampled, instead of the whole Vertex (its BSDF, frame and
+// throughput are not read for an endpoint).
+struct Endpoint {
+  Vertex::Kind kind;
+  bool delta;
+  Vec3 p, ng;
+  std::int32_t light;
+  float pdf_fwd, pdf_rev;
+  static Endpoint of(const Vertex& v) { return {v.kind, v.delta, v.p, v.ng, v.light, v.pdf_fwd, v.pdf_rev}; }
+  void put(Vertex& v) const {
+    v.kind = kind, v.delta = delta, v.p = p, v.ng = ng, v.light = light, v.pdf_fwd = pdf_fwd, v.pdf_rev = pdf_rev;
+  }
+};
+
 struct Saved {
   Vertex* v;
   float pdf_rev;
@@ -44,8 +59,8 @@ float mis_weight(const Scene& scene, Vertex* light, int s, Vertex* camera, int t
   if (s + t == 2) return 1.f;  // a light seen directly: only s = 0 renders it (no (1, 1) strategy)
   // The s = 1 and t = 1 strategies sampled their endpoint anew: put it in place.
   Vertex* replaced = s == 1 ? &light[0] : t == 1 ? &camera[0] : nullptr;
-  Vertex kept;
-  if (replaced) kept = *replaced, *replaced = sampled;
+  Endpoint kept{};
+  if (replaced) kept = Endpoint::of(*replaced), Endpoint::of(sampled).put(*replaced);
   Vertex* qs = s > 0 ? &light[s - 1] : nullptr;
   Vertex* pt = t > 0 ? &camera[t - 1] : nullptr;
   Vertex* qs_prev = s > 1 ? &light[s - 2] : nullptr;
@@ -74,7 +89,7 @@ float mis_weight(const Scene& scene, Vertex* light, int s, Vertex* camera, int t
   const float sum = ratio_sum(scene, light, s, camera, t);
 
   for (int i = n - 1; i >= 0; --i) saved[i].v->pdf_rev = saved[i].pdf_rev, saved[i].v->delta = saved[i].delta;
-  if (replaced) *replaced = kept;
+  if (replaced) kept.put(*replaced);
   const float w = 1.f / (1.f + sum);
   return std::isfinite(w) ? w : 0.f;
 }
