@@ -8,8 +8,11 @@
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/alpha.hpp"
 #include "rendeq/scene/loader.hpp"
+#include "scene_error_support.hpp"
 
 using namespace rendeq;
+using rendeq::test::expect_scene_error;
+using rendeq::test::scene_load_error;
 using rendeq::testing::TempDir;
 
 namespace {
@@ -32,20 +35,10 @@ std::string scene_with(const std::string& alpha, const std::string& shape = "") 
     "lights": [{"type": "point", "position": [0,0,2], "intensity": 5}]})";
 }
 
-std::string load_error(const TempDir& d, const std::string& json) {
-  try {
-    load_scene_from_string(json, d.path("scene.json"));
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string load_error(const TempDir& d, const std::string& json) { return scene_load_error(json, d.path("scene.json")); }
 
 void expect_error(const TempDir& d, const std::string& json, std::initializer_list<std::string> parts) {
-  const std::string msg = load_error(d, json);
-  INFO("message: " << msg);
-  REQUIRE(!msg.empty());
-  for (const auto& p : parts) CHECK(msg.find(p) != std::string::npos);
+  expect_scene_error(json, d.path("scene.json"), parts);
 }
 
 }  // namespace

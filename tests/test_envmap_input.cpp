@@ -6,8 +6,11 @@
 #include "rendeq/io/exr_read.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/loader.hpp"
+#include "scene_error_support.hpp"
 
 using namespace rendeq;
+using rendeq::test::expect_scene_error;
+using rendeq::test::scene_load_error;
 using rendeq::testing::TempDir;
 
 namespace {
@@ -18,23 +21,12 @@ std::string scene_with_env(const std::string& env) {
 }
 
 std::string load_error(const TempDir& d, const std::string& env) {
-  LoadOptions lo;
-  lo.commit = false;
-  try {
-    load_scene_from_string(scene_with_env(env), d.path("scene.json"), lo);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
+  return scene_load_error(scene_with_env(env), d.path("scene.json"));
 }
 
 void expect(const TempDir& d, const std::string& env, std::initializer_list<std::string> parts) {
-  const std::string msg = load_error(d, env);
-  INFO("message: " << msg);
-  REQUIRE(!msg.empty());
-  CHECK(msg.find('\n') == std::string::npos);
+  const std::string msg = expect_scene_error(scene_with_env(env), d.path("scene.json"), parts);
   CHECK(msg.rfind(d.path("scene.json"), 0) == 0);
-  for (const auto& p : parts) CHECK(msg.find(p) != std::string::npos);
 }
 
 std::string file_env(const std::string& f) { return R"({"type": "environment", "file": ")" + f + "\"}"; }

@@ -14,8 +14,11 @@
 #include "rendeq/scene/loader.hpp"
 #include "rendeq/scene/texcoord.hpp"
 #include "rendeq/scene/texture.hpp"
+#include "scene_error_support.hpp"
 
 using namespace rendeq;
+using rendeq::test::expect_scene_error;
+using rendeq::test::scene_load_error;
 using rendeq::testing::TempDir;
 
 namespace {
@@ -129,23 +132,10 @@ std::string textured_scene(const std::string& shape, const std::string& albedo) 
 }
 const std::string kQuad = R"({"type": "quad", "material": "tex", "vertices": [[-1,-1,0],[1,-1,0],[1,1,0],[-1,1,0]]})";
 
-std::string load_error(const TempDir& d, const std::string& json) {
-  LoadOptions lo;
-  lo.commit = false;
-  try {
-    load_scene_from_string(json, d.path("scene.json"), lo);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string load_error(const TempDir& d, const std::string& json) { return scene_load_error(json, d.path("scene.json")); }
 
 void expect_error(const TempDir& d, const std::string& json, std::initializer_list<std::string> parts) {
-  const std::string msg = load_error(d, json);
-  INFO("message: " << msg);
-  REQUIRE(!msg.empty());
-  CHECK(msg.find('\n') == std::string::npos);
-  for (const auto& p : parts) CHECK(msg.find(p) != std::string::npos);
+  expect_scene_error(json, d.path("scene.json"), parts);
 }
 
 }  // namespace
