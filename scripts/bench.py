@@ -13,7 +13,7 @@
                                         copy (scripts/bench_mesh.py)
   scripts/bench.py textures [--runs 7]  the textured Cornell box against the plain one, interleaved
                                         (docs/textures.md, "Speed")
-  scripts/bench.py bdpt    [--seeds 3] [--variants path,bdpt] [--bdpt-spp 16,64,256] [--target 0.05]
+  scripts/bench.py bdpt    [--seeds 3] [--variants path,bdpt] [--bdpt-spp 16,64,256] [--target 0.05] [--ref-dir DIR]
                                         time to 5 % relative RMSE and MSE x time, path against bdpt
                                         (scripts/bench_bdpt.py; docs/bdpt.md,
                                         "Measured: path against bdpt")
@@ -416,6 +416,7 @@ ap.add_argument("--scenes", default="cornell-box,cornell-box-spheres",
 ap.add_argument("--variants", default="path,bdpt", help="bdpt: INTEGRATOR[@BINARY],... (the first is the baseline)")
 ap.add_argument("--bdpt-spp", default="16,64,256", help="bdpt: the spp of the sweep")
 ap.add_argument("--target", type=float, default=0.05, help="bdpt: the relative RMSE to reach")
+ap.add_argument("--ref-dir", default="", help="bdpt: the references' directory (default: reference/), e.g. new ones not yet committed")
 a = ap.parse_args()
 BIN = os.path.abspath(a.bin)
 if a.what == "sampling" and (a.seeds < 1 or a.max_spp < 16):

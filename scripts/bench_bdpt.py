@@ -8,7 +8,8 @@ than --bin lets two builds be measured against each other) renders at --bdpt-spp
 16,64,256), each step of all variants interleaved and their order alternating from step to step
 (A B, B A, ...), so a drift of the shared machine's load hits all alike. A variant stops its sweep at
 the first spp whose error is at or below --target (default 0.05). Each image is measured with
-`rendeq compare IMAGE reference/NAME.exr --json` with the reference's own noise removed, as the
+`rendeq compare IMAGE reference/NAME.exr --json` (--ref-dir: another directory's NAME.exr, e.g. one
+of make-references.sh's OUT= renders before it is committed) with the reference's own noise removed, as the
 sampling mode does (bench.py's measure and reference_noise): relative RMSE = sqrt(MSE - mean
 reference variance) / mean(reference). The time is the CPU time (user + system) of the render
 process, not its wall time: on a machine shared with other jobs the wall time of a 2-thread render
@@ -75,7 +76,7 @@ def bdpt(args, mod, default_bin):
         for name in names:
             scene = name if name.endswith(".json") else os.path.join(mod.ROOT, "scenes", name + ".json")
             stem = os.path.splitext(os.path.basename(scene))[0]
-            ref = os.path.join(mod.ROOT, "reference", stem + ".exr")
+            ref = os.path.join(args.ref_dir or os.path.join(mod.ROOT, "reference"), stem + ".exr")
             noise = mod.reference_noise(ref)
             for _, integ, binary in variants:  # warm-up (page cache, scene load)
                 mod.BIN = binary
@@ -102,7 +103,8 @@ def bdpt(args, mod, default_bin):
             for v, _, _ in variants:
                 rows.append((stem, v, per[v], noise))
     print(f"\n256x256, 2 threads, sobol; seeds {args.seeds}, sweep {args.bdpt_spp} spp (a variant stops at the first "
-          f"spp at or below {args.target:.0%}); reference noise {'subtracted' if all(r[3] for r in rows) else 'NOT subtracted'}\n")
+          f"spp at or below {args.target:.0%}); reference noise {'subtracted' if all(r[3] for r in rows) else 'NOT subtracted'}"
+          f"{'; references from ' + args.ref_dir if args.ref_dir else ''}\n")
     print(f"| scene | variant | CPU ms per spp | time to {args.target:.0%} rel. RMSE (median s) | per seed | "
           f"ratio to {base} (median, min - max) | MSE x time / {base} | relMSE x time / {base} |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
