@@ -14,13 +14,6 @@ float to_area(float pdf_solid_angle, const Vertex& from, const Vertex& to) {
   return std::isfinite(p) ? p : 0.f;
 }
 
-bool local_pair(const Vertex& v, const Vec3& wo, const Vec3& wi, Vec3& wo_l, Vec3& wi_l) {
-  wo_l = v.frame.to_local(wo), wi_l = v.frame.to_local(wi);
-  const float go = glm::dot(wo, v.ng), gi = glm::dot(wi, v.ng);
-  if (v.transmits) return go * wo_l.z > 0.f && gi * wi_l.z > 0.f;
-  return go > 0.f && gi > 0.f && wo_l.z > 0.f && wi_l.z > 0.f;
-}
-
 Color surface_f(const Scene& /*scene*/, const Vertex& v, const Vec3& wi, TransportMode mode) {
   Vec3 wo_l, wi_l;
   if (!local_pair(v, v.wo, wi, wo_l, wi_l)) return Color(0.f);

@@ -40,7 +40,14 @@ float to_area(float pdf_solid_angle, const Vertex& from, const Vertex& to);
 // The local directions of wo and wi at the surface vertex v, and whether its BSDF can scatter between
 // them: each on the same side of the geometric and of the shading surface (no leak through a tilted
 // shading normal; docs/robustness.md, "Shading normals"), both on wo's side unless it transmits.
-bool local_pair(const Vertex& v, const Vec3& wo, const Vec3& wi, Vec3& wo_l, Vec3& wi_l);
+// Inline: it is called at every scattering, connection and density (4.6 % of bdpt's instructions
+// as a call; callgrind).
+inline bool local_pair(const Vertex& v, const Vec3& wo, const Vec3& wi, Vec3& wo_l, Vec3& wi_l) {
+  wo_l = v.frame.to_local(wo), wi_l = v.frame.to_local(wi);
+  const float go = glm::dot(wo, v.ng), gi = glm::dot(wi, v.ng);
+  if (v.transmits) return go * wo_l.z > 0.f && gi * wi_l.z > 0.f;
+  return go > 0.f && gi > 0.f && wo_l.z > 0.f && wi_l.z > 0.f;
+}
 
 // f (no cosine) at a surface vertex from its wo to direction `wi`, zero across the geometric
 // surface; for light subpaths (importance) with the shading-normal correction
