@@ -19,8 +19,13 @@
 // wi = reflect(wo, h), so p(wi) = D_wo(h) / (4 |wo.h|) = G1(wo) D(h) / (4 cos(theta_o)) [eq. 17];
 // directions below the horizon are rejected. The weight f cos(theta_i) / p is F G2 / G1(wo) <= F.
 // Everything is computed in double from the float directions (bsdf/ggx_microfacet.hpp says why).
-// Single scattering loses energy at high roughness (no multiple-scattering compensation); the
-// tester's reference albedo is exact at roughness 1 (reference_albedo). A black reflectance is a
+// Single scattering loses energy at high roughness; the tester's reference albedo is exact at
+// roughness 1 (reference_albedo). `multiscatter` w > 0 adds w times the Kulla-Conty compensation lobe
+// f_ms = F_ms (1 - E(mu_o)) (1 - E(mu_i)) / (pi (1 - E_avg)), F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg))
+// [Kulla & Conty 2017, slides 16-18], E and E_avg of GGX with F = 1 (bsdf/ggx_energy.hpp), F_avg =
+// 2 int F mu dmu (Schlick: F0 + (1 - F0) / 21), anisotropic lobes at alpha = sqrt(ax ay); sampled as a
+// mixture with a cosine lobe (one-sample MIS over the two lobes, pdf the mixture's [Veach 1997, sec. 9.2.4]).
+// A black reflectance is a
 // black surface (flags() = kNone, f = 0), not Schlick's grazing reflection of F0 = 0.
 #include <algorithm>
 #include <array>
@@ -29,24 +34,31 @@
 #include <string>
 #include <set>
 #include "rendeq/bsdf/common.hpp"
+#include "rendeq/bsdf/ggx_energy.hpp"
 #include "rendeq/bsdf/ggx_microfacet.hpp"
+#include "rendeq/math/warp.hpp"
 
 namespace rendeq {
 
 struct Ggx {
   static constexpr std::string_view kName = "ggx";
-  static constexpr std::array<ParamSpec, 6> kParams{{
+  static constexpr std::array<ParamSpec, 7> kParams{{
       {"roughness", ParamKind::kScalar, 0.3f, "GGX alpha in (0, 1] (alpha = 0 is a mirror: use `mirror`); or roughness_u and roughness_v"},
       {"roughness_u", ParamKind::kScalar, 0.f, "anisotropic GGX: alpha_x in (0, 1] along the shading tangent dp/du, with roughness_v, instead of roughness", true},
       {"roughness_v", ParamKind::kScalar, 0.f, "anisotropic GGX: alpha_y in (0, 1] along the bitangent n x dp/du, with roughness_u, instead of roughness", true},
       {"reflectance", ParamKind::kColor, 0.9f, "Schlick F0 (normal-incidence reflectance) in [0,1] per channel; or eta and k"},
       {"eta", ParamKind::kColor, 0.f, "a conductor's complex index eta + i k, real part > 0 per channel, instead of reflectance: the exact Fresnel term", true},
-      {"k", ParamKind::kColor, 0.f, "the complex index's imaginary part (extinction) >= 0 per channel, with eta (default 0)", true}}};
+      {"k", ParamKind::kColor, 0.f, "the complex index's imaginary part (extinction) >= 0 per channel, with eta (default 0)", true},
+      {"multiscatter", ParamKind::kScalar, 0.f, "Kulla-Conty energy compensation in [0, 1]: 0 single scattering (default), 1 the energy lost to multiple scattering restored", true}}};
 
   float alpha_x = param_spec(kParams, "roughness").default_value;  // along the shading frame's x (the tangent)
   float alpha_y = param_spec(kParams, "roughness").default_value;  // along its y (the bitangent)
   Color f0{param_spec(kParams, "reflectance").default_value};
   Color eta{0.f}, k{0.f};  // eta > 0: the conductor's Fresnel term instead of Schlick's (f0 unused)
+  float multiscatter = 0.f;  // w: the weight of the compensation lobe (0: none, and none of its cost)
+  Color ms_scale{0.f};       // w F_ms / (pi (1 - E_avg)), set by from_params
+  float ms_alpha = 0.f;      // the tables' alpha, sqrt(ax ay)
+  float ms_weight = 0.f;     // the luminance of the compensation lobe's albedo over 1 - E(mu_o)
 
   // Which parameters go together (docs/scene-format.md, "materials"): `keys` are those given, as values
   // or textures; the loader calls this for a textured material too (HasKeyCheck, bsdf/list.hpp).
@@ -88,6 +100,11 @@ struct Ggx {
           throw ParamError("ggx: k must be >= 0 and finite in every channel, got " + std::to_string(g.k[c]));
       }
     }
+    g.multiscatter = p.scalar(param_spec(kParams, "multiscatter"));
+    if (!(g.multiscatter >= 0.f && g.multiscatter <= 1.f))
+      throw ParamError("ggx: multiscatter must be in [0, 1] (the weight of the energy compensation), got " +
+                       std::to_string(g.multiscatter));
+    if (g.multiscatter > 0.f) g.set_compensation();
     return g;
   }
   bool conductor() const { return eta.x > 0.f; }
@@ -96,6 +113,7 @@ struct Ggx {
     Params p = conductor() ? make_params({{"eta", rgb(eta)}, {"k", rgb(k)}}) : make_params({{"reflectance", rgb(f0)}});
     if (isotropic()) p.set("roughness", {alpha_x});
     else p.set("roughness_u", {alpha_x}), p.set("roughness_v", {alpha_y});
+    if (multiscatter > 0.f) p.set("multiscatter", {multiscatter});
     return p;
   }
   // MTL's PBR extension for a metal (Pm > 0; docs/scene-format.md, "OBJ and MTL"): reflectance = the
@@ -122,6 +140,13 @@ struct Ggx {
       g.push_back(make_params({{"roughness", {a}}, {"eta", {0.143, 0.374, 1.442}}, {"k", {3.983, 2.385, 1.603}}}));
       g.push_back(make_params({{"roughness", {a}}, {"eta", {1.5}}, {"k", {0.1}}}));
     }
+    // Kulla-Conty compensation: copper-like F0 (its albedo stays below 1 by more than the tables'
+    // error; the white furnace's albedo of 1 is tests/test_ggx_multiscatter.cpp's), a gold conductor,
+    // and half the compensation on a white anisotropic lobe.
+    for (double a : {0.1, 0.6, 1.0})
+      g.push_back(make_params({{"roughness", {a}}, {"reflectance", {0.95, 0.64, 0.54}}, {"multiscatter", {1.0}}}));
+    g.push_back(make_params({{"roughness", {0.5}}, {"eta", {0.143, 0.374, 1.442}}, {"k", {3.983, 2.385, 1.603}}, {"multiscatter", {1.0}}}));
+    g.push_back(make_params({{"roughness_u", {1.0}}, {"roughness_v", {0.1}}, {"reflectance", {1.0}}, {"multiscatter", {0.5}}}));
     return g;
   }
 
@@ -132,14 +157,18 @@ struct Ggx {
   // f and pdf from one half vector, one D and one pair of Lambdas.
   BsdfEval eval_pdf(const Vec3& wo, const Vec3& wi, const BsdfContext& ctx = {}) const {
     Terms t;
-    if (!active(wo, ctx) || !terms(wo, wi, t)) return {};
+    if (!active(wo, ctx)) return {};
     BsdfEval r;
-    r.f = fresnel(t.cos_h) * float(t.d * t.g2 / (4.0 * double(wo.z) * double(wi.z)));
-    r.pdf = float(t.d / ((1.0 + t.lambda_o) * 4.0 * double(wo.z)));  // G1(wo) D / (4 cos_o)
+    if (terms(wo, wi, t)) {
+      r.f = fresnel(t.cos_h) * float(t.d * t.g2 / (4.0 * double(wo.z) * double(wi.z)));
+      r.pdf = float(t.d / ((1.0 + t.lambda_o) * 4.0 * double(wo.z)));  // G1(wo) D / (4 cos_o)
+    }
+    if (multiscatter > 0.f && wi.z > 0.f) add_compensation(wo, wi, r);
     return r;
   }
-  BsdfSample sample(const Vec3& wo, float /*u_lobe*/, Vec2 u, const BsdfContext& ctx = {}) const {
+  BsdfSample sample(const Vec3& wo, float u_lobe, Vec2 u, const BsdfContext& ctx = {}) const {
     if (!active(wo, ctx)) return BsdfSample{};
+    if (multiscatter > 0.f) return sample_mixture(wo, u_lobe, u, ctx);
     const DVec3 h = sample_visible_normal(DVec3(wo), u);
     const DVec3 wod(wo);
     const Vec3 wi = Vec3(2.0 * glm::dot(wod, h) * h - wod);
@@ -178,7 +207,7 @@ struct Ggx {
   // (1 - wo.h)^5 mu_i / (2 pi (mu_o + mu_i)) by quadrature (ggx_albedo_b, bsdf/ggx_microfacet.hpp). An uncorrelated G or a
   // wrong Fresnel term changes it (tests/test_bsdf_broken.cpp).
   std::optional<Color> reference_albedo(const Vec3& wo) const {
-    if (alpha_x != 1.f || alpha_y != 1.f || conductor() || !(wo.z > 0.f)) return std::nullopt;
+    if (alpha_x != 1.f || alpha_y != 1.f || conductor() || multiscatter > 0.f || !(wo.z > 0.f)) return std::nullopt;
     const double mu = std::min(1.0, double(wo.z));
     const double a = 1.0 - mu * std::log((1.0 + mu) / mu), b = f0 == Color(1.f) ? 0.0 : ggx_albedo_b(mu);
     return Color(f0) * float(a) + (Color(1.f) - f0) * float(b);
@@ -192,6 +221,64 @@ struct Ggx {
     return wo.z > 0.f && ctx.reflects(kGlossy) && !black();
   }
   bool black() const { return !conductor() && is_black(f0); }
+
+  // Kulla-Conty (see the top of the file): the lobe's colour and the mixture's weight from the tables.
+  void set_compensation() {
+    ms_alpha = float(std::sqrt(double(alpha_x) * double(alpha_y)));
+    const double eavg = GgxEnergy::get().average(ms_alpha);
+    Color favg = f0 + (Color(1.f) - f0) * (1.f / 21.f);  // 2 int (F0 + (1 - F0)(1 - mu)^5) mu dmu
+    if (conductor()) {
+      constexpr int kN = 64;  // 2 int F mu dmu, midpoint rule
+      for (int c = 0; c < 3; ++c) {
+        double sum = 0.0;
+        for (int i = 0; i < kN; ++i) {
+          const double mu = (i + 0.5) / kN;
+          sum += fresnel_conductor(mu, eta[c], k[c]) * mu;
+        }
+        favg[c] = float(2.0 * sum / kN);
+      }
+    }
+    ms_scale = Color(0.f), ms_weight = 0.f;
+    if (!(1.0 - eavg > 1e-6)) return;  // a lobe this narrow loses nothing to multiple scattering
+    for (int c = 0; c < 3; ++c) {
+      const double fa = favg[c], fms = fa * fa * eavg / (1.0 - fa * (1.0 - eavg));
+      ms_scale[c] = float(double(multiscatter) * fms / (M_PI * (1.0 - eavg)));
+    }
+    ms_weight = float(double(luminance(ms_scale)) * M_PI * (1.0 - eavg));
+  }
+  // f += f_ms, pdf = the mixture's: P p_ss + (1 - P) cos_i / pi, P from wo alone (ss_probability).
+  void add_compensation(const Vec3& wo, const Vec3& wi, BsdfEval& r) const {
+    const GgxEnergy& e = GgxEnergy::get();
+    const double eo = e.albedo(wo.z, ms_alpha), ei = e.albedo(wi.z, ms_alpha);
+    r.f += ms_scale * float((1.0 - eo) * (1.0 - ei));
+    const double p = ss_probability(eo);
+    r.pdf = float(p * double(r.pdf) + (1.0 - p) * double(wi.z) / M_PI);
+  }
+  // The probability of sampling the single-scattering lobe: its white albedo E(mu_o) against the
+  // compensation lobe's, ms_weight (1 - E(mu_o)) (only its luminance: any choice is unbiased).
+  double ss_probability(double eo) const {
+    const double ms = double(ms_weight) * (1.0 - eo);
+    return eo + ms > 0.0 ? eo / (eo + ms) : 1.0;
+  }
+  BsdfSample sample_mixture(const Vec3& wo, float u_lobe, Vec2 u, const BsdfContext& ctx) const {
+    const double p = ss_probability(GgxEnergy::get().albedo(wo.z, ms_alpha));
+    Vec3 wi;
+    if (double(u_lobe) < p) {
+      const DVec3 h = sample_visible_normal(DVec3(wo), u), wod(wo);
+      wi = Vec3(2.0 * glm::dot(wod, h) * h - wod);
+    } else {
+      wi = warp::cosine_hemisphere(u);
+    }
+    if (!(wi.z > 0.f)) return BsdfSample{};
+    const BsdfEval e = eval_pdf(wo, wi, ctx);  // the record of the float direction returned
+    if (!(e.pdf > 0.f) || !std::isfinite(e.pdf)) return BsdfSample{};
+    BsdfSample s;
+    s.wi = wi;
+    s.pdf = e.pdf;
+    s.weight = e.f * (wi.z / e.pdf);
+    s.lobe = kGlossy;
+    return s;
+  }
 
  public:
   // The microfacet pieces (bsdf/ggx_microfacet.hpp), shared with the rough dielectric.
