@@ -15,12 +15,13 @@ declare -A TIME=([cornell-box-spheres]=3000 [shininess-sweep]=4800 [cornell-box-
 # The estimator with the lower MSE x time there (measured: docs/accuracy.md, "References"); default path.
 declare -A INTEGRATOR=([cornell-box-spheres]=bdpt)
 SEED=1000003
-RENDEQ="${RENDEQ:-./build/rendeq}"  # another build's binary: RENDEQ=build-x/rendeq scripts/make-references.sh
+RENDEQ="${RENDEQ:-./build/rendeq}"  # another build's binary: RENDEQ=build-x/rendeq COMMIT=abc1234 scripts/make-references.sh
 OUT="${OUT:-reference}"  # elsewhere first (OUT=/tmp/refs), to check before replacing the tracked ones
 names=("$@")
 [ ${#names[@]} -eq 0 ] && names=(cornell-box cornell-box-spheres shininess-sweep furnace sky cornell-box-glass)
-commit=$(git rev-parse --short HEAD)
-[ -n "$(git status --porcelain -- src include)" ] && commit="$commit+dirty"
+# The commit the binary was built from: HEAD's, unless RENDEQ is another build (then say COMMIT=...).
+commit="${COMMIT:-$(git rev-parse --short HEAD)}"
+[ -z "${COMMIT:-}" ] && [ -n "$(git status --porcelain -- src include)" ] && commit="$commit+dirty"
 for n in "${names[@]}"; do
   cmd=("$RENDEQ" render "scenes/$n.json" --spp "${SPP[$n]}" --seed "$SEED" --sampler sobol --variance --quiet
        --integrator "${INTEGRATOR[$n]:-path}"
