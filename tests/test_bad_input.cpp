@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include "rendeq/scene/loader.hpp"
+#include "scene_error_support.hpp"
 
 using namespace rendeq;
 
@@ -18,14 +19,7 @@ std::string scene_with(const std::string& extra, const std::string& camera_extra
 
 // Loads (without building the Embree scene) and returns the error message, or "" if it loaded.
 std::string load_error(const std::string& text, const std::string& name = kDataDir + "/case.json") {
-  LoadOptions lo;
-  lo.commit = false;
-  try {
-    load_scene_from_string(text, name, lo);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
+  return rendeq::test::scene_load_error(text, name);
 }
 
 void expect_error(const std::string& text, std::initializer_list<std::string> parts) {

@@ -16,6 +16,7 @@
 #include "rendeq/scene/loader.hpp"
 
 #include "cli_support.hpp"
+#include "scene_error_support.hpp"
 
 using namespace rendeq;
 namespace fs = std::filesystem;
@@ -57,14 +58,7 @@ std::string load_file_error(const std::string& path) {
   return "";
 }
 std::string load_text_error(const std::string& text, const std::string& name) {
-  LoadOptions lo;
-  lo.commit = false;
-  try {
-    load_scene_from_string(text, name, lo);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
+  return rendeq::test::scene_load_error(text, name);
 }
 
 void expect_parts(const std::string& msg, std::initializer_list<std::string> parts) {
