@@ -25,8 +25,8 @@
 // [Kulla & Conty 2017, slides 16-18], E and E_avg of GGX with F = 1 (bsdf/ggx_energy.hpp), F_avg =
 // 2 int F mu dmu (Schlick: F0 + (1 - F0) / 21), anisotropic lobes at alpha = sqrt(ax ay); sampled as a
 // mixture with a cosine lobe (one-sample MIS over the two lobes, pdf the mixture's [Veach 1997, sec. 9.2.4]).
-// A black reflectance is a
-// black surface (flags() = kNone, f = 0), not Schlick's grazing reflection of F0 = 0.
+// A black reflectance is a black surface (flags() = kNone, f = 0), not Schlick's grazing reflection
+// of F0 = 0.
 #include <algorithm>
 #include <array>
 #include <cmath>
