@@ -172,6 +172,33 @@ Color split_direct(const WalkContext& c, const Color& own) {
   return sum / float(c.kp.bdpt_broken == BdptBroken::kSplitMean ? kDirectRays : 1 + kDirectRays);
 }
 
+// The same splitting one vertex on [Arvo & Kirk 1990]: a path camera, delta bounces (one or more), a
+// vertex X that is not delta, delta bounces (one or more), an emitter (the light's image in a mirror,
+// seen in a mirror) has every edge at a delta vertex, so only s = 0 samples it (MIS weight 1): a
+// caustic seen through a mirror, the box with spheres' worst noise. At each camera vertex X with
+// only delta vertices before it (j >= 2) whose BSDF has a lobe that is not delta, kCausticProbes more
+// BSDF samples of X follow delta bounces and add the emission they find after the first; that term of
+// the sample is the mean of its own estimate (the camera subpath's, nonzero only at the first vertex
+// X it sampled with a lobe that is not delta) and the probes'. Each is unbiased, so the mean is. The
+// probes of sample i are the points kCausticProbes * (i / 2) + q of one Sobol sequence per replica
+// and vertex (bounces from kProbeBounce0 + 1024 j).
+constexpr int kCausticProbes = 8;
+constexpr std::uint32_t kProbeBounce0 = 3u << 20;
+bool has_smooth_lobe(const Vertex& v) {
+  return (std::visit([](const auto& b) { return unsigned(b.flags()); }, v.bsdf) & (kDiffuse | kGlossy)) != 0u;
+}
+Color split_caustic(const WalkContext& c, const Vertex* camera, int nc, int chain, const Color& own) {
+  Color sum = own;
+  for (int j = 2; j <= std::min(chain, nc - 1); ++j) {
+    if (!has_smooth_lobe(camera[j])) continue;
+    for (int q = 0; q < kCausticProbes; ++q) {
+      const std::uint64_t sq = ((c.sample / kReplicas) * kCausticProbes + std::uint64_t(q)) * kReplicas + c.sample % kReplicas;
+      sum += caustic_probe(c, camera[j], j, sq, kProbeBounce0 + (std::uint32_t(j) << 10));
+    }
+  }
+  return sum / float(c.kp.bdpt_broken == BdptBroken::kSplitMean ? kCausticProbes : 1 + kCausticProbes);
+}
+
 bool valid(const Color& c) { return is_finite(c) && c.x >= 0.f && c.y >= 0.f && c.z >= 0.f; }
 
 }  // namespace
@@ -285,15 +312,24 @@ Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixe
   const int split = kp.bdpt_strategy.all() ? kDirectRays : 0;
   int chain = 1;
   while (chain < nc && st.camera[chain].delta) ++chain;
-  Color L(0.f), Ld(0.f);
-  (split > 0 && chain >= nc ? Ld : L) += con.environment(escape);
+  // The caustic seen through delta bounces (split_caustic): the emission at camera[chain + 2 .. run],
+  // after camera[chain] (not delta) and delta vertices only, goes to Lc (camera[1] delta: chain >= 2).
+  int run = chain + 1;
+  while (run < nc && st.camera[run].delta) ++run;
+  const bool caustic = split > 0 && chain >= 2 && chain < nc;
+  Color L(0.f), Ld(0.f), Lc(0.f);
+  const auto term = [&](int m) -> Color& {  // the sum that the emission at camera[m] (m == nc: escaped) goes to
+    if (split > 0 && m <= chain) return Ld;
+    return caustic && m >= chain + 2 && m <= run ? Lc : L;
+  };
+  term(nc) += con.environment(escape);
   for (int t = 1; t <= nc; ++t) {
     for (int s = 0; s <= std::max(nl, 1); ++s) {
       const int d = s + t - 2;
       if ((s == 1 && t == 1) || d < 0 || (depth >= 0 && d > depth)) continue;
       if (!kp.bdpt_strategy.all() && (s != kp.bdpt_strategy.s || t != kp.bdpt_strategy.t)) continue;
       if (s == 0) {
-        if (t >= 2) (split > 0 && t <= chain + 1 ? Ld : L) += con.emitted(t);
+        if (t >= 2) term(t - 1) += con.emitted(t);
       } else if (s == 1) {
         if (!scene.lights.empty()) L += con.next_event(t);
       } else if (s > nl) {
@@ -309,7 +345,7 @@ Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixe
       }
     }
   }
-  if (split > 0) L += split_direct(c, Ld);
+  if (split > 0) L += split_direct(c, Ld) + (caustic ? split_caustic(c, st.camera.data(), nc, chain, Lc) : Lc);
   if (kp.debug_nan && counters.nan_vertex < 0 && !is_finite(L)) counters.nan_vertex = nc - 1;
   return L;
 }

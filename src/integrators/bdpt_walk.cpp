@@ -126,22 +126,28 @@ int random_walk(const WalkContext& c, Ray ray, Color beta, float pdf_dir, Transp
   return n;
 }
 
-Color delta_chain_emission(const WalkContext& c, Ray ray, std::uint64_t sample, std::uint32_t bounce0) {
+namespace {
+
+// The emission along a chain of delta bounces from `ray`, whose first hit is path vertex `first`
+// (path length first - 1); with count_first false the first hit's own emission is left out.
+Color chain_emission(const WalkContext& c, Ray ray, Color beta, int first, bool count_first, std::uint64_t sample,
+                     std::uint32_t bounce0) {
   const Scene& scene = c.scene;
   const int depth = c.kp.max_depth;
-  Color beta(1.f), L(0.f);
-  for (int d = 0; d < kMaxVertices - 2; ++d) {
+  Color L(0.f);
+  for (int m = first, d = 0; m < kMaxVertices - 1; ++m, ++d) {
+    const bool counts = count_first || m > first;
     SurfaceHit hit;
     if (!intersect(scene, ray, hit)) {
-      if (scene.environment >= 0) L += beta * environment_radiance(scene, ray.d);
+      if (counts && scene.environment >= 0) L += beta * environment_radiance(scene, ray.d);
       break;
     }
-    if (hit.light >= 0) L += beta * area_emission(scene.lights[hit.light], hit.ng, -ray.d);
-    if (depth >= 0 && d >= depth) break;
+    if (counts && hit.light >= 0) L += beta * area_emission(scene.lights[hit.light], hit.ng, -ray.d);
+    if (depth >= 0 && m - 1 >= depth) break;
     // A material with no delta lobe ends the chain, as its BSDF sample would (textured ones are
     // sampled: their lobes may vary over the surface); the same images, without the sample's cost.
-    const Material& m = scene.materials[hit.material];
-    if (!m.textures && !(std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf) & kSpecular)) break;
+    const Material& mat = scene.materials[hit.material];
+    if (!mat.textures && !(std::visit([](const auto& b) { return unsigned(b.flags()); }, mat.bsdf) & kSpecular)) break;
     Vertex v;
     if (!make_surface_vertex(c, hit, ray, beta, v)) break;
     const BounceSampler rng(c.kp.sampler, c.kp.seed, c.pixel, sample, bounce0 + std::uint32_t(d));
@@ -153,6 +159,24 @@ Color delta_chain_emission(const WalkContext& c, Ray ray, std::uint64_t sample, 
     ray = Ray{offset_ray_origin(v.p, v.p_err, v.ng, sc.wi), sc.wi, kInf};
   }
   return L;
+}
+
+}  // namespace
+
+Color delta_chain_emission(const WalkContext& c, Ray ray, std::uint64_t sample, std::uint32_t bounce0) {
+  return chain_emission(c, ray, Color(1.f), 1, true, sample, bounce0);
+}
+
+Color caustic_probe(const WalkContext& c, const Vertex& v, int index, std::uint64_t sample, std::uint32_t bounce0) {
+  if (c.kp.max_depth >= 0 && index >= c.kp.max_depth) return Color(0.f);  // no room for a delta bounce
+  const BounceSampler rng(c.kp.sampler, c.kp.seed, c.pixel, sample, bounce0);
+  Scatter sc;
+  if (!scatter(v, TransportMode::kRadiance, rng, sc) || sc.delta) return Color(0.f);
+  const Color beta = v.beta * sc.weight;
+  if (is_black(beta)) return Color(0.f);
+  ++c.counters.extension_rays;
+  return chain_emission(c, Ray{offset_ray_origin(v.p, v.p_err, v.ng, sc.wi), sc.wi, kInf}, beta, index + 1, false,
+                        sample, bounce0 + 1u);
 }
 
 int camera_subpath(const WalkContext& c, const Ray& ray, Vertex* camera, int max_vertices, Escape& escape) {

@@ -42,6 +42,11 @@ int camera_subpath(const WalkContext& c, const Ray& ray, Vertex* camera, int max
 // environment; at most --max-depth bounces), its random numbers those of `sample` from bounce0 on:
 // paths that only the s = 0 strategy samples (MIS weight 1), split off by bdpt_kernel.
 Color delta_chain_emission(const WalkContext& c, Ray ray, std::uint64_t sample, std::uint32_t bounce0);
+// The emission that a BSDF sample of camera vertex v (path vertex `index`, not delta) finds through one
+// or more delta bounces (not at the sample's first hit), its random numbers those of `sample` from
+// bounce0 on: when every vertex before v is delta too, paths that only s = 0 samples (MIS weight 1),
+// split off by bdpt_kernel (docs/bdpt.md, "The estimator"). Zero if the sample is a delta lobe.
+Color caustic_probe(const WalkContext& c, const Vertex& v, int index, std::uint64_t sample, std::uint32_t bounce0);
 // The light subpath (light[0] on the light); 0 vertices when the light picked is directional or the
 // environment (those are reached by s <= 1 strategies only, docs/bdpt.md).
 int light_subpath(const WalkContext& c, Vertex* light, int max_vertices);
