@@ -144,6 +144,7 @@ PYBIND11_MODULE(_rendeq, m) {
       .def_readwrite("integrator", &RenderOptions::integrator)
       .def_readwrite("estimator", &RenderOptions::estimator)
       .def_readwrite("sampler", &RenderOptions::sampler)
+      .def_readwrite("texture_filter", &RenderOptions::texture_filter)
       .def_readwrite("effects", &RenderOptions::effects)
       .def_readwrite("kernel", &RenderOptions::kernel)
       .def_readwrite("spp", &RenderOptions::spp)

@@ -54,6 +54,7 @@ RenderSettings make_settings(const RenderOptions& o) {
   st.integrator = enum_arg<IntegratorKind>("integrator", o.integrator);
   st.estimator = enum_arg<Estimator>("estimator", o.estimator);
   st.sampler = enum_arg<SamplerKind>("sampler", o.sampler);
+  st.texture_filter = enum_arg<TextureFilter>("texture_filter", o.texture_filter);
   if (o.spp && (*o.spp < 1 || *o.spp > (1 << 24)))
     throw py::value_error("spp must be in [1, 2^24], got " + std::to_string(*o.spp));
   check_finite_range("time", o.time, 0, 1e12, "a finite number of seconds >= 0 (0: no time budget)");

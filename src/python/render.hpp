@@ -21,6 +21,7 @@ struct SceneHandle {
 // (docs/rendering.md); the local model's are unset unless given.
 struct RenderOptions {
   std::string integrator = "path", estimator = "mis", sampler = "sobol", effects, kernel = "planned";
+  std::string texture_filter = "auto";  // docs/textures.md, "Mip-mapping"
   std::optional<int> spp;
   std::uint64_t seed = 0;
   double time = 0, target_error = 0;

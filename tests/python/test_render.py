@@ -90,3 +90,21 @@ def test_bit_comparison_catches_broken_images(tmp_path):
     assert np.array_equal(bits(same.image), bits(cli_image))
     same.image[8, 8, 1] = np.nextafter(same.image[8, 8, 1], np.float32(np.inf))
     assert not np.array_equal(bits(same.image), bits(cli_image))
+
+
+def test_texture_filter_matches_cli(tmp_path):
+    # The local model reads textures with the trilinear filter when asked (docs/textures.md,
+    # "Mip-mapping"); rendeq.render's texture_filter gives the CLI's pixels, and differs from bilinear.
+    scene = scene_path("cornell-box-textured.json")
+    images = {}
+    for f in ("bilinear", "trilinear"):
+        exr = tmp_path / f"{f}.exr"
+        run_cli("render", scene, "--resolution", "48x48", "-q", "-o", exr, "--spp", "2", "--integrator", "local",
+                "--texture-filter", f)
+        result = rendeq.render(rendeq.load(scene, resolution=(48, 48)), spp=2, integrator="local", texture_filter=f)
+        assert np.array_equal(bits(result.image), bits(rendeq.read_exr(exr)))
+        assert result.stats["texture_filter"] == f
+        images[f] = result.image
+    assert not np.array_equal(images["bilinear"], images["trilinear"])
+    with pytest.raises(ValueError, match="texture_filter"):
+        rendeq.render(rendeq.load(scene, resolution=(8, 8)), spp=1, texture_filter="nearest")

@@ -35,7 +35,7 @@ class Interrupted(KeyboardInterrupt):
         super().__init__(f"render interrupted {what}")
 
 
-_OPTIONS = ("integrator", "estimator", "sampler", "spp", "seed", "time", "target_error", "max_depth",
+_OPTIONS = ("integrator", "estimator", "sampler", "texture_filter", "spp", "seed", "time", "target_error", "max_depth",
             "threads", "adaptive", "debug_nan", "effects", "kernel", "lighting", "shading", "ambient",
             "tessellation", "classic_specular")
 
@@ -43,10 +43,11 @@ _OPTIONS = ("integrator", "estimator", "sampler", "spp", "seed", "time", "target
 def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimator="mis", time=0.0,
            target_error=0.0, max_depth=-1, threads=0, adaptive=False, effects="", kernel="planned",
            lighting=None, shading=None, ambient=None, tessellation=None, classic_specular=None,
-           debug_nan=False, progress=None):
+           debug_nan=False, texture_filter="auto", progress=None):
     """Renders `scene` (a Scene or a scene file's path). The options are `rendeq render`'s
     (docs/rendering.md): spp (default 16; the most with time/target_error), seed, integrator
-    ("path", "direct", "local"), sampler ("sobol", "independent"), ...; the local models take
+    ("path", "direct", "local"), sampler ("sobol", "independent"), texture_filter ("auto",
+    "bilinear", "trilinear"), ...; the local models take
     lighting, shading, ambient, tessellation, classic_specular. `progress(spp, seconds)` is called
     after each pass; what it raises stops the render. The GIL is released while rendering."""
     if not isinstance(scene, Scene):
