@@ -1,13 +1,17 @@
-// bdpt's caustic split (docs/bdpt.md, "The estimator"): a caustic seen through a mirror (camera,
+// bdpt's splits (docs/bdpt.md, "The estimator"). The caustic split: a caustic seen through a mirror (camera,
 // mirror, diffuse floor, mirror, light) has every edge at a delta vertex, so only s = 0 samples it,
 // and bdpt averages the camera subpath's estimate with kCausticProbes more BSDF samples of the floor
 // vertex (split_caustic, src/integrators/bdpt.cpp). Statistical comparisons: Welch's t per block and
 // channel on replica means (bdpt_support.hpp), family-wise level 1 %, Bonferroni over every block and
 // channel of the test case; the broken variant (the mean without the sample's own estimate,
-// BdptBroken::kSplitMean, 9/8 too bright) must be caught at the same level.
+// BdptBroken::kSplitMean, 9/8 too bright) must be caught at the same level. The split mask
+// (bdpt_split_mask): the pixels left out are those where the splits find nothing, so the images are
+// bit-identical with and without it.
 #include <catch2/catch.hpp>
 #include "bdpt_support.hpp"
+#include <cstring>
 #include "rendeq/integrators/bdpt.hpp"
+#include "rendeq/scene/intersect.hpp"
 
 using namespace rendeq;
 using namespace rendeq::test;
@@ -53,4 +57,70 @@ TEST_CASE("bdpt's caustic split: a caustic seen in a mirror agrees with path, th
   CHECK(wb.tests == 48);  // 4 x 4 blocks x 3 channels, none black
   CHECK(wb.p_min > level);
   CHECK(wx.p_min < level);  // the broken case is caught
+}
+
+namespace {
+
+std::unique_ptr<Scene> shipped(const char* name, int res) {
+  LoadOptions lo;
+  lo.resolution = std::pair{res, res};
+  return load_scene(source_path(std::string("scenes/") + name), lo);
+}
+
+// Whether a camera ray through film point (fx, fy) meets an emitter or a delta surface first.
+bool meets_split_term(const Scene& s, float fx, float fy) {
+  SurfaceHit hit;
+  if (!intersect(s, s.camera.generate(fx, fy), hit)) return s.environment >= 0;
+  const Material& m = s.materials[hit.material];
+  return hit.light >= 0 || (std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf) & kSpecular);
+}
+
+}  // namespace
+
+TEST_CASE("bdpt's split mask holds every pixel whose rays meet an emitter or a delta surface, and few more",
+          "[bdpt][caustic][mask]") {
+  struct Case {
+    const char* scene;
+    double most;  // the largest fraction of pixels it may mark
+  };
+  // The Cornell box: the light only (0.6 % of the image; 3.1 % at 64 x 64 with the 2 pixels around
+  // it); the box with spheres: the light and the mirror sphere's screen bounds (17 %); the box with
+  // glass: the light and the glass spheres (18 %); the sky: everything (an environment light).
+  for (const Case& c : {Case{"cornell-box.json", 0.04}, Case{"cornell-box-spheres.json", 0.2},
+                        Case{"cornell-box-glass.json", 0.3}, Case{"sky.json", 1.0}}) {
+    auto s = shipped(c.scene, 64);
+    const std::vector<std::uint8_t> mask = bdpt_split_mask(*s);
+    REQUIRE(mask.size() == 64u * 64u);
+    int marked = 0, missed = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const std::uint8_t m = mask[std::size_t(y) * 64 + std::size_t(x)];
+        marked += m;
+        // A 5 x 5 grid over the pixel, its edges included.
+        for (int j = 0; j < 5 && !m; ++j)
+          for (int i = 0; i < 5; ++i)
+            if (meets_split_term(*s, float(x) + 0.25f * float(i) * 0.999f, float(y) + 0.25f * float(j) * 0.999f)) {
+              ++missed;
+              break;
+            }
+      }
+    INFO(c.scene << ": " << marked << " of 4096 pixels marked, " << missed << " missed");
+    CHECK(missed == 0);
+    CHECK(marked > 0);
+    CHECK(double(marked) <= c.most * 4096.0);
+    if (s->environment >= 0) CHECK(marked == 4096);
+  }
+}
+
+TEST_CASE("bdpt's split mask leaves the images bit-identical", "[bdpt][caustic][mask]") {
+  for (const char* name : {"cornell-box-spheres.json", "cornell-box-glass.json"}) {
+    auto s = shipped(name, 32);
+    RenderSettings st;
+    st.integrator = IntegratorKind::kBdpt, st.spp = 8, st.seed = 71, st.threads = 2;
+    const RenderResult a = render(*s, st);
+    st.bdpt_split_mask = false;
+    const RenderResult b = render(*s, st);
+    INFO(name);
+    CHECK(std::memcmp(a.image.px.data(), b.image.px.data(), a.image.px.size() * sizeof(Color)) == 0);
+  }
 }

@@ -309,7 +309,7 @@ Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixe
   Connector con(c, st.light.data(), nl, st.camera.data(), nc);
   // The emission seen directly or through delta bounces (camera[1 .. chain - 1] delta) goes to Ld,
   // averaged with that of kDirectRays more camera rays (split_direct); the rest to L.
-  const int split = kp.bdpt_strategy.all() ? kDirectRays : 0;
+  const int split = kp.bdpt_strategy.all() && (!kp.split_mask || kp.split_mask[pixel]) ? kDirectRays : 0;
   int chain = 1;
   while (chain < nc && st.camera[chain].delta) ++chain;
   // The caustic seen through delta bounces (split_caustic): the emission at camera[chain + 2 .. run],

@@ -85,6 +85,7 @@ struct Setup {
   const SampleMap* map = nullptr;  // adaptive sampling
   double pilot_seconds = 0;
   std::unique_ptr<SplatFilm> splats;  // bdpt
+  std::unique_ptr<std::vector<std::uint8_t>> split_mask;  // bdpt: where its splits run (bdpt_split_mask)
   // The film's error estimate: bdpt's splats have no per-sample squares, so its error comes from
   // the replicas (even and odd samples) whatever the sampler (film/splat.hpp).
   bool replica_error = false;
@@ -120,6 +121,10 @@ Setup make_bdpt_setup(const Scene& scene, const RenderSettings& st, Setup su) {
   su.kp.splats = su.splats.get();
   su.kp.bdpt_broken = st.bdpt_broken;
   su.kp.bdpt_strategy = st.bdpt_strategy;
+  if (!su.kp.light_only && st.bdpt_split_mask) {
+    su.split_mask = std::make_unique<std::vector<std::uint8_t>>(bdpt_split_mask(scene));
+    su.kp.split_mask = su.split_mask->data();
+  }
   su.replica_error = true;
   return su;
 }

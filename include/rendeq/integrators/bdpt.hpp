@@ -13,6 +13,11 @@ Color bdpt_kernel(const Scene& scene, const KernelParams& kp, std::uint64_t pixe
 // estimator) and, for lighttrace, scenes it cannot render (not a pinhole camera; directional or
 // environment lights): std::invalid_argument naming the scene and the reason.
 void check_bdpt_settings(const Scene& scene, const RenderSettings& st);
+// The pixels (1 per pixel, row-major) whose camera rays can meet an emitter or a delta surface first:
+// the screen bounds of the emitters and of the delta (or textured) surfaces, 2 pixels wider; every
+// pixel with an environment light (src/integrators/bdpt_mask.cpp). bdpt's splits run there only:
+// elsewhere they add exactly zero.
+std::vector<std::uint8_t> bdpt_split_mask(const Scene& scene);
 // The subpath vertex storage of one thread (the stats' path-vertex memory).
 std::size_t bdpt_bytes_per_thread();
 // What the integrator cannot render in the scene, as warnings "SCENE: ..." (docs/robustness.md,

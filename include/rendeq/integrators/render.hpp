@@ -73,6 +73,7 @@ struct RenderSettings {
   bool debug_nan = false;     // record where the first NaN/Inf sample arose
   BdptBroken bdpt_broken = BdptBroken::kNone;  // tests only
   BdptStrategy bdpt_strategy;                  // tests only
+  bool bdpt_split_mask = true;                 // tests only: false runs bdpt's splits in every pixel
   int threads = 0;            // 0: all cores
   bool progress = false;      // progress bar with ETA on stderr
 };
@@ -149,6 +150,7 @@ struct KernelParams {
   BdptBroken bdpt_broken = BdptBroken::kNone;
   BdptStrategy bdpt_strategy;
   bool light_only = false;  // IntegratorKind::kLightTrace: light subpaths and their t = 1 splats only
+  const std::uint8_t* split_mask = nullptr;  // bdpt: the pixels where its splits run (null: all; bdpt_split_mask)
 };
 struct PathCounters {
   std::uint64_t extension_rays = 0, shadow_rays = 0;
