@@ -7,11 +7,11 @@ cd "$(dirname "$0")/.."
 # (TARGET), render to it (--spp is then the most); elsewhere a fixed spp. The spp reached is
 # recorded, so `--spp N` with the same seed reproduces the reference bit for bit.
 declare -A SPP=([cornell-box]=65536 [cornell-box-spheres]=65536 [shininess-sweep]=65536 [furnace]=65536 [sky]=16384
-                [cornell-box-glass]=65536)
+                [cornell-box-glass]=131072)
 declare -A TARGET=([cornell-box]=0.005 [furnace]=0.005 [sky]=0.005 [cornell-box-glass]=0.005 [cornell-box-spheres]=0.005
                    [shininess-sweep]=0.005)
 # A time cap in seconds (--time: stop after the pass that passes it) where the target may be out of reach.
-declare -A TIME=([cornell-box-spheres]=3000 [shininess-sweep]=4800 [cornell-box-glass]=2400)
+declare -A TIME=([cornell-box-spheres]=3000 [shininess-sweep]=4800)
 # The estimator with the lower MSE x time there (measured: docs/accuracy.md, "References"); default path.
 declare -A INTEGRATOR=([cornell-box-spheres]=bdpt)
 SEED=1000003
