@@ -1,15 +1,15 @@
-// bdpt's splits (docs/bdpt.md, "The estimator"). The caustic split: a caustic seen through a mirror (camera,
-// mirror, diffuse floor, mirror, light) has every edge at a delta vertex, so only s = 0 samples it,
-// and bdpt averages the camera subpath's estimate with kCausticProbes more BSDF samples of the floor
-// vertex (split_caustic, src/integrators/bdpt.cpp). Statistical comparisons: Welch's t per block and
-// channel on replica means (bdpt_support.hpp), family-wise level 1 %, Bonferroni over every block and
-// channel of the test case; the broken variant (the mean without the sample's own estimate,
+// bdpt's splits (docs/bdpt.md, "The estimator"). The caustic split: a caustic seen through a mirror
+// (camera, mirror, diffuse floor, mirror, light) has every edge at a delta vertex, so only s = 0
+// samples it, and bdpt averages the camera subpath's estimate with kCausticProbes more BSDF samples of
+// the floor vertex (split_caustic, src/integrators/bdpt.cpp). Statistical comparisons: Welch's t per
+// block and channel on replica means (bdpt_support.hpp), family-wise level 1 %, Bonferroni over every
+// block and channel of the test case; the broken variant (the mean without the sample's own estimate,
 // BdptBroken::kSplitMean, 9/8 too bright) must be caught at the same level. The split mask
 // (bdpt_split_mask): the pixels left out are those where the splits find nothing, so the images are
 // bit-identical with and without it.
 #include <catch2/catch.hpp>
-#include "bdpt_support.hpp"
 #include <cstring>
+#include "bdpt_support.hpp"
 #include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/scene/intersect.hpp"
 
@@ -57,6 +57,9 @@ TEST_CASE("bdpt's caustic split: a caustic seen in a mirror agrees with path, th
   CHECK(wb.tests == 48);  // 4 x 4 blocks x 3 channels, none black
   CHECK(wb.p_min > level);
   CHECK(wx.p_min < level);  // the broken case is caught
+  // The probes pay: with 8 times fewer samples than path, bdpt's standard error is the smaller (the
+  // same s = 0 estimator without them would have about sqrt(8) times path's).
+  CHECK(se_bdpt < se_path);
 }
 
 namespace {
