@@ -104,6 +104,7 @@ std::vector<std::uint8_t> bdpt_split_mask(const Scene& scene) {
     const bool override_delta = in.material && maybe_delta(scene.materials[*in.material]);
     mark.box(override_delta ? whole[in.mesh] : special[in.mesh], in.to_world);
   }
+  // Area lights are shapes (a mesh's emitting triangles, an emitting sphere), so they are marked above.
   for (const Sphere& sp : scene.spheres)
     if (sp.light >= 0 || maybe_delta(scene.materials[sp.material])) {
       const Vec3 c(sp.center), r(float(sp.radius) * 1.0001f);
@@ -111,15 +112,6 @@ std::vector<std::uint8_t> bdpt_split_mask(const Scene& scene) {
       b.add(c - r), b.add(c + r);
       mark.box(b);
     }
-  // The area lights themselves (their shapes are among the above; this keeps the mask right if a
-  // light ever has no shape).
-  for (const Light& l : scene.lights) {
-    Box b;
-    if (l.type == Light::Type::kSphere) b.add(l.p - Vec3(l.radius * 1.0001f)), b.add(l.p + Vec3(l.radius * 1.0001f));
-    else if (l.type == Light::Type::kTriangle) b.add(l.p), b.add(l.p1), b.add(l.p2);
-    else if (l.type == Light::Type::kQuad) b.add(l.p), b.add(l.p1), b.add(l.p2), b.add(l.p3);
-    mark.box(b);
-  }
   return mark.take();
 }
 
