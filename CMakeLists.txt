@@ -92,6 +92,11 @@ endif()
 # lookups on scenes/minified-floor.json, built on request (cmake --build B --target mipmap_study).
 add_executable(mipmap_study EXCLUDE_FROM_ALL bench/mipmap_study.cpp)
 target_link_libraries(mipmap_study PRIVATE rendeq_lib)
+# The probe of scripts/bench.py rays (docs/speed.md, "Ray-rate share"): Embree's raw single-ray traversal
+# of the render's own ray mix on its own RTCScene, built on request (cmake --build B --target ray_probe),
+# never installed, not a test.
+add_executable(ray_probe EXCLUDE_FROM_ALL bench/ray_probe.cpp)
+target_link_libraries(ray_probe PRIVATE rendeq_lib)
 
 include(CTest)
 # The Python module `rendeq` (pybind11, for Debian's /usr/bin/python3; docs/python.md). Not in the
