@@ -17,6 +17,13 @@
                                         time to 5 % relative RMSE and MSE x time, path against bdpt
                                         (scripts/bench_bdpt.py; docs/bdpt.md,
                                         "Measured: path against bdpt")
+  scripts/bench.py rays    [--runs 5] [--scene scenes/cornell-box.json]  rendeq's rays/s against Embree's
+                                        raw traversal of the same ray mix (bench/ray_probe.cpp), the share
+                                        (scripts/bench_rays.py; docs/speed.md, "Ray-rate share")
+  scripts/bench.py cycles  [--spp 64,512] [--seeds 2]  rendeq against Blender Cycles on the Cornell box:
+                                        MSE x render time, equal-error speed-up, mean-value agreement check
+                                        (scripts/bench_cycles.py, scripts/cycles_cornell.py; needs `blender`,
+                                        not in install-deps.sh: apt-get install blender)
 
 Every mode runs `--bin` (default build/rendeq).
 
@@ -398,11 +405,13 @@ def sampling(args):
 
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh", "instances", "textures", "bdpt"])
+ap.add_argument("what", choices=["speed", "effects", "mpi", "sampling", "mesh", "instances", "textures", "bdpt",
+                               "rays", "cycles"])
 ap.add_argument("--runs", type=int, default=5)
-ap.add_argument("--spp", type=int, default=64)
+ap.add_argument("--spp", default=None, help="samples per pixel (default 64; cycles: a list, default 64,512)")
 ap.add_argument("--bin", default=BIN, help="the rendeq binary (default: build/rendeq)")
-ap.add_argument("--seeds", type=int, default=5, help="sampling: seeds per sampler at --spp")
+ap.add_argument("--seeds", type=int, default=None, help="sampling: seeds per sampler at --spp (default 5); cycles: "
+                "seeds per renderer and spp (default 2)")
 ap.add_argument("--max-spp", type=int, default=2048, help="sampling: top of the 16, 32, ... sweep")
 ap.add_argument("--sweep-samplers", default="", help="sampling: the samplers of the sweep (default: all of --samplers)")
 ap.add_argument("--budget", type=float, default=14,
@@ -410,7 +419,12 @@ ap.add_argument("--budget", type=float, default=14,
 ap.add_argument("--samplers", default="independent,sobol,sobol+adaptive",
                 help="sampling: the variants, independent,sobol first; sobol+adaptive adds --adaptive")
 ap.add_argument("--triangles", default="2", help="mesh: comma-separated sizes in millions of triangles")
-ap.add_argument("--probe", default="", help="mesh: the probe binary (default: built next to --bin)")
+ap.add_argument("--probe", default="", help="mesh, rays: the probe binary (default: built next to --bin)")
+ap.add_argument("--scene", default=os.path.join(ROOT, "scenes", "cornell-box.json"), help="rays, cycles: the scene")
+ap.add_argument("--threads", type=int, default=2, help="rays, cycles: render threads")
+ap.add_argument("--probe-spp", type=int, default=8, help="rays: samples per pixel of the probe's stored rays")
+ap.add_argument("--blender", default="blender", help="cycles: the Blender binary")
+ap.add_argument("--check-spp", type=int, default=256, help="cycles: spp of the 128x128 mean-value agreement check")
 ap.add_argument("--scenes", default="cornell-box,cornell-box-spheres",
                 help="sampling: comma-separated scene names (scenes/NAME.json, reference/NAME.exr) or paths")
 ap.add_argument("--variants", default="path,bdpt", help="bdpt: INTEGRATOR[@BINARY],... (the first is the baseline)")
@@ -419,12 +433,26 @@ ap.add_argument("--target", type=float, default=0.05, help="bdpt: the relative R
 ap.add_argument("--ref-dir", default="", help="bdpt: the references' directory (default: reference/), e.g. new ones not yet committed")
 a = ap.parse_args()
 BIN = os.path.abspath(a.bin)
+if a.what == "cycles":
+    a.spp = [int(x) for x in (a.spp or "64,512").split(",")]
+    a.seeds = 2 if a.seeds is None else a.seeds
+else:
+    a.spp = int(a.spp or 64)
+    a.seeds = 5 if a.seeds is None else a.seeds
 if a.what == "sampling" and (a.seeds < 1 or a.max_spp < 16):
     ap.error("--seeds must be at least 1 and --max-spp at least 16")
 if a.what in ("mesh", "instances"):
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import bench_mesh
     (bench_mesh.mesh if a.what == "mesh" else bench_mesh.instances)(a, BIN)
+elif a.what in ("rays", "cycles"):
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    if a.what == "rays":
+        import bench_rays
+        bench_rays.rays(a, sys.modules[__name__], BIN)
+    else:
+        import bench_cycles
+        bench_cycles.cycles(a, sys.modules[__name__], BIN)
 elif a.what == "bdpt":
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import bench_bdpt
