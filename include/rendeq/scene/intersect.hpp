@@ -83,28 +83,27 @@ inline Vec3 interpolation_error(const Vec3& a, const Vec3& b, const Vec3& c) {
 // True if anything lies on the segment o + t d, t in (0, tmax).
 bool occluded(const Scene& s, const Vec3& o, const Vec3& d, float tmax);
 
-// The next float above / below v, by stepping its bit pattern [pbrt-v4, sec. 6.8.2, NextFloatUp].
-inline float next_float_up(float v) {
-  if (std::isinf(v) && v > 0.f) return v;
-  if (v == -0.f) v = 0.f;
+// v moved by one float towards +inf (dir > 0) or -inf (dir < 0), by stepping its bit pattern: the
+// magnitude grows by one ulp when v has dir's sign and shrinks otherwise, +-0 becomes the smallest
+// subnormal of dir's sign, an infinity moving outwards stays [pbrt-v4, sec. 6.8.2, NextFloatUp/Down].
+inline float next_float_towards(float v, bool up) {
+  if (v == 0.f) return up ? 0x1p-149f : -0x1p-149f;
+  const bool outwards = (v > 0.f) == up;
+  if (outwards && std::isinf(v)) return v;
   std::uint32_t u;
   std::memcpy(&u, &v, 4);
-  u = v >= 0.f ? u + 1 : u - 1;
+  u = outwards ? u + 1u : u - 1u;
   std::memcpy(&v, &u, 4);
   return v;
 }
-inline float next_float_down(float v) { return -next_float_up(-v); }
 
 // Moves p out of its error box, to the side of the surface that w points to [pbrt-v4, sec. 6.8.6].
 inline Vec3 offset_ray_origin(const Vec3& p, const Vec3& p_err, const Vec3& ng, const Vec3& w) {
-  float d = glm::dot(glm::abs(ng), p_err);
-  Vec3 offset = d * ng;
-  if (glm::dot(w, ng) < 0.f) offset = -offset;
+  const float d = glm::dot(glm::abs(ng), p_err);
+  const Vec3 offset = glm::dot(w, ng) < 0.f ? -d * ng : d * ng;
   Vec3 po = p + offset;
-  for (int i = 0; i < 3; ++i) {
-    if (offset[i] > 0.f) po[i] = next_float_up(po[i]);
-    else if (offset[i] < 0.f) po[i] = next_float_down(po[i]);
-  }
+  for (int i = 0; i < 3; ++i)
+    if (offset[i] > 0.f || offset[i] < 0.f) po[i] = next_float_towards(po[i], offset[i] > 0.f);
   return po;
 }
 
