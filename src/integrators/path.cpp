@@ -166,7 +166,8 @@ class PathTracer {
     if (flags == kNone) return false;
     if constexpr (kNee)
       if (flags & (kDiffuse | kGlossy)) next_event(b, hit, sp, rng);
-    const BsdfSample bs = b.sample(sp.wo_local, rng.get(kDimLobe), rng.get2(kDimBsdfU));
+    const float u_lobe = reads_lobe_number<B>() ? rng.get(kDimLobe) : 0.f;
+    const BsdfSample bs = b.sample(sp.wo_local, u_lobe, rng.get2(kDimBsdfU));
     if (!bs) return false;
     const Vec3 wi = sp.frame.to_world(bs.wi);
     if (!consistent_side(sp, wi, bs.wi.z)) return false;  // would leave through the geometric surface

@@ -51,6 +51,14 @@ struct BsdfEval {
   float pdf = 0.f;
 };
 
+// Whether B::sample reads its lobe number u_lobe. A BSDF of one lobe says so with
+// `static constexpr bool kOneLobe = true;` and the integrators draw no lobe number for it (the other
+// numbers have fixed slots, so the image is the same).
+template <class B> constexpr bool reads_lobe_number() {
+  if constexpr (requires { B::kOneLobe; }) return !B::kOneLobe;
+  else return true;
+}
+
 struct BsdfSample {
   Vec3 wi{0.f};
   Color weight{0.f};  // f * cos / pdf (for a delta lobe: the reflectance)

@@ -8,6 +8,7 @@ namespace rendeq {
 
 struct Lambert {
   static constexpr std::string_view kName = "lambert";
+  static constexpr bool kOneLobe = true;  // sample() ignores u_lobe (bsdf/common.hpp, reads_lobe_number)
   static constexpr std::array<ParamSpec, 1> kParams{{
       {"albedo", ParamKind::kColor, 0.5f, "diffuse reflectance in [0,1] per channel"}}};
 

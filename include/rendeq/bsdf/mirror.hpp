@@ -8,6 +8,7 @@ namespace rendeq {
 
 struct Mirror {
   static constexpr std::string_view kName = "mirror";
+  static constexpr bool kOneLobe = true;  // sample() ignores u_lobe (bsdf/common.hpp, reads_lobe_number)
   static constexpr std::array<ParamSpec, 1> kParams{{
       {"reflectance", ParamKind::kColor, 1.f, "mirror reflectance in [0,1] per channel"}}};
   // Exponent a mirror becomes in the classic local model (docs/local-models.md).
