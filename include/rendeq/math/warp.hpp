@@ -4,19 +4,23 @@
 
 namespace rendeq::warp {
 
-// Cosine-weighted hemisphere via Malley's method on a concentric disk [pbrt-v4, sec. A.5.3].
+// (cos x, sin x) for |x| <= pi/4 by the single-precision minimax polynomials of the Cephes library
+// [Moshier, Cephes Math Library, sinf.c / cosf.c]: within 2 ulp there, no call, the same bits on every CPU.
+inline Vec2 cos_sin_quarter(float x) {
+  const float z = x * x;
+  const float s = ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * x + x;
+  const float c = (((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z) - 0.5f * z + 1.f;
+  return Vec2(c, s);
+}
+
+// Cosine-weighted hemisphere via Malley's method on a concentric disk [pbrt-v4, sec. A.5.3]; the
+// angle pi/2 - x of the second wedge as (sin x, cos x).
 inline Vec2 concentric_disk(Vec2 u) {
   Vec2 o = 2.f * u - Vec2(1.f);
   if (o.x == 0.f && o.y == 0.f) return Vec2(0.f);
-  float r, theta;
-  if (std::fabs(o.x) > std::fabs(o.y)) {
-    r = o.x;
-    theta = (kPi / 4.f) * (o.y / o.x);
-  } else {
-    r = o.y;
-    theta = kPi / 2.f - (kPi / 4.f) * (o.x / o.y);
-  }
-  return r * Vec2(std::cos(theta), std::sin(theta));
+  if (std::fabs(o.x) > std::fabs(o.y)) return o.x * cos_sin_quarter((kPi / 4.f) * (o.y / o.x));
+  const Vec2 cs = cos_sin_quarter((kPi / 4.f) * (o.x / o.y));
+  return o.y * Vec2(cs.y, cs.x);
 }
 inline Vec3 cosine_hemisphere(Vec2 u) {
   Vec2 d = concentric_disk(u);
