@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include "cli/commands.hpp"
@@ -29,6 +30,7 @@ struct Found {
   std::string images_js = "{";
   std::vector<std::string> exrs, compares, tables, pngs;
   std::vector<std::string> warnings, unused;
+  std::set<std::string> files;  // canonical paths of the regular files under DIR: all the report may read
 };
 
 std::string read_file(const std::string& path) {
@@ -48,6 +50,7 @@ void scan(const ReportArgs& a, Found& f) {
   std::error_code ec;
   for (const fs::path& p : files) {
     if (fs::exists(a.out) && fs::equivalent(p, a.out, ec)) continue;
+    f.files.insert(fs::weakly_canonical(p).string());
     const std::string ext = p.extension().string(), name = p.filename().string(), s = p.string();
     if (ext == ".exr") f.exrs.push_back(s);
     else if (ext == ".json") f.compares.push_back(s);  // checked below: compare metrics or not
@@ -82,7 +85,7 @@ std::string images_section(Found& f) {
     const std::string id = "i" + std::to_string(f.image_ids.size());
     f.image_ids[fs::weakly_canonical(path).string()] = id;
     f.images_js += (f.images_js.size() > 1 ? ",\n" : "\n") + id + ": {name: " +
-                   nlohmann::json(utf8_or_escaped(fs::path(path).filename().string())).dump() +
+                   report::script_string(fs::path(path).filename().string()) +
                    ", w: " + std::to_string(img.width) + ", h: " + std::to_string(img.height) + ", data: \"" +
                    report::half_base64(img) + "\"}";
     const std::string parent = fs::path(path).parent_path().string();
@@ -97,11 +100,15 @@ std::string images_section(Found& f) {
   return html;
 }
 
-// A path named in a compare JSON: as given (relative to where compare ran), else beside the JSON.
-std::string locate(const std::string& named, const std::string& json_path) {
+// A path named in a compare JSON: as given (relative to where compare ran), else beside the JSON; only
+// a file found under DIR (a JSON may name any file: "/etc/passwd" is not read), else "".
+std::string locate(const Found& f, const std::string& named, const std::string& json_path) {
   std::error_code ec;
-  for (const fs::path& p : {fs::path(named), fs::path(json_path).parent_path() / fs::path(named).filename()})
-    if (fs::is_regular_file(p, ec)) return fs::weakly_canonical(p).string();
+  for (const fs::path& p : {fs::path(named), fs::path(json_path).parent_path() / fs::path(named).filename()}) {
+    if (named.empty() || !fs::is_regular_file(p, ec)) continue;
+    const std::string c = fs::weakly_canonical(p, ec).string();
+    if (!ec && f.files.count(c)) return c;
+  }
   return "";
 }
 
@@ -123,10 +130,16 @@ std::string metrics_table(const nlohmann::json& js) {
   return t + "</table>\n";
 }
 
-// One comparison: the swipe/flip between the image and its reference, the metrics, the error map.
+// One comparison: the swipe/flip between the image and its reference, the metrics, the error map. What
+// can throw (a value of the wrong type: nlohmann::json::exception) comes before any change to `f`.
 std::string comparison(Found& f, const std::string& json_path, const nlohmann::json& js) {
-  const std::string a = locate(js.value("image", ""), json_path), b = locate(js.value("reference", ""), json_path);
-  std::string html = "<h3>" + escape(js.value("image", "?")) + " against " + escape(js.value("reference", "?")) +
+  const std::string table = metrics_table(js), image = js.value("image", ""), ref = js.value("reference", "");
+  const bool has_heatmap = js.contains("heatmap") && js["heatmap"].is_object();
+  const std::string heatmap = has_heatmap ? js["heatmap"].value("file", "") : "";
+  const std::string heatmap_error = has_heatmap ? js["heatmap"].value("error", "") : "";
+  const double heatmap_max = has_heatmap ? js["heatmap"].value("max", 0.0) : 0.0;
+  const std::string a = locate(f, image, json_path), b = locate(f, ref, json_path);
+  std::string html = "<h3>" + escape(image.empty() ? "?" : image) + " against " + escape(ref.empty() ? "?" : ref) +
                      "</h3>\n<div class=\"grid\">\n";
   if (f.image_ids.count(a) && f.image_ids.count(b))
     html += "<figure class=\"wide swipe\" data-a=\"" + f.image_ids[a] + "\" data-b=\"" + f.image_ids[b] +
@@ -135,19 +148,27 @@ std::string comparison(Found& f, const std::string& json_path, const nlohmann::j
             "</button><button data-mode=\"swipe\">swipe</button><figcaption class=\"shown\"></figcaption></figure>\n";
   else
     f.warnings.push_back(json_path + ": its images are not among the EXRs shown: metrics only");
-  if (js.contains("heatmap") && js["heatmap"].is_object()) {
-    const std::string h = locate(js["heatmap"].value("file", ""), json_path);
-    if (!h.empty()) {
+  if (has_heatmap) {
+    const std::string h = locate(f, heatmap, json_path);
+    std::string uri;
+    try {
+      uri = h.empty() ? "" : report::png_data_uri(h);
+    } catch (const IoError& e) {
+      f.warnings.push_back(json_path + ": its heat map " + e.what() + " (not shown)");
+    }
+    if (h.empty())
+      f.warnings.push_back(json_path + ": its heat map '" + heatmap + "' is not a file under the report's directory (not shown)");
+    if (!uri.empty()) {
       char scale[64];
-      std::snprintf(scale, sizeof scale, "%.6g", js["heatmap"].value("max", 0.0));
-      html += "<figure><img alt=\"error map\" src=\"" + report::png_data_uri(h) + "\"><figcaption>error map: " +
-              escape(js["heatmap"].value("error", "")) + ", colour bar from 0 to " + scale + "</figcaption></figure>\n";
+      std::snprintf(scale, sizeof scale, "%.6g", heatmap_max);
+      html += "<figure><img alt=\"error map\" src=\"" + uri + "\"><figcaption>error map: " +
+              escape(heatmap_error) + ", colour bar from 0 to " + scale + "</figcaption></figure>\n";
       f.pngs.erase(std::remove_if(f.pngs.begin(), f.pngs.end(), [&](const std::string& p) {
                      return fs::weakly_canonical(p).string() == h;
                    }), f.pngs.end());
     }
   }
-  return html + "</div>\n" + metrics_table(js);
+  return html + "</div>\n" + table;
 }
 
 std::string comparisons_section(Found& f) {
@@ -160,8 +181,17 @@ std::string comparisons_section(Found& f) {
       f.warnings.push_back(path + ": not JSON (" + e.what() + ")");
       continue;
     }
-    if (js.is_object() && js.contains("overall") && js.contains("image")) html += comparison(f, path, js);
-    else f.unused.push_back(path);  // stats of a render, converge's summary, ...: shown elsewhere or not
+    if (!js.is_object() || !js.contains("overall") || !js.contains("image")) {
+      f.unused.push_back(path);  // stats of a render, converge's summary, ...: shown elsewhere or not
+      continue;
+    }
+    try {
+      html += comparison(f, path, js);
+    } catch (const nlohmann::json::exception& e) {
+      std::string what = e.what();  // "[json.exception.type_error.302] type must be number, but is string"
+      if (what.rfind("[json.exception.", 0) == 0 && what.find("] ") != std::string::npos) what = what.substr(what.find("] ") + 2);
+      f.warnings.push_back(path + ": not a compare JSON as rendeq writes it (" + what + "): skipped");
+    }
   }
   return html.empty() ? "" : "<section><h2>Comparisons</h2>\n" + html + "</section>\n";
 }

@@ -2,6 +2,7 @@
 #include <Imath/half.h>
 #include <fstream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include "rendeq/io/output.hpp"
 
 namespace rendeq::cli::report {
@@ -55,7 +56,25 @@ std::string png_data_uri(const std::string& path) {
   std::ostringstream ss;
   ss << f.rdbuf();
   if (!f) throw IoError(path + ": cannot be read");
+  // The PNG signature [PNG (Third Edition), W3C 2025, sec. 5.2]: nothing else is embedded as an image.
+  static const std::string kSignature = "\x89PNG\r\n\x1a\n";
+  if (ss.str().compare(0, kSignature.size(), kSignature) != 0) throw IoError(path + ": is not a PNG file");
   return "data:image/png;base64," + base64(ss.str());
+}
+
+std::string script_string(const std::string& s) {
+  // JSON is JavaScript; inside <script> the HTML parser ends the element at "</script" and treats "<!--"
+  // specially [HTML Living Standard, sec. 4.12.1.3, "Restrictions for contents of script elements"]:
+  // '<', '>' and '&' as \u escapes cannot form either.
+  const std::string j = nlohmann::json(utf8_or_escaped(s)).dump();
+  std::string out;
+  for (char c : j) {
+    if (c == '<') out += "\\u003c";
+    else if (c == '>') out += "\\u003e";
+    else if (c == '&') out += "\\u0026";
+    else out += c;
+  }
+  return out;
 }
 
 namespace {

@@ -10,9 +10,12 @@ namespace rendeq::cli::report {
 
 std::string escape(const std::string& s);  // HTML text and attribute values (UTF-8 checked)
 std::string base64(const std::string& bytes);
+// `s` as a JSON string literal safe inside <script>: '<', '>', '&' written as \u003c, \u003e, \u0026.
+std::string script_string(const std::string& s);
 // The linear image as IEEE half floats, little-endian, RGB per pixel, row 0 at the top, base64.
 std::string half_base64(const Image& img);
-// A PNG file as a data: URI; throws IoError naming the file if it cannot be read.
+// A PNG file as a data: URI; throws IoError naming the file if it cannot be read or does not start with
+// the PNG signature.
 std::string png_data_uri(const std::string& path);
 // A markdown text of paragraphs and pipe tables (ladder.md, convergence.md) as HTML.
 std::string markdown_tables(const std::string& md);
