@@ -15,6 +15,7 @@
 #include <cstring>
 #include "exr_stream.hpp"
 #include "rendeq/io/output.hpp"
+#include "rendeq/scene/input.hpp"
 
 namespace rendeq {
 
@@ -44,6 +45,11 @@ void write_exr(const std::string& path, const std::vector<ExrLayer>& layers,
 }
 
 Image read_exr(const std::string& path, const std::string& prefix, std::map<std::string, std::string>* attributes) {
+  try {
+    check_input_file(path);  // a FIFO blocked Imf::InputFile's open() forever
+  } catch (const InputFileError& e) {
+    throw IoError(path + ": cannot open the image: it " + e.what());
+  }
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();

@@ -10,6 +10,7 @@
 #include <map>
 #include "rendeq/io/output.hpp"
 #include "exr_stream.hpp"
+#include "rendeq/scene/input.hpp"
 
 namespace rendeq {
 
@@ -75,6 +76,11 @@ void write_partial(const std::string& path, const Film& film, const PartialInfo&
 }
 
 Film read_partial(const std::string& path, PartialInfo& info) {
+  try {
+    check_input_file(path);  // a FIFO blocked Imf::InputFile's open() forever
+  } catch (const InputFileError& e) {
+    throw IoError(path + ": cannot open the partial render: it " + e.what());
+  }
   try {
     Imf::InputFile file(path.c_str());
     const Imf::Header& hd = file.header();

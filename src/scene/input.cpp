@@ -46,6 +46,12 @@ struct Fd {
 
 }  // namespace
 
+void check_input_file(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) throw InputFileError(errno_problem(errno));
+  if (std::string p = type_problem(st.st_mode); !p.empty()) throw InputFileError(p);
+}
+
 InputFile::InputFile(const std::string& path, std::uint64_t max_bytes, const char* kind) : max_(max_bytes), kind_(kind) {
   // stat() first: a FIFO or a device is never opened (opening a FIFO blocks until a writer comes).
   struct stat st;

@@ -30,6 +30,11 @@ inline constexpr std::uint64_t kMaxObjBytes = 8ull << 30;     // 8 GiB
 // Throws InputFileError.
 std::string read_input_file(const std::string& path, std::uint64_t max_bytes, const char* kind);
 
+// Throws InputFileError unless `path` names a regular file, checked with stat() (never opened, so a
+// FIFO does not block): for readers that open the file by name themselves (OpenEXR's
+// Imf::InputFile for partial renders, checkpoints and compared images; Assimp's IOSystem).
+void check_input_file(const std::string& path);
+
 // The same file read in pieces, with the same checks (an OBJ streams to its parser without ever being
 // whole in memory). Throws InputFileError.
 class InputFile {
