@@ -24,6 +24,7 @@ namespace {
 
 struct ConvergeArgs {
   std::string scene, ref, out_dir, estimators = "bsdf,nee,mis", samplers = "sobol", resolution;
+  std::vector<std::string> allow_paths;
   std::string integrators = "path";  // path: the --estimators; bdpt, lighttrace: one series each
   double max_time = 20.0;
   double ref_error = 0.005;
@@ -247,6 +248,7 @@ std::vector<ConvergencePoint> local_points(const ConvergeArgs& a, const Scene& s
 int run(const ConvergeArgs& a) {
   LoadOptions lo;
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
+  lo.allow_paths = a.allow_paths;
   const std::vector<std::string> names = parse_list(a.estimators, "--estimators", parse_estimator);
   const std::vector<std::string> samplers = parse_list(a.samplers, "--samplers", parse_sampler);
   const std::vector<std::string> integrators = parse_list(a.integrators, "--integrators", parse_integrator);
@@ -301,6 +303,7 @@ Command add_converge_command(CLI::App& app) {
   auto a = std::make_shared<ConvergeArgs>();
   auto* c = app.add_subcommand("converge", "error against time for each estimator and sampler (CSV, Markdown table, plot)");
   c->add_option("scene", a->scene, "scene file (JSON)")->required();
+  add_allow_path_option(c, a->allow_paths);
   c->add_option("-o,--output", a->out_dir, "output directory")->required();
   c->add_option("--ref", a->ref, "reference EXR (default: reference/NAME.exr, else a cached high-spp render)");
   c->add_option("--estimators", a->estimators, "comma-separated: bsdf, nee, mis");

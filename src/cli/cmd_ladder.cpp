@@ -25,6 +25,7 @@ namespace {
 
 struct LadderArgs {
   std::string scene, ref, out_dir, resolution, ref_integrator = "auto";
+  std::vector<std::string> allow_paths;
   int spp = 64, ref_spp = 1024, threads = 0;
   std::uint64_t seed = 0;
   float exposure = 0.f;
@@ -49,6 +50,7 @@ std::vector<std::string> ladder_outputs(const fs::path& dir, bool have_ref) {
 std::unique_ptr<Scene> load_ladder_scene(const LadderArgs& a, const fs::path& dir) {
   LoadOptions lo;
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
+  lo.allow_paths = a.allow_paths;
   fs::create_directories(dir);
   const std::vector<std::string> outputs = ladder_outputs(dir, !a.ref.empty());
   check_outputs(outputs, {a.scene, a.ref});
@@ -195,6 +197,7 @@ Command add_ladder_command(CLI::App& app) {
   auto a = std::make_shared<LadderArgs>();
   auto* c = app.add_subcommand("ladder", "the effect ladder: local models up to full global illumination");
   c->add_option("scene", a->scene, "scene file (JSON)")->required();
+  add_allow_path_option(c, a->allow_paths);
   c->add_option("-o,--output", a->out_dir, "output directory")->required();
   c->add_option("--ref", a->ref, "reference EXR (default: a path-traced render at --ref-spp)");
   c->add_option("--spp", a->spp, "samples per pixel of every rung")->check(CLI::Range(1, 1 << 20));

@@ -139,6 +139,7 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
 std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   LoadOptions lo;
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
+  lo.allow_paths = a.allow_paths;
   if (lo.resolution && std::uint64_t(lo.resolution->first) * std::uint64_t(lo.resolution->second) > kMaxPixels)
     throw CLI::ValidationError("--resolution", a.resolution + " is more than the limit of 2^28 pixels");
   if (a.adaptive && (!a.samples.empty() || !a.checkpoint.empty() || !a.resume.empty()))
@@ -239,6 +240,7 @@ Command add_render_command(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
   auto* c = app.add_subcommand("render", "render a scene to a linear HDR EXR");
   c->add_option("scene", a->scene, "scene file (JSON)")->required();
+  add_allow_path_option(c, a->allow_paths);
   c->add_option("-o,--output", a->out, "output EXR (linear float RGB)");
   c->add_option("--spp", a->spp, "samples per pixel (with --time/--target-error: the most)")
       ->check(CLI::Range(1, 1 << 24))

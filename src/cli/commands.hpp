@@ -24,6 +24,9 @@ SampleShare* mpi_share();
 // "WxH" for --resolution, each side a whole number in [1, 65536] written in decimal digits only (no
 // sign or spaces; overflow detected); throws CLI::ValidationError naming the option and the value.
 std::pair<int, int> parse_resolution(const std::string& s);
+// --allow-path DIR (repeatable) on a command that loads a scene: directories besides the scene's own
+// that it may read files from (docs/scene-format.md, "Files a scene reads").
+void add_allow_path_option(CLI::App* c, std::vector<std::string>& dirs);
 // Prints each warning as "rendeq: warning: ..." on stderr (escaped; docs/robustness.md, "Warnings").
 void print_warnings(const std::vector<std::string>& warnings);
 // Is every pixel of the image 0 (a render that saw no light)?

@@ -33,6 +33,11 @@ std::pair<int, int> parse_resolution(const std::string& s) {
   return {w, h};
 }
 
+void add_allow_path_option(CLI::App* c, std::vector<std::string>& dirs) {
+  c->add_option("--allow-path", dirs, "a directory (besides the scene's) whose files the scene may read; repeatable")
+      ->check(CLI::ExistingDirectory);
+}
+
 void print_warnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::fprintf(stderr, "rendeq: warning: %s\n", rendeq::printable(w).c_str());
 }

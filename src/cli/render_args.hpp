@@ -26,6 +26,7 @@ struct RenderArgs {
   std::string samples;  // "A:B": a partial render of sample indices [A, B)
   std::string effects, kernel = "planned";
   bool explain = false, debug_nan = false;
+  std::vector<std::string> allow_paths;  // --allow-path (docs/scene-format.md, "Files a scene reads")
   std::string checkpoint, resume;  // docs/accuracy.md, "Checkpoints and resume"
   std::string texture_filter = "auto";  // docs/textures.md, "Mip-mapping"
   double checkpoint_every = 300;

@@ -25,13 +25,18 @@ LoadOptions load_options(std::optional<std::pair<int, int>> resolution) {
   return lo;
 }
 
-SceneHandle load_file(const std::string& path, std::optional<std::pair<int, int>> resolution) {
-  return {std::shared_ptr<Scene>(load_scene(path, load_options(resolution))), path};
+SceneHandle load_file(const std::string& path, std::optional<std::pair<int, int>> resolution,
+                      const std::vector<std::string>& allow_paths) {
+  LoadOptions lo = load_options(resolution);
+  lo.allow_paths = allow_paths;  // docs/scene-format.md, "Files a scene reads"
+  return {std::shared_ptr<Scene>(load_scene(path, lo)), path};
 }
 
 SceneHandle load_text(const std::string& text, const std::string& name,
-                      std::optional<std::pair<int, int>> resolution) {
-  return {std::shared_ptr<Scene>(load_scene_from_string(text, name, load_options(resolution))), name};
+                      std::optional<std::pair<int, int>> resolution, const std::vector<std::string>& allow_paths) {
+  LoadOptions lo = load_options(resolution);
+  lo.allow_paths = allow_paths;
+  return {std::shared_ptr<Scene>(load_scene_from_string(text, name, lo)), name};
 }
 
 py::dict read_exr_file(const std::string& path, const std::string& prefix) {
@@ -137,8 +142,10 @@ PYBIND11_MODULE(_rendeq, m) {
       .def_property_readonly("warnings", [](const SceneHandle& s) { return s.scene->warnings; })
       .def_property_readonly("inputs", [](const SceneHandle& s) { return s.scene->inputs; })
       .def_readonly("name", &SceneHandle::name);
-  m.def("load_file", &load_file, py::arg("path"), py::arg("resolution") = py::none());
-  m.def("load_text", &load_text, py::arg("text"), py::arg("name"), py::arg("resolution") = py::none());
+  m.def("load_file", &load_file, py::arg("path"), py::arg("resolution") = py::none(),
+        py::arg("allow_paths") = std::vector<std::string>{});
+  m.def("load_text", &load_text, py::arg("text"), py::arg("name"), py::arg("resolution") = py::none(),
+        py::arg("allow_paths") = std::vector<std::string>{});
   py::class_<RenderOptions>(m, "RenderOptions")
       .def(py::init<>())
       .def_readwrite("integrator", &RenderOptions::integrator)

@@ -33,7 +33,7 @@ std::shared_ptr<const AlphaMask> Loader::parse_alpha(const Node& v) {
     v.expect_object({"texture", "scale", "wrap"});
     Texture t;
     const std::string rel = v.require("texture").string();
-    const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+    const fs::path p = input_path(v["texture"], rel, "image");
     if (v.has("wrap")) {
       const std::string w = v["wrap"].string();
       if (w != "repeat" && w != "clamp") v["wrap"].error(unknown_type("wrap mode", w, {"repeat", "clamp"}));

@@ -11,7 +11,7 @@ Color Loader::parse_environment_map(const Node& l) {
   Node f = l["file"];
   const std::string rel = f.string();
   if (rel.empty()) f.error("the environment map's file name is empty");
-  const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+  const fs::path p = input_path(f, rel, "environment map");
   double scale = 1.0;
   if (l.has("scale")) scale = l["scale"].number_in(0.0, kMaxEmission, "scale");
   const glm::dmat3 R = l.has("rotate") ? parse_rotation(l["rotate"]) : glm::dmat3(1.0);

@@ -4,6 +4,7 @@
 // (materials, shapes, lights, camera), mesh_shape and obj_text (OBJ and MTL), input (file reading).
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include "fail.hpp"
 #include "json_node.hpp"
 #include "rendeq/scene/input.hpp"
@@ -33,13 +34,25 @@ void parse_bvh_options(const Node& r, BvhOptions& bvh) {
 
 }  // namespace
 
+fs::path detail::Loader::input_path(const Node& n, const std::string& rel, const std::string& what) const {
+  const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+  if (std::string pr = roots.problem(p); !pr.empty()) n.error(what + " '" + p.string() + "' " + pr);
+  return p;
+}
+
 std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std::string& path, const LoadOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const detail::json root = detail::parse_scene_json(text, path);
   auto scene = std::make_unique<Scene>();
   scene->path = path;
   scene->inputs.push_back(path);
-  Loader ld{path, fs::path(path).parent_path(), *scene, {}, {}};
+  std::optional<InputRoots> roots;
+  try {
+    roots.emplace(path, opt.allow_paths);
+  } catch (const InputFileError& e) {
+    detail::fail_plain(path, e.what());
+  }
+  Loader ld{path, fs::path(path).parent_path(), *scene, *roots, {}, {}};
   Node r{root, "", path};
   if (!root.is_object()) r.error("a scene is a JSON object");
   r.expect_object({"camera", "materials", "shapes", "lights", "local", "bvh_quality", "compact_bvh", "comment"});

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstring>
 #include <unordered_map>
+#include "assimp_io.hpp"
 #include "fail.hpp"
 
 namespace rendeq::detail {
@@ -167,17 +168,20 @@ std::string missing_uv_reason(const fs::path& p) {
   return "rendeq reads texture coordinates from OBJ (vt), PLY (s, t) and glTF (TEXCOORD_0) meshes";
 }
 
-Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t material, std::vector<std::string>& inputs,
-                      std::vector<std::string>& warnings) {
+Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t material, const InputRoots& roots,
+                      std::vector<std::string>& inputs, std::vector<std::string>& warnings) {
   const std::string file = p.string();
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) fail_plain(file, "cannot open the mesh file: it is missing or not a regular file");
   inputs.push_back(file);
   if (lower_ext(p) == ".ply") check_ply_body(file);  // src/scene/ply_check.cpp
   Assimp::Importer imp;
+  auto* io = new CheckedIOSystem(file, roots, inputs);  // the importer owns and deletes it
+  imp.SetIOHandler(io);
   AssimpLog log;
   // No post-processing flags: Assimp's steps join, split, reorder or triangulate (docs/meshes.md).
   const aiScene* sc = imp.ReadFile(file, 0);
+  if (!io->refused().empty()) fail_plain(file, "cannot read " + io->refused());
   for (const std::string& m : log.messages) {
     if (m.find("out-of-range indices") != std::string::npos)  // Assimp dropped those faces
       fail_plain(file, "faces with out-of-range vertex indices (Assimp: " + m + ")");

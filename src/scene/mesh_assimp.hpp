@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 #include "json_node.hpp"
+#include "rendeq/scene/input.hpp"
 #include "rendeq/scene/scene.hpp"
 
 namespace rendeq::detail {
@@ -20,8 +21,9 @@ std::string missing_uv_reason(const fs::path& p);
 // The file's triangles under `tr` (and glTF node transforms), in file order, every one with `material`;
 // vertex normals and texture coordinates (the first set) when every mesh has them. Bad input throws
 // SceneError naming the file and element.
-Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t material, std::vector<std::string>& inputs,
-                      std::vector<std::string>& warnings);
+// Assimp opens files only through CheckedIOSystem (assimp_io.hpp): under `roots`, regular, added to `inputs`.
+Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t material, const InputRoots& roots,
+                      std::vector<std::string>& inputs, std::vector<std::string>& warnings);
 
 // Throws SceneError if the body of PLY file `file` is shorter than its header declares (ply_check.cpp).
 void check_ply_body(const std::string& file);

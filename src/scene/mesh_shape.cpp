@@ -178,17 +178,18 @@ Mesh obj_mesh(const std::string& obj, const ObjData& data, const Transform& tr, 
 void Loader::shape_mesh(const Node& s, const Transform& tr, const std::optional<std::uint32_t>& override_mat,
                         const std::optional<Emission>& em) {
   std::string rel = s.require("file").string();
-  fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+  fs::path p = input_path(s["file"], rel, "mesh file");
   if (assimp_extension(p)) {  // PLY, STL, glTF (src/scene/mesh_assimp.cpp)
     if (s.has("renormalize")) s["renormalize"].error("'renormalize' applies to an OBJ's MTL materials");
-    Mesh mesh = read_assimp_mesh(p, tr, override_mat ? *override_mat : default_material(), scene.inputs, scene.warnings);
+    Mesh mesh = read_assimp_mesh(p, tr, override_mat ? *override_mat : default_material(), roots, scene.inputs,
+                                 scene.warnings);
     mesh.name = rel;
     if (mesh.idx.empty()) s["file"].error("mesh file '" + p.string() + "' has no faces");
     return add_mesh(std::move(mesh), {em}, s);
   }
   detail::ObjData data;
   try {
-    data = detail::parse_obj(p, scene.inputs);
+    data = detail::parse_obj(p, roots, scene.inputs);
   } catch (const InputFileError& e) {
     s["file"].error("mesh file '" + p.string() + "' " + e.what());
   }

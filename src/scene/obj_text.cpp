@@ -27,9 +27,9 @@ namespace {
 // now. tinyobjloader never opens a file itself. Thread-safe (the check runs on a worker).
 class MtlTexts : public tinyobj::MaterialReader {
  public:
-  MtlTexts(const fs::path& obj, std::vector<std::string>& inputs, std::vector<std::string>& warnings,
-           std::vector<MtlTextureLine>& textures)
-      : obj_(obj), inputs_(inputs), warnings_(warnings), textures_(textures) {}
+  MtlTexts(const fs::path& obj, const InputRoots& roots, std::vector<std::string>& inputs,
+           std::vector<std::string>& warnings, std::vector<MtlTextureLine>& textures)
+      : obj_(obj), roots_(roots), inputs_(inputs), warnings_(warnings), textures_(textures) {}
   // The MTLs the checked lines name (from the check's worker): the first error is kept, not thrown,
   // since the OBJ's own errors come first.
   void add_named(const fs::path& p) { add_or_keep(p, named_error); }
@@ -63,6 +63,7 @@ class MtlTexts : public tinyobj::MaterialReader {
   const std::string& add(const fs::path& p) {
     auto it = texts_.find(p.string());
     if (it != texts_.end()) return it->second;
+    if (std::string pr = roots_.problem(p); !pr.empty()) fail(obj_.string(), "mtllib", "material file '" + p.string() + "' " + pr);
     inputs_.push_back(p.string());
     std::string text;
     try {
@@ -75,6 +76,7 @@ class MtlTexts : public tinyobj::MaterialReader {
   }
 
   fs::path obj_;
+  const InputRoots& roots_;
   std::vector<std::string>& inputs_;
   std::vector<std::string>& warnings_;
   std::vector<MtlTextureLine>& textures_;
@@ -182,12 +184,12 @@ class CheckedObj : public std::streambuf {
 
 }  // namespace
 
-ObjData parse_obj(const fs::path& p, std::vector<std::string>& inputs) {
+ObjData parse_obj(const fs::path& p, const InputRoots& roots, std::vector<std::string>& inputs) {
   const std::string obj = p.string();
   InputFile file(obj, kMaxObjBytes, "an OBJ file");  // InputFileError: the caller names the shape
   inputs.push_back(obj);
   ObjData d;
-  MtlTexts mtls(p, inputs, d.mtl_warnings, d.mtl_textures);
+  MtlTexts mtls(p, roots, inputs, d.mtl_warnings, d.mtl_textures);
   CheckedObj in(file, ObjChecker(obj), mtls);
   // As tinyobj::ObjReader::ParseFromFile with its default config (triangulate, vertex colours), but
   // from the checked stream and the MTL texts read here.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include "mtl_text.hpp"
+#include "rendeq/scene/input.hpp"
 
 namespace rendeq::detail {
 
@@ -22,8 +23,9 @@ struct ObjData {
 };
 
 // Reads, checks and parses the OBJ file `obj` in one streaming pass, and the MTL files it names (resolved
-// against its directory), appending `obj` and every MTL to `inputs`. Throws SceneError, or
+// against its directory; one outside `roots` is refused), appending `obj` and every MTL to `inputs`.
+// Throws SceneError, or
 // InputFileError when `obj` itself cannot be read.
-ObjData parse_obj(const std::filesystem::path& obj, std::vector<std::string>& inputs);
+ObjData parse_obj(const std::filesystem::path& obj, const InputRoots& roots, std::vector<std::string>& inputs);
 
 }  // namespace rendeq::detail

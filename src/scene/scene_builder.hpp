@@ -9,6 +9,7 @@
 #include <string>
 #include "json_node.hpp"
 #include "mtl_text.hpp"
+#include "rendeq/scene/input.hpp"
 #include "rendeq/scene/lights.hpp"
 #include "rendeq/scene/scene.hpp"
 
@@ -20,7 +21,11 @@ struct Loader {
   std::string file;
   fs::path base;
   Scene& scene;
+  const InputRoots& roots;  // where the scene may read files (docs/scene-format.md, "Files a scene reads")
   std::map<std::string, std::uint32_t> material_ids;
+  // `rel` (the value of node `n`) resolved against the scene's directory; refused at `n`, naming the
+  // file as "<what> 'PATH'", if it lies outside the roots (loader.cpp).
+  fs::path input_path(const Node& n, const std::string& rel, const std::string& what) const;
 
   std::uint32_t add_material(const std::string& name, Bsdf b) { return add_material(name, Material{"", std::move(b), nullptr, nullptr}); }
   std::uint32_t add_material(const std::string& name, Material m) {

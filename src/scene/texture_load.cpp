@@ -127,7 +127,7 @@ Texture Loader::parse_texture(const Node& v) {
   } else {
     v.expect_object({"texture", "scale", "wrap", "encoding", "factor"});
     const std::string rel = v.require("texture").string();
-    const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+    const fs::path p = input_path(v["texture"], rel, "image");
     bool srgb = true;
     if (v.has("encoding")) {
       const std::string e = v["encoding"].string();
@@ -268,6 +268,7 @@ Material Loader::mtl_material(const std::string& type, const Params& p, const Mt
       for (const auto& o : ignored)
         scene.warnings.push_back(printable(where + ": 'map_d' option '" + o + "' is ignored (rendeq reads -s and -clamp)"));
       if (!img.is_absolute()) img = fs::path(l.file).parent_path() / img;
+      if (std::string pr = roots.problem(img); !pr.empty()) err("image '" + img.string() + "' " + pr);
       t.image = alpha_image(img, err);
       t.source = img.string();
       alpha = std::make_shared<AlphaMask>();
@@ -286,6 +287,7 @@ Material Loader::mtl_material(const std::string& type, const Params& p, const Mt
       scene.warnings.push_back(printable(where + ": '" + l.key + "' option '" + o + "' is ignored (rendeq reads -s and -clamp)"));
     fs::path img(l.args[fi]);
     if (!img.is_absolute()) img = fs::path(l.file).parent_path() / img;
+    if (std::string pr = roots.problem(img); !pr.empty()) err("image '" + img.string() + "' " + pr);
     // MTL: the map's value is multiplied by the constant [Wavefront MTL specification, map_Kd]; a
     // black (absent) constant is taken as 1. map_Ns holds data, not colour: read linear.
     const Color c = l.key == "map_Kd" ? v.Kd : l.key == "map_Ks" ? v.Ks : Color(v.Ns);

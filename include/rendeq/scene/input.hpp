@@ -3,6 +3,7 @@
 // without hanging on a FIFO or reading a device forever, echoing input text in messages without control
 // bytes, and a bounded "did you mean" suggester.
 #include <cstdint>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -51,6 +52,23 @@ class InputFile {
   int fd_ = -1;
   std::uint64_t size_ = 0, got_ = 0, max_;
   const char* kind_;
+};
+
+// The directories a scene may read files from (docs/scene-format.md, "Files a scene reads"): the scene
+// file's own directory and the allowed paths (--allow-path, allow_paths=), all canonical (symlinks
+// resolved). A file is allowed if its canonical path lies under one of them, so neither "../x", an
+// absolute path nor a symlink leads out of them.
+class InputRoots {
+ public:
+  // `scene` is the scene file's path ("" or a bare name: the current directory). Throws InputFileError
+  // ("allowed path 'X' does not exist (...)") for an allowed path that cannot be resolved.
+  InputRoots(const std::string& scene, const std::vector<std::string>& allowed);
+  // "" if `p` may be read; else the predicate of "FILE ...": "is outside the scene's directory '/a'
+  // (a scene reads only files under its directory; allow another with --allow-path)".
+  std::string problem(const std::filesystem::path& p) const;
+
+ private:
+  std::vector<std::filesystem::path> roots_;  // [0] the scene's directory
 };
 
 // `s` with every control byte (< 0x20, 0x7f) and every byte that is not part of valid UTF-8 written

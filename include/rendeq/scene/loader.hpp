@@ -4,6 +4,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 #include "rendeq/scene/scene.hpp"
 
 namespace rendeq {
@@ -23,6 +24,9 @@ inline constexpr double kMaxEmission = 1e30;
 struct LoadOptions {
   std::optional<std::pair<int, int>> resolution;  // overrides the camera's
   bool commit = true;                             // build the Embree scene
+  // Directories the scene may read files from besides its own (--allow-path; docs/scene-format.md,
+  // "Files a scene reads"): any other file it names is refused.
+  std::vector<std::string> allow_paths;
 };
 
 std::unique_ptr<Scene> load_scene(const std::string& path, const LoadOptions& opt = {});

@@ -77,6 +77,8 @@ def converge(scene, output=None, ref=None, estimators=None, integrators=None, sa
         args += [flag, str(v)]
     if not local:
         args.append("--no-local")
+    for d in getattr(scene, "allow_paths", ()):  # a Scene loaded with allow_paths (docs/scene-format.md)
+        args += ["--allow-path", os.path.abspath(d)]
     with tempfile.TemporaryDirectory(prefix="rendeq-converge-") as tmp:
         out = os.path.abspath(os.fspath(output)) if output is not None else os.path.join(tmp, "study")
         p = subprocess.run(args + ["-o", out], cwd=cwd, capture_output=True, text=True)

@@ -43,15 +43,18 @@ _OPTIONS = ("integrator", "estimator", "sampler", "texture_filter", "spp", "seed
 def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimator="mis", time=0.0,
            target_error=0.0, max_depth=-1, threads=0, adaptive=False, effects="", kernel="planned",
            lighting=None, shading=None, ambient=None, tessellation=None, classic_specular=None,
-           debug_nan=False, texture_filter="auto", progress=None):
+           debug_nan=False, texture_filter="auto", progress=None, allow_paths=None):
     """Renders `scene` (a Scene or a scene file's path). The options are `rendeq render`'s
     (docs/rendering.md): spp (default 16; the most with time/target_error), seed, integrator
     ("path", "direct", "local"), sampler ("sobol", "independent"), texture_filter ("auto",
     "bilinear", "trilinear"), ...; the local models take
     lighting, shading, ambient, tessellation, classic_specular. `progress(spp, seconds)` is called
-    after each pass; what it raises stops the render. The GIL is released while rendering."""
+    after each pass; what it raises stops the render. The GIL is released while rendering.
+    `allow_paths`: for a scene given by its path, as load()'s."""
     if not isinstance(scene, Scene):
-        scene = load(scene)
+        scene = load(scene, allow_paths=allow_paths)
+    elif allow_paths is not None:
+        raise ValueError("render: allow_paths applies to a scene given by its path (load() takes it for a Scene)")
     opts = _rendeq.RenderOptions()
     given = locals()
     for name in _OPTIONS:

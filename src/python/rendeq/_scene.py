@@ -19,10 +19,11 @@ class Scene:
     """A loaded scene. `data` is the scene's JSON (edit it, or `camera`, `materials`, `lights`,
     `shapes`); the next render loads the edited scene with the same checks and messages as a file."""
 
-    def __init__(self, data, name, handle, resolution=None):
+    def __init__(self, data, name, handle, resolution=None, allow_paths=()):
         self.data = data
         self.name = name  # what the loader's messages name; relative mesh paths resolve beside it
         self.resolution = resolution
+        self.allow_paths = list(allow_paths)  # directories besides name's that the scene may read
         self._handle = handle
         self._loaded_text = self._text()
         self._warn(handle.warnings)
@@ -38,7 +39,7 @@ class Scene:
         """The loader's scene of the current `data` (reloaded, and so checked, if it changed)."""
         text = self._text()
         if text != self._loaded_text:
-            self._handle = _rendeq.load_text(text, self.name, self.resolution)
+            self._handle = _rendeq.load_text(text, self.name, self.resolution, self.allow_paths)
             self._loaded_text = text
             self._warn(self._handle.warnings)
         return self._handle
@@ -59,21 +60,31 @@ class RenderWarning(UserWarning):
     """What rendeq ignores or cannot do (docs/robustness.md, "Warnings"), also in result.stats."""
 
 
-def load(path, resolution=None):
+def _allowed(allow_paths):
+    if isinstance(allow_paths, (str, bytes, os.PathLike)):
+        allow_paths = [allow_paths]
+    return [os.fspath(p) for p in (allow_paths or ())]
+
+
+def load(path, resolution=None, allow_paths=None):
     """Loads a scene file (JSON, with OBJ/MTL meshes) as `rendeq render` does; raises SceneError with
-    the loader's message ("FILE: PLACE: PROBLEM"). `resolution`: (width, height) instead of the camera's."""
+    the loader's message ("FILE: PLACE: PROBLEM"). `resolution`: (width, height) instead of the camera's.
+    `allow_paths`: directories besides the scene's own whose files it may read (`--allow-path`)."""
     path = os.fspath(path)
     res = tuple(resolution) if resolution is not None else None
-    handle = _rendeq.load_file(path, res)
+    allowed = _allowed(allow_paths)
+    handle = _rendeq.load_file(path, res, allowed)
     with open(path, encoding="utf-8") as f:  # the loader has read and checked it already
         data = json.load(f)
-    return Scene(data, path, handle, res)
+    return Scene(data, path, handle, res, allowed)
 
 
-def load_dict(data, name="<dict>", resolution=None):
+def load_dict(data, name="<dict>", resolution=None, allow_paths=None):
     """Loads a scene from its JSON as Python dicts and lists (copied). `name` stands for the file in
-    messages, and relative mesh paths resolve against its directory."""
+    messages, and relative mesh paths resolve against its directory, the only one (with `allow_paths`)
+    whose files the scene may read."""
     data = copy.deepcopy(data)
     res = tuple(resolution) if resolution is not None else None
+    allowed = _allowed(allow_paths)
     text = json.dumps(data, sort_keys=True, default=_plain)
-    return Scene(data, os.fspath(name), _rendeq.load_text(text, os.fspath(name), res), res)
+    return Scene(data, os.fspath(name), _rendeq.load_text(text, os.fspath(name), res, allowed), res, allowed)
