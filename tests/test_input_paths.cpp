@@ -117,6 +117,15 @@ TEST_CASE("input paths: glTF buffers outside the scene's directory are refused b
   t.write("scene/up.gltf", gltf("../../../../../../../../../../outside/tri.bin"));
   expect_parts(load_error(mesh_scene("up.gltf"), s), {"up.gltf: cannot read '", kOutside});
   CHECK(load_error(mesh_scene("out.gltf"), s, {t.path("outside")}) == "");
+  // Inside: loads, and the buffer is one of the scene's inputs (the render key hashes them).
+  t.write("scene/tri.bin", triangle_bin(1));
+  t.write("scene/in.gltf", gltf("tri.bin"));
+  LoadOptions lo;
+  lo.commit = false;
+  auto scene = load_scene_from_string(mesh_scene("in.gltf"), s, lo);
+  const auto& in = scene->inputs;
+  CHECK(std::count_if(in.begin(), in.end(), [](const std::string& f) { return f.find("tri.bin") != std::string::npos; }) == 1);
+  CHECK(std::count_if(in.begin(), in.end(), [](const std::string& f) { return f.find("in.gltf") != std::string::npos; }) == 1);
 }
 
 TEST_CASE("input paths: every shipped scene reads only files under its directory", "[input-paths]") {
@@ -177,4 +186,25 @@ TEST_CASE("input paths CLI: --allow-path, and a FIFO as glTF buffer", "[input-pa
   INFO(f.err);
   CHECK(f.rc == 2);
   CHECK(f.err.find("fifo.bin': it is not a regular file (a FIFO)") != std::string::npos);
+}
+
+TEST_CASE("input paths CLI: a glTF buffer changed between two parts is another scene", "[input-paths]") {
+  Dirs t;
+  const std::string s = t.write("scene/s.json", "{" + kCamera + R"(, "shapes": [{"type": "mesh", "file": "m.gltf"}],
+    "lights": [{"type": "point", "position": [0, 0, 2], "intensity": 1}]})");
+  t.write("scene/m.gltf", gltf("tri.bin"));
+  t.write("scene/tri.bin", triangle_bin(1));
+  const std::string base = "render " + s + " -q --spp 4 ";
+  REQUIRE(rendeq_cli(base + "--samples 0:2 -o " + t.path("a.exr")).rc == 0);
+  REQUIRE(rendeq_cli(base + "--checkpoint " + t.path("ck.exr") + " -o " + t.path("c.exr")).rc == 0);
+  t.write("scene/tri.bin", triangle_bin(0.5f));  // the same glTF, other geometry
+  REQUIRE(rendeq_cli(base + "--samples 2:4 -o " + t.path("b.exr")).rc == 0);
+  Run m = rendeq_cli("merge " + t.path("a.exr") + " " + t.path("b.exr") + " -o " + t.path("m.exr"));
+  INFO(m.err);
+  CHECK(m.rc == 2);
+  CHECK(m.err.find("was rendered from a different scene or with different settings") != std::string::npos);
+  Run r = rendeq_cli("render " + s + " -q --spp 8 --resume " + t.path("ck.exr") + " -o " + t.path("r.exr"));
+  INFO(r.err);
+  CHECK(r.rc == 2);
+  CHECK(r.err.find("a checkpoint of another render") != std::string::npos);
 }

@@ -44,6 +44,7 @@ Assimp::IOStream* CheckedIOSystem::Open(const char* file, const char* mode) {
     if (refused_.empty()) refused_ = "'" + std::string(file) + "': it " + pr;
     return nullptr;
   }
+  if (seen_.insert(canonical_name(file)).second) inputs_.push_back(file);
   return DefaultIOSystem::Open(file, mode);
 }
 
