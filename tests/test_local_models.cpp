@@ -112,9 +112,11 @@ TEST_CASE("local diffuse equals the unshadowed direct path tracer with interpola
         obj << "f " << a << "//" << a << " " << d << "//" << d << " " << c << "//" << c << "\n";
       }
   }
-  auto s = scene_from(camera_json() + R"(, "materials": {"w": {"type": "lambert", "albedo": 0.75}},
-    "shapes": [{"type": "mesh", "file": ")" + (dir / "bump.obj").string() + R"(", "material": "w"}],
-    "lights": [{"type": "point", "position": [1, 3, 2], "intensity": 10}])");
+  // The scene is named in the OBJ's directory: a scene reads only files under its own
+  // (docs/scene-format.md, "Files a scene reads").
+  auto s = load_scene_from_string("{" + camera_json() + R"(, "materials": {"w": {"type": "lambert", "albedo": 0.75}},
+    "shapes": [{"type": "mesh", "file": "bump.obj", "material": "w"}],
+    "lights": [{"type": "point", "position": [1, 3, 2], "intensity": 10}]})", (dir / "scene.json").string());
   REQUIRE(!s->meshes[0].n.empty());
   RenderSettings st;
   st.integrator = IntegratorKind::kDirect;
