@@ -11,7 +11,7 @@ using namespace rendeq::lighttest;
 
 namespace {
 
-bool spherical_mode(const Light& l, const Vec3& p) { return spherical::use_solid_angle(light_solid_angle(l, p)); }
+bool spherical_mode(const Light& l, const Vec3& p) { return sampled_solid_angle(l, p) > 0.0; }
 bool facing(const Light& l, const Vec3& p) {
   return l.two_sided || glm::dot(DVec3(p) - DVec3(l.p), DVec3(l.n)) > 0.0;
 }
@@ -114,15 +114,15 @@ TEST_CASE("broken light samplers are caught", "[lights][broken]") {
   const double level = bsdftest::sidak_level(kAlpha, statistical_cases(1.0).size() * 3);
   const std::vector<Variant> variants = {
       {"fallback without d^2/cos", fallback_without_jacobian,
-       {"triangle far", "rectangle far", "triangle touching", "rectangle touching"}, "mass"},
+       {"triangle far", "rectangle far", "triangle distant", "rectangle distant", "triangle touching", "rectangle touching"}, "mass"},
       {"fallback without 1/cos", fallback_without_cosine,
-       {"triangle far", "rectangle far", "triangle touching", "rectangle touching"}, "mass"},
+       {"triangle far", "rectangle far", "triangle distant", "rectangle distant", "triangle touching", "rectangle touching"}, "mass"},
       {"light_pdf ignores the fallback", pdf_ignores_fallback,
-       {"triangle far", "rectangle far", "triangle touching", "rectangle touching"}, "pdf"},
+       {"triangle far", "rectangle far", "triangle distant", "rectangle distant", "triangle touching", "rectangle touching"}, "pdf"},
       {"triangle arc uniform in angle", triangle_arc_by_angle,
-       {"triangle near", "triangle oblique", "triangle grazing", "triangle behind"}, "chi2"},
+       {"triangle near", "triangle oblique", "triangle behind"}, "chi2"},
       {"rectangle height linear", rectangle_height_linear,
-       {"rectangle near", "rectangle oblique", "rectangle grazing", "rectangle behind"}, "chi2"},
+       {"rectangle near", "rectangle oblique", "rectangle behind"}, "chi2"},
   };
   std::uint64_t seed = 1000;
   for (const Variant& v : variants)

@@ -37,20 +37,38 @@ TEST_CASE("light samplers: chi-square, mass and pdf consistency, near to far, gr
     }
 }
 
-TEST_CASE("light samplers: the fallback rule is the solid angle's, in both sampler and pdf", "[lights]") {
-  // The cases cover both branches: solid-angle sampling and the area fallback on either side.
-  int spherical = 0, small = 0, huge = 0;
+TEST_CASE("light samplers: the rule (solid angle where it pays, area elsewhere) is the same in sampler and pdf", "[lights]") {
+  // The cases cover every branch: solid-angle sampling, area sampling by the cheap rule (the light
+  // looks small: first-order solid angle below kSolidAngleRule), and the exact solid angle's own
+  // fallback above kMaxSolidAngle.
+  int spherical = 0, by_rule = 0, small = 0, huge = 0;
   for (const Case& c : statistical_cases(1.0)) {
-    double omega = light_solid_angle(c.light, c.p_ref);
-    (omega < spherical::kMinSolidAngle ? small : omega > spherical::kMaxSolidAngle ? huge : spherical) += 1;
-    if (c.name.find("far") != std::string::npos) CHECK(omega < spherical::kMinSolidAngle);
+    const double omega = light_solid_angle(c.light, c.p_ref);
+    INFO(c.name << ": omega " << omega << ", first order " << approx_solid_angle(c.light, c.p_ref));
+    if (!solid_angle_pays(c.light, c.p_ref)) ++by_rule;
+    else (omega < spherical::kMinSolidAngle ? small : omega > spherical::kMaxSolidAngle ? huge : spherical) += 1;
+    CHECK((sampled_solid_angle(c.light, c.p_ref) > 0.0) == (solid_angle_pays(c.light, c.p_ref) && spherical::use_solid_angle(omega)));
+    if (c.name.find("far") != std::string::npos || c.name.find("distant") != std::string::npos)
+      CHECK_FALSE(solid_angle_pays(c.light, c.p_ref));
     if (c.name.find("touching") != std::string::npos) CHECK(omega > spherical::kMaxSolidAngle);
-    if (c.name.find("near") != std::string::npos || c.name.find("distant") != std::string::npos)
-      CHECK(spherical::use_solid_angle(omega));
+    if (c.name.find("near") != std::string::npos) CHECK(sampled_solid_angle(c.light, c.p_ref) > 0.0);
   }
-  CHECK(small == 2);
+  CHECK(spherical >= 4);
+  CHECK(by_rule >= 4);
   CHECK(huge == 2);
-  CHECK(spherical == 10);
+  CHECK(small == 0);  // a light that small in solid angle is below the rule too
+  // The first-order solid angle is the exact one in the far field.
+  Light far = quad_light({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+  for (double d : {1e2, 1e3, 1e4})
+    CHECK(approx_solid_angle(far, Vec3(0.5f, 0.5f, float(d))) == Approx(light_solid_angle(far, Vec3(0.5f, 0.5f, float(d)))).epsilon(1e-3));
+  // Below the rule light_pdf is the area density d^2 / (A |cos|) (here A = 1, cos = 1 at the centre).
+  {
+    Scene s;
+    s.lights.push_back(far);
+    const Vec3 p(0.5f, 0.5f, 10.f);
+    REQUIRE_FALSE(solid_angle_pays(far, p));
+    CHECK(light_pdf(s, 0, p, Vec3(0, 0, -1), 10.f, far.n) == Approx(100.f).epsilon(1e-6));
+  }
   // In the solid-angle branch the pdf is 1/omega whatever the direction.
   Light q = quad_light({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
   Scene s;

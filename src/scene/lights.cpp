@@ -70,10 +70,10 @@ bool finish_planar(const Light& l, const Vec3& p_ref, const Vec3& p, const Vec3&
 
 bool sample_triangle_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSample& ls) {
   if (!faces(l, p_ref)) return false;
-  TriangleView v = view_triangle(l, p_ref);
   float b0, b1, b2;
   double omega = 0.0;
-  if (spherical::use_solid_angle(v.omega)) {
+  TriangleView v;
+  if (solid_angle_pays(l, p_ref) && spherical::use_solid_angle((v = view_triangle(l, p_ref)).omega)) {
     spherical::Triangle st;
     if (!spherical::make_triangle(v.a, v.b, v.c, v.triple, v.omega, st)) return false;
     Vec2 b = barycentrics_along(v, spherical::sample_triangle(st, u));
@@ -90,9 +90,9 @@ bool sample_triangle_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSampl
 
 bool sample_quad_light(const Light& l, const Vec3& p_ref, Vec2 u, LightSample& ls) {
   if (!faces(l, p_ref)) return false;
-  spherical::Rectangle r = view_quad(l, p_ref);
-  double a = u.x, b = u.y, omega = spherical::solid_angle(r);
-  if (spherical::use_solid_angle(omega)) {
+  double a = u.x, b = u.y, omega = 0.0;
+  spherical::Rectangle r;
+  if (solid_angle_pays(l, p_ref) && spherical::use_solid_angle(omega = spherical::solid_angle(r = view_quad(l, p_ref)))) {
     spherical::make_rectangle(r, omega);
     spherical::DVec2 xy = spherical::sample_rectangle(r, u);
     a = std::clamp((xy.x - r.x0) / l.lx, 0.0, 1.0);
@@ -200,8 +200,8 @@ float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float
     case Light::Type::kQuad: {
       // The sampler's rule, decided at p_ref alone: uniform in solid angle, or by area.
       if (!faces(l, p_ref)) return 0.f;
-      double omega = light_solid_angle(l, p_ref);
-      if (spherical::use_solid_angle(omega)) return float(1.0 / omega);
+      const double omega = sampled_solid_angle(l, p_ref);
+      if (omega > 0.0) return float(1.0 / omega);
       return area_to_solid_angle(1.f / l.area, dist, glm::dot(n_light, wi));
     }
     case Light::Type::kSphere: {
@@ -218,6 +218,43 @@ float light_pdf(const Scene& s, int li, const Vec3& p_ref, const Vec3& wi, float
 Color environment_radiance(const Scene& s, const Vec3& w) {
   if (s.environment < 0) return Color(0.f);
   return s.environment_map ? s.environment_map->radiance(w) : s.lights[s.environment].value;
+}
+
+namespace {
+// The centroid c of a triangle or quad light and the square of its radius about c (the largest
+// distance to a corner).
+Vec3 planar_centroid(const Light& l, float& r2) {
+  if (l.type == Light::Type::kQuad) {
+    const Vec3 diag = l.p2 - l.p;
+    r2 = 0.25f * glm::dot(diag, diag);
+    return l.p + 0.5f * diag;
+  }
+  const Vec3 c = (l.p + l.p1 + l.p2) * (1.f / 3.f);
+  const Vec3 a = l.p - c, b = l.p1 - c, e = l.p2 - c;
+  r2 = std::max(glm::dot(a, a), std::max(glm::dot(b, b), glm::dot(e, e)));
+  return c;
+}
+}  // namespace
+
+float approx_solid_angle(const Light& l, const Vec3& p_ref) {
+  float r2;
+  const Vec3 d = planar_centroid(l, r2) - p_ref;
+  const float d2 = glm::dot(d, d);
+  return l.area * std::fabs(glm::dot(l.n, d)) / (d2 * std::sqrt(d2));
+}
+
+bool solid_angle_pays(const Light& l, const Vec3& p_ref) {
+  float r2;
+  const Vec3 d = planar_centroid(l, r2) - p_ref;
+  const float d2 = glm::dot(d, d);
+  if (!(d2 >= kNearRadii * kNearRadii * r2)) return true;  // near: parts of the light are close
+  return !(l.area * std::fabs(glm::dot(l.n, d)) < kSolidAngleRule * d2 * std::sqrt(d2));
+}
+
+double sampled_solid_angle(const Light& l, const Vec3& p_ref) {
+  if (!solid_angle_pays(l, p_ref)) return 0.0;
+  const double omega = light_solid_angle(l, p_ref);
+  return spherical::use_solid_angle(omega) ? omega : 0.0;
 }
 
 double light_solid_angle(const Light& l, const Vec3& p_ref) {

@@ -34,9 +34,24 @@ bool make_triangle_light(const Vec3& a, const Vec3& b, const Vec3& c, const Emis
 inline constexpr double kRectangleTol = 1e-5;
 bool make_quad_light(const Vec3 (&v)[4], const Emission& em, Light& l);
 
-// The solid angle (sr) a triangle or quad light subtends at p_ref; sample_light and light_pdf sample
-// it uniformly when spherical::use_solid_angle() holds for it, and by area otherwise.
+// The solid angle (sr) a triangle or quad light subtends at p_ref.
 double light_solid_angle(const Light& l, const Vec3& p_ref);
+
+// Where sampling a triangle or quad light uniformly in solid angle pays (docs/path-tracer.md, "Light
+// sampling"), by a rule of a few float operations: the point is near the light (closer to its
+// centroid c than kNearRadii times the light's radius about c), or the light's first-order solid
+// angle A |cos theta_c| / d_c^2 [Veach 1997, eq. 8.10] is at least kSolidAngleRule. Elsewhere the
+// light looks small and every point of it is at least d_c / 2 away, so area sampling's density
+// d^2 / (A |cos|) varies little and boundedly over it, and the exact warps cost more than the variance
+// they save (measured: docs/path-tracer.md). The near test keeps points beside a light, where
+// its first-order solid angle is small but area sampling has 1/d^2 spikes, on solid angle.
+inline constexpr float kSolidAngleRule = 0.1f;
+inline constexpr float kNearRadii = 2.f;
+float approx_solid_angle(const Light& l, const Vec3& p_ref);
+bool solid_angle_pays(const Light& l, const Vec3& p_ref);
+// The rule of sample_light and light_pdf at p_ref: the solid angle when the light is sampled
+// uniformly in it (solid_angle_pays, and spherical::use_solid_angle of the exact one), else 0 (by area).
+double sampled_solid_angle(const Light& l, const Vec3& p_ref);
 
 // The centroid of a triangle or quad light.
 DVec3 light_centroid(const Light& l);
