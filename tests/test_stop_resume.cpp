@@ -15,6 +15,7 @@
 #include <thread>
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/partial.hpp"
+#include "cli_process.hpp"
 #include "cli_support.hpp"
 
 using namespace rendeq;
@@ -32,58 +33,6 @@ struct Dir : TempDir {
   explicit Dir(const std::string& tag) : TempDir("stop-" + tag) {}
   std::string operator/(const std::string& n) const { return path(n); }
 };
-
-// A rendeq process with stderr in a file; SIGINT ignored if asked (as for a background job).
-struct Proc {
-  pid_t pid = -1;
-  std::string err_file;
-  Proc(const std::vector<std::string>& args, const std::string& err, bool ignore_int = false) : err_file(err) {
-    std::vector<std::string> all{kBin};
-    all.insert(all.end(), args.begin(), args.end());
-    // The child runs in the directory of its stderr file (the test's own temporary directory), so what
-    // a command writes beside it (converge's .cache/references) stays there. Made before fork: the
-    // child only calls async-signal-safe functions.
-    const std::string cwd = std::filesystem::path(err).parent_path().string();
-    std::vector<char*> argv;
-    for (auto& s : all) argv.push_back(const_cast<char*>(s.c_str()));
-    argv.push_back(nullptr);
-    pid = fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      if (ignore_int) signal(SIGINT, SIG_IGN);
-      int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 2);
-      dup2(fd, 1);
-      if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
-      execv(kBin.c_str(), argv.data());
-      _exit(127);
-    }
-  }
-  // Exit code (128 + signal if killed by one); -1 if it was still running after `timeout` s (then killed).
-  int wait(double timeout) {
-    auto t0 = Clock::now();
-    int status = 0;
-    while (waitpid(pid, &status, WNOHANG) == 0) {
-      if (std::chrono::duration<double>(Clock::now() - t0).count() > timeout) {
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        return -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  std::string err() const { return read_text(err_file); }
-};
-
-void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
-
-// Waits (at most 60 s) until `path` exists: a checkpoint written after the first pass, so that a
-// signal sent then does not fall into the first pass (which it would cut, writing nothing).
-void wait_for(const std::string& path) {
-  auto t0 = Clock::now();
-  while (!fs::exists(path) && std::chrono::duration<double>(Clock::now() - t0).count() < 60) sleep_s(0.02);
-}
 
 std::map<std::string, std::string> exr_attrs(const std::string& path, Image* img = nullptr) {
   std::map<std::string, std::string> attrs;

@@ -1,5 +1,6 @@
 #include "cli/signals.hpp"
 #include <signal.h>
+#include <time.h>
 #include <unistd.h>
 #include "rendeq/io/output.hpp"
 
@@ -8,21 +9,37 @@ namespace rendeq::cli {
 namespace {
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_signal{0};
+std::atomic<long long> g_first_ns{0};  // when the first signal came (CLOCK_MONOTONIC)
+std::atomic<bool> g_told{false};       // the "already stopping" message was printed
+static_assert(std::atomic<long long>::is_always_lock_free);
 struct sigaction g_old_int, g_old_term;
 bool g_int_installed = false, g_term_installed = false;
 
-// Only async-signal-safe calls here [POSIX.1-2017, sec. 2.4.3]: atomics, write, unlink, _exit.
+// Signals within this time of the first are the same request: timeout(1) signals the child, then
+// its whole process group; a key held down repeats Ctrl-C.
+constexpr long long kSameRequestNs = 1000000000;
+
+long long now_ns() {
+  struct timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (long long)t.tv_sec * 1000000000 + t.tv_nsec;
+}
+
+// Only async-signal-safe calls here [POSIX.1-2017, sec. 2.4.3]: atomics, clock_gettime, write, _exit.
+// The first signal asks for a stop after the current pass and the render so far to be written; a
+// later one never cancels that (it only says so, once): SIGKILL is the only way to lose the work.
 extern "C" void on_stop_signal(int sig) {
   int expected = 0;
   if (g_signal.compare_exchange_strong(expected, sig)) {
+    g_first_ns.store(now_ns());
     g_stop.store(true);
     return;
   }
-  static const char msg[] = "\nrendeq: second signal: stopping now (nothing more is written)\n";
+  if (now_ns() - g_first_ns.load() < kSameRequestNs || g_told.exchange(true)) return;
+  static const char msg[] =
+      "\nrendeq: already stopping: writing the render so far, then exiting (SIGKILL stops without writing it)\n";
   ssize_t ignored = write(2, msg, sizeof msg - 1);
   (void)ignored;
-  remove_pending_temporaries();
-  _exit(128 + sig);
 }
 
 extern "C" void on_exit_signal(int sig) {
@@ -50,6 +67,7 @@ void exit_cleanly_on_signals() {
 StopSignals::StopSignals() {
   g_stop = false;
   g_signal = 0;
+  g_told = false;
   g_int_installed = install(SIGINT, g_old_int);
   g_term_installed = install(SIGTERM, g_old_term);
 }

@@ -1,10 +1,11 @@
 #pragma once
 // SIGINT and SIGTERM during a command (docs/accuracy.md, "Stopping a render"). The first one sets the stop
 // flag: the render stops after the current pass (the first pass is cut and undone) and the command
-// writes what it has with its true sample count, then exits with 128 + the signal's number. A second
-// one exits at once with that code, removing any temporary file being written (outputs are replaced
-// atomically, so the previous ones stay intact). A signal ignored when rendeq started (SIGINT of a
-// background job) stays ignored.
+// writes what it has with its true sample count, then exits with 128 + the signal's number. Later
+// signals never cancel that write: within 1 s of the first they are the same request (timeout(1)
+// signals the child and then its process group), after it they print once that rendeq is already
+// stopping. SIGKILL is the only way to lose the work. A signal ignored when rendeq started (SIGINT of
+// a background job) stays ignored.
 #include <atomic>
 
 namespace rendeq::cli {

@@ -1,0 +1,66 @@
+// Nothing lost (issue 29): a second signal never cancels the write the first asked for. Every process
+// runs in the test's temporary directory.
+#include <catch2/catch.hpp>
+#include <sys/file.h>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include "rendeq/io/output.hpp"
+#include "rendeq/io/partial.hpp"
+#include "cli_process.hpp"
+#include "cli_support.hpp"
+
+using namespace rendeq;
+using namespace rendeq::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = RENDEQ_BINARY;
+const std::string kBox = std::string(RENDEQ_SOURCE_DIR) + "/scenes/cornell-box.json";
+
+int rendeq_cmd(const std::string& args, std::string* err = nullptr) {
+  std::string out;
+  const int rc = run_command(kBin + " " + args, &out);
+  if (err) *err = out;
+  return rc;
+}
+
+std::string attr(const std::string& exr, const std::string& key) {
+  std::map<std::string, std::string> attrs;
+  read_exr(exr, "", &attrs);
+  return attrs[key];
+}
+
+bool any_temporary(const TempDir& d) {
+  for (auto& e : fs::recursive_directory_iterator(d.dir))
+    if (e.path().extension() == ".tmp") return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("two SIGTERMs at once (timeout's, to the child then its group) still write the render",
+          "[stop][cli][issue29]") {
+  for (int gap_ms : {0, 20, 150}) {  // within the pass that ends after the first: the old rendeq exited there
+    TempDir d("twice-" + std::to_string(gap_ms));
+    Proc p({"render", kBox, "--resolution", "64x64", "--spp", "100000", "--threads", "2", "-q", "--checkpoint",
+            d.path("ck.exr"), "--checkpoint-every", "0", "-o", d.path("out.exr")},
+           d.path("err.txt"));
+    wait_for(d.path("ck.exr"));  // past the first pass
+    sleep_s(0.3);
+    kill(p.pid, SIGTERM);
+    if (gap_ms) sleep_s(gap_ms / 1000.0);
+    kill(p.pid, SIGTERM);
+    const int rc = p.wait(20);
+    INFO("gap " << gap_ms << " ms; stderr: " << p.err());
+    CHECK(rc == 143);
+    REQUIRE(fs::exists(d.path("out.exr")));
+    CHECK(attr(d.path("out.exr"), "rendeq:stop_reason") == "interrupted");
+    PartialInfo ck;
+    read_partial(d.path("ck.exr"), ck);
+    CHECK(std::to_string(ck.end) == attr(d.path("out.exr"), "rendeq:spp"));
+    CHECK(!any_temporary(d));
+  }
+}
