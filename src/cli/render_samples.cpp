@@ -74,6 +74,9 @@ void load_resume(const RenderArgs& a, const PartialInfo& want, std::uint64_t ran
   if (st.spp > 0 && ck.end > target)
     throw IoError(f + ": holds " + std::to_string(ck.end - ck.begin) + " samples per pixel, more than the " +
                   std::to_string(target - want.begin) + " asked for");
+  if (ck.width != want.width || ck.height != want.height)
+    throw IoError(f + ": holds a " + std::to_string(ck.width) + "x" + std::to_string(ck.height) + " image, this render is " +
+                  std::to_string(want.width) + "x" + std::to_string(want.height));
   st.resume = &film;
   st.resume_spp = int(ck.end - ck.begin);
 }
@@ -81,7 +84,7 @@ void load_resume(const RenderArgs& a, const PartialInfo& want, std::uint64_t ran
 PartialInfo sample_info(const RenderArgs& a, const Scene& scene, const RenderSettings& st, std::uint64_t range_end) {
   if (range_end == 0 && a.checkpoint.empty() && a.resume.empty()) return {};
   return {std::uint64_t(st.sample_begin), 0, sample_key(scene, a, st), st.seed, sampler_name(st.sampler), a.scene,
-          build_id()};
+          build_id(), scene.camera.width, scene.camera.height};
 }
 
 void write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& film, int spp) {
@@ -93,7 +96,6 @@ void write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& 
 void write_partial_render(const RenderArgs& a, const RenderSettings& st, const Scene& scene, const RenderResult& res,
                           PartialInfo info, bool interrupted) {
   info.end = info.begin + std::uint64_t(res.stats.spp);
-  info.build.clear();
   write_partial(a.out, res.film, info, {{"rendeq:command_line", command_line()}});
   auto js = stats_json(res.stats, st, scene);
   if (!a.stats.empty()) write_text(a.stats, js.dump(2) + "\n");

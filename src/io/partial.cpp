@@ -10,6 +10,7 @@
 #include <map>
 #include "rendeq/io/output.hpp"
 #include "exr_stream.hpp"
+#include "partial_check.hpp"
 
 namespace rendeq {
 
@@ -47,18 +48,22 @@ void write_partial(const std::string& path, const Film& film, const PartialInfo&
         planes[(2 * 3 + c) * 4 + l][i] = std::uint32_t(p.odd[c] >> (32 * l));
       }
   }
+  std::map<std::string, std::string> attrs{{"rendeq:partial", "1"},
+                                           {"rendeq:samples_begin", std::to_string(info.begin)},
+                                           {"rendeq:samples_end", std::to_string(info.end)},
+                                           {"rendeq:key", info.key},
+                                           {"rendeq:seed", std::to_string(info.seed)},
+                                           {"rendeq:sampler", info.sampler},
+                                           {"rendeq:scene", info.scene}};
+  if (!info.build.empty()) attrs["rendeq:build"] = info.build;
+  for (auto& [k, v] : extra) attrs[k] = v;
+  std::vector<const std::uint32_t*> words;
+  for (const auto& pl : planes) words.push_back(pl.data());
+  attrs[kChecksumKey] = partial_checksum(attrs, {0, 0, w - 1, h - 1}, words, film.size());
   write_exr_stream(path, [&](Imf::OStream& os) {
     Imf::Header header(w, h);
     header.compression() = Imf::ZIP_COMPRESSION;
-    header.insert("rendeq:partial", Imf::StringAttribute("1"));
-    header.insert("rendeq:samples_begin", Imf::StringAttribute(std::to_string(info.begin)));
-    header.insert("rendeq:samples_end", Imf::StringAttribute(std::to_string(info.end)));
-    header.insert("rendeq:key", Imf::StringAttribute(info.key));
-    header.insert("rendeq:seed", Imf::StringAttribute(std::to_string(info.seed)));
-    header.insert("rendeq:sampler", Imf::StringAttribute(info.sampler));
-    header.insert("rendeq:scene", Imf::StringAttribute(info.scene));
-    if (!info.build.empty()) header.insert("rendeq:build", Imf::StringAttribute(info.build));
-    for (auto& [k, v] : extra) header.insert(k, Imf::StringAttribute(v));
+    for (auto& [k, v] : attrs) header.insert(k, Imf::StringAttribute(v));
     Imf::FrameBuffer fb;
     for (int m = 0; m < kMoments; ++m)
       for (int c = 0; c < 3; ++c)
@@ -74,59 +79,114 @@ void write_partial(const std::string& path, const Film& film, const PartialInfo&
   });
 }
 
+namespace {
+// The window of a partial: from (0, 0), the display window, at most 65536 per side and 2^28 pixels
+// (a flipped bit in dataWindow is refused here, before any allocation).
+void check_window(const std::string& path, const Imf::Header& hd) {
+  const Imath::Box2i dw = hd.dataWindow(), disp = hd.displayWindow();
+  const long long w = (long long)dw.max.x - dw.min.x + 1, h = (long long)dw.max.y - dw.min.y + 1;
+  if (dw.min.x != 0 || dw.min.y != 0 || dw != disp || w < 1 || h < 1 || w > 65536 || h > 65536 || w * h > (1ll << 28))
+    throw IoError(path + ": its data window (" + std::to_string(dw.min.x) + ", " + std::to_string(dw.min.y) + ") - (" +
+                  std::to_string(dw.max.x) + ", " + std::to_string(dw.max.y) + ") is not its display window (" +
+                  std::to_string(disp.min.x) + ", " + std::to_string(disp.min.y) + ") - (" + std::to_string(disp.max.x) +
+                  ", " + std::to_string(disp.max.y) +
+                  ") from (0, 0), or is too big: the file is damaged or was edited");
+}
+
+// The rendeq: string attributes of the header, the checksum's input.
+std::map<std::string, std::string> rendeq_attributes(const Imf::Header& hd) {
+  std::map<std::string, std::string> attrs;
+  for (auto it = hd.begin(); it != hd.end(); ++it)
+    if (std::string(it.name()).rfind("rendeq:", 0) == 0)
+      if (auto* a = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) attrs[it.name()] = a->value();
+  return attrs;
+}
+
+PartialInfo header_info(const std::string& path, const std::map<std::string, std::string>& attrs) {
+  auto attr = [&](const char* k) -> std::string {
+    auto it = attrs.find(k);
+    if (it == attrs.end()) throw IoError(path + ": not a rendeq partial render (no '" + k + "' attribute)");
+    return it->second;
+  };
+  if (attr("rendeq:partial") != "1") throw IoError(path + ": not a rendeq partial render");
+  PartialInfo info;
+  info.begin = header_u64(path, "rendeq:samples_begin", attr("rendeq:samples_begin"));
+  info.end = header_u64(path, "rendeq:samples_end", attr("rendeq:samples_end"));
+  info.key = attr("rendeq:key");
+  info.seed = header_u64(path, "rendeq:seed", attr("rendeq:seed"));
+  info.scene = attr("rendeq:scene");
+  info.sampler = attr("rendeq:sampler");
+  info.build = attrs.count("rendeq:build") ? attrs.at("rendeq:build") : "";
+  if (!attrs.count(kChecksumKey))
+    throw IoError(path + ": has no " + kChecksumKey + " (written by an older rendeq, or edited): it cannot be checked");
+  if (info.end <= info.begin || info.end > (1ull << 24))
+    throw IoError(path + ": its sample range [" + std::to_string(info.begin) + ", " + std::to_string(info.end) +
+                  ") is empty or beyond 2^24");
+  return info;
+}
+
+Film read_sums(const std::string& path, Imf::InputFile& file, const std::map<std::string, std::string>& attrs) {
+  const Imf::Header& hd = file.header();
+  const Imath::Box2i dw = hd.dataWindow();
+  const int w = dw.max.x + 1, h = dw.max.y + 1;
+  Film film(w, h);
+  std::vector<std::vector<std::uint32_t>> planes(kPlanes, std::vector<std::uint32_t>(film.size()));
+  Imf::FrameBuffer fb;
+  for (int m = 0; m < kMoments; ++m)
+    for (int c = 0; c < 3; ++c)
+      for (int l = 0; l < 4; ++l) {
+        std::string name = limb_name(m, c, l);
+        if (!hd.channels().findChannel(name)) throw IoError(path + ": missing channel '" + name + "'");
+        char* base = reinterpret_cast<char*>(planes[(m * 3 + c) * 4 + l].data());
+        fb.insert(name, Imf::Slice(Imf::UINT, base, sizeof(std::uint32_t), sizeof(std::uint32_t) * std::size_t(w)));
+      }
+  file.setFrameBuffer(fb);
+  file.readPixels(0, dw.max.y);
+  std::vector<const std::uint32_t*> words;
+  for (const auto& pl : planes) words.push_back(pl.data());
+  if (partial_checksum(attrs, {0, 0, w - 1, h - 1}, words, film.size()) != attrs.at(kChecksumKey))
+    throw IoError(path + ": its checksum does not match its header and sums: the file is damaged or was edited");
+  for (std::size_t i = 0; i < film.size(); ++i) {
+    PixelSums& p = film.sums(i);
+    for (int c = 0; c < 3; ++c) {
+      p.s[c] = p.s2[c] = p.odd[c] = 0;
+      for (int l = 0; l < 4; ++l) {
+        p.s[c] |= u128(planes[(0 * 3 + c) * 4 + l][i]) << (32 * l);
+        p.s2[c] |= u128(planes[(1 * 3 + c) * 4 + l][i]) << (32 * l);
+        p.odd[c] |= u128(planes[(2 * 3 + c) * 4 + l][i]) << (32 * l);
+      }
+    }
+  }
+  return film;
+}
+}  // namespace
+
 Film read_partial(const std::string& path, PartialInfo& info) {
   try {
     Imf::InputFile file(path.c_str());
-    const Imf::Header& hd = file.header();
-    auto attr = [&](const char* k) -> std::string {
-      auto* a = hd.findTypedAttribute<Imf::StringAttribute>(k);
-      if (!a) throw IoError(path + ": not a rendeq partial render (no '" + k + "' attribute)");
-      return a->value();
-    };
-    if (attr("rendeq:partial") != "1") throw IoError(path + ": not a rendeq partial render");
-    info.begin = header_u64(path, "rendeq:samples_begin", attr("rendeq:samples_begin"));
-    info.end = header_u64(path, "rendeq:samples_end", attr("rendeq:samples_end"));
-    info.key = attr("rendeq:key");
-    info.seed = header_u64(path, "rendeq:seed", attr("rendeq:seed"));
-    info.scene = attr("rendeq:scene");
-    info.sampler = attr("rendeq:sampler");
-    auto* build = hd.findTypedAttribute<Imf::StringAttribute>("rendeq:build");
-    info.build = build ? build->value() : "";
-    if (info.end <= info.begin || info.end > (1ull << 24))
-      throw IoError(path + ": its sample range [" + std::to_string(info.begin) + ", " + std::to_string(info.end) +
-                    ") is empty or beyond 2^24");
-    const Imath::Box2i dw = hd.dataWindow();
-    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-    Film film(w, h);
-    std::vector<std::vector<std::uint32_t>> planes(kPlanes, std::vector<std::uint32_t>(film.size()));
-    Imf::FrameBuffer fb;
-    for (int m = 0; m < kMoments; ++m)
-      for (int c = 0; c < 3; ++c)
-        for (int l = 0; l < 4; ++l) {
-          std::string name = limb_name(m, c, l);
-          if (!hd.channels().findChannel(name)) throw IoError(path + ": missing channel '" + name + "'");
-          char* base = reinterpret_cast<char*>(planes[(m * 3 + c) * 4 + l].data()) -
-                       (std::ptrdiff_t(dw.min.x) + std::ptrdiff_t(dw.min.y) * w) * std::ptrdiff_t(sizeof(std::uint32_t));
-          fb.insert(name, Imf::Slice(Imf::UINT, base, sizeof(std::uint32_t), sizeof(std::uint32_t) * std::size_t(w)));
-        }
-    file.setFrameBuffer(fb);
-    file.readPixels(dw.min.y, dw.max.y);
-    for (std::size_t i = 0; i < film.size(); ++i) {
-      PixelSums& p = film.sums(i);
-      for (int c = 0; c < 3; ++c) {
-        p.s[c] = p.s2[c] = p.odd[c] = 0;
-        for (int l = 0; l < 4; ++l) {
-          p.s[c] |= u128(planes[(0 * 3 + c) * 4 + l][i]) << (32 * l);
-          p.s2[c] |= u128(planes[(1 * 3 + c) * 4 + l][i]) << (32 * l);
-          p.odd[c] |= u128(planes[(2 * 3 + c) * 4 + l][i]) << (32 * l);
-        }
-      }
-    }
+    const auto attrs = rendeq_attributes(file.header());
+    info = header_info(path, attrs);
+    check_window(path, file.header());
+    Film film = read_sums(path, file, attrs);
+    check_partial_sums(path, film, info.begin, info.end);
+    info.width = film.width();
+    info.height = film.height();
     return film;
   } catch (const IoError&) {
     throw;
   } catch (const std::exception& e) {
     throw IoError(path + ": cannot read partial render (" + e.what() + ")");
+  }
+}
+
+std::string partial_kind(const std::string& path) noexcept {
+  try {
+    Imf::InputFile file(path.c_str());
+    const auto attrs = rendeq_attributes(file.header());
+    if (!attrs.count("rendeq:partial")) return "";
+    return attrs.count("rendeq:checkpoint") ? "checkpoint" : "partial";
+  } catch (...) {
+    return "";
   }
 }
 
@@ -151,6 +211,11 @@ Film merge_partials(const std::vector<std::string>& paths, PartialInfo& merged) 
     if (p.info.sampler != first.info.sampler)
       throw IoError("merge: " + p.path + " was rendered with the " + p.info.sampler + " sampler, " + first.path +
                     " with the " + first.info.sampler + " sampler");
+    if (p.info.build != first.info.build || p.info.build.empty())
+      throw IoError("merge: " + p.path + " was written by " +
+                    (p.info.build.empty() ? std::string("a rendeq that records no build") : "build " + p.info.build) +
+                    (p.path == first.path ? std::string() : ", " + first.path + " by build " + first.info.build) +
+                    ": parts must come from one build of rendeq (the same executable), their samples could differ");
     if (p.info.seed != first.info.seed)
       throw IoError("merge: " + p.path + " has seed " + std::to_string(p.info.seed) + ", " + first.path + " seed " +
                     std::to_string(first.info.seed));
