@@ -1,5 +1,6 @@
-// Nothing lost (issue 29): a second signal never cancels the write the first asked for. Every process
-// runs in the test's temporary directory.
+// Nothing lost (issue 29): a second signal never cancels the write the first asked for; a checkpoint
+// that cannot be written is a warning and the render still writes its output. Every process runs in
+// the test's temporary directory.
 #include <catch2/catch.hpp>
 #include <sys/file.h>
 #include <filesystem>
@@ -63,4 +64,28 @@ TEST_CASE("two SIGTERMs at once (timeout's, to the child then its group) still w
     CHECK(std::to_string(ck.end) == attr(d.path("out.exr"), "rendeq:spp"));
     CHECK(!any_temporary(d));
   }
+}
+
+TEST_CASE("a checkpoint that cannot be written is a warning, the render goes on and writes its output",
+          "[checkpoint][cli][issue29]") {
+  TempDir d("ck-vanished");
+  fs::create_directories(d.dir / "ckdir");
+  Proc p({"render", kBox, "--resolution", "64x64", "--spp", "3000", "--threads", "2", "-q", "--checkpoint",
+          d.path("ckdir/ck.exr"), "--checkpoint-every", "0", "--stats", d.path("st.json"), "-o", d.path("out.exr")},
+         d.path("err.txt"));
+  wait_for(d.path("ckdir/ck.exr"));
+  fs::remove_all(d.dir / "ckdir");  // the checkpoint's directory vanishes (as a disk that fills up)
+  const int rc = p.wait(120);
+  const std::string err = p.err();
+  INFO("stderr: " << err);
+  CHECK(rc == 0);
+  REQUIRE(fs::exists(d.path("out.exr")));
+  CHECK(attr(d.path("out.exr"), "rendeq:spp") == "3000");
+  CHECK(err.find("rendeq: warning: " + d.path("ckdir/ck.exr") + ": cannot") != std::string::npos);
+  CHECK(err.find("the render goes on") != std::string::npos);
+  const auto js = nlohmann::json::parse(read_text(d.path("st.json")));
+  bool listed = false;
+  for (const auto& w : js["warnings"]) listed |= w.get<std::string>().find("ck.exr: cannot") != std::string::npos;
+  CHECK(listed);
+  CHECK(!any_temporary(d));
 }

@@ -205,8 +205,9 @@ int run(const RenderArgs& a) {
   const PartialInfo info = sample_info(a, *scene, st, range_end);
   Film resumed;
   if (!a.resume.empty()) load_resume(a, info, range_end, st, resumed);
+  CheckpointLog ck_log;
   if (!a.checkpoint.empty()) {
-    st.checkpoint = [&a, &info](const Film& film, int spp) { write_checkpoint(a, info, film, spp); };
+    st.checkpoint = [&](const Film& film, int spp) { write_checkpoint(a, info, film, spp, ck_log, scene->warnings); };
     st.checkpoint_every = a.checkpoint_every;
   }
 
@@ -222,12 +223,16 @@ int run(const RenderArgs& a) {
     return signals.exit_code() ? signals.exit_code() : 1;
   }
   const bool interrupted = res.stats.stop_reason == "interrupted";
-  if (!a.checkpoint.empty() && res.stats.spp > res.stats.resumed_spp) write_checkpoint(a, info, res.film, res.stats.spp);
+  bool ck_final = false;
+  if (!a.checkpoint.empty() && res.stats.spp > res.stats.resumed_spp)
+    ck_final = write_checkpoint(a, info, res.film, res.stats.spp, ck_log, scene->warnings);
+  checkpoint_summary(a, ck_log, scene->warnings);
   if (range_end > 0) write_partial_render(a, st, *scene, res, info, interrupted);
   else write_image(a, st, *scene, res, local, share);
   if (interrupted || signals.signal()) {
     std::fprintf(stderr, "interrupted: wrote %s at %d spp%s%s\n", a.out.c_str(), res.stats.spp,
-                 a.checkpoint.empty() ? "" : "; continue with --resume ", a.checkpoint.c_str());
+                 a.checkpoint.empty() ? "" : ck_final ? "; continue with --resume " : "; the checkpoint could not be written: ",
+                 a.checkpoint.c_str());
     return signals.exit_code() ? signals.exit_code() : 130;
   }
   return 0;

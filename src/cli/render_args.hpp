@@ -47,7 +47,19 @@ PartialInfo sample_info(const RenderArgs& a, const Scene& scene, const RenderSet
 // --resume: reads the checkpoint and refuses one of another render; st.resume points into `film`.
 void load_resume(const RenderArgs& a, const PartialInfo& want, std::uint64_t range_end, RenderSettings& st,
                  Film& film);
-void write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& film, int spp);
+// What became of the checkpoints of a render.
+struct CheckpointLog {
+  int failed = 0;            // writes that failed
+  int written_spp = 0;       // the samples of the last one written (0: none)
+  bool last_failed = false;  // the latest write failed
+};
+// Writes the checkpoint of `spp` samples. A write that fails (WriteError: full disk, vanished
+// directory) is not an error of the render: the first is a warning (stderr and `warnings`), the
+// others are counted; returns false.
+bool write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& film, int spp, CheckpointLog& log,
+                      std::vector<std::string>& warnings);
+// After the render: a warning with the count if more writes failed than the first warning said.
+void checkpoint_summary(const RenderArgs& a, const CheckpointLog& log, std::vector<std::string>& warnings);
 // --samples A:B: the partial file of the range really rendered, [A, A + spp), which is less than
 // asked if interrupted, and its stats.
 void write_partial_render(const RenderArgs& a, const RenderSettings& st, const Scene& scene, const RenderResult& res,

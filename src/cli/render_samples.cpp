@@ -87,10 +87,34 @@ PartialInfo sample_info(const RenderArgs& a, const Scene& scene, const RenderSet
           build_id(), scene.camera.width, scene.camera.height};
 }
 
-void write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& film, int spp) {
+bool write_checkpoint(const RenderArgs& a, const PartialInfo& info, const Film& film, int spp, CheckpointLog& log,
+                      std::vector<std::string>& warnings) {
   PartialInfo ck = info;
   ck.end = ck.begin + std::uint64_t(spp);
-  write_partial(a.checkpoint, film, ck, {{"rendeq:checkpoint", "1"}, {"rendeq:command_line", command_line()}});
+  try {
+    write_partial(a.checkpoint, film, ck, {{"rendeq:checkpoint", "1"}, {"rendeq:command_line", command_line()}});
+  } catch (const WriteError& e) {
+    // A checkpoint is insurance, not the result: the render goes on (docs/accuracy.md, "Checkpoints and resume").
+    if (log.failed++ == 0) {
+      warnings.push_back(std::string(e.what()) + "; the checkpoint at " + std::to_string(spp) +
+                         " spp is skipped, the render goes on (later failures are counted at the end)");
+      print_warnings({warnings.back()});
+    }
+    log.last_failed = true;
+    return false;
+  }
+  log.written_spp = spp;
+  log.last_failed = false;
+  return true;
+}
+
+void checkpoint_summary(const RenderArgs& a, const CheckpointLog& log, std::vector<std::string>& warnings) {
+  if (log.failed < 2) return;  // the first failure's warning said it all
+  warnings.push_back(a.checkpoint + ": " + std::to_string(log.failed) + " checkpoint write(s) failed; " +
+                     (log.written_spp > 0 ? "it holds the last one written, at " + std::to_string(log.written_spp) +
+                                                " spp" + (log.last_failed ? " (not the final one)" : "")
+                                          : std::string("none was written")));
+  print_warnings({warnings.back()});
 }
 
 void write_partial_render(const RenderArgs& a, const RenderSettings& st, const Scene& scene, const RenderResult& res,
