@@ -1,6 +1,6 @@
 // Nothing lost (issue 29): a second signal never cancels the write the first asked for; a checkpoint
-// that cannot be written is a warning and the render still writes its output. Every process runs in
-// the test's temporary directory.
+// that cannot be written is a warning and the render still writes its output; --checkpoint names an
+// .exr that is no input and no foreign file. Every process runs in the test's temporary directory.
 #include <catch2/catch.hpp>
 #include <sys/file.h>
 #include <filesystem>
@@ -88,4 +88,34 @@ TEST_CASE("a checkpoint that cannot be written is a warning, the render goes on 
   for (const auto& w : js["warnings"]) listed |= w.get<std::string>().find("ck.exr: cannot") != std::string::npos;
   CHECK(listed);
   CHECK(!any_temporary(d));
+}
+
+TEST_CASE("the checkpoint is an .exr that is no input of the run and no foreign file", "[checkpoint][cli][issue29]") {
+  TempDir d("ck-names");
+  fs::copy_file(kBox, d.dir / "box.json");
+  const std::string scene_text = read_text(d.path("box.json"));
+  const std::string base = "render " + d.path("box.json") + " --resolution 8x8 --spp 2 -q -o " + d.path("o.exr");
+  auto refused = [&](const std::string& ck, const std::string& part) {
+    std::string err;
+    const int rc = rendeq_cmd(base + " --checkpoint " + ck, &err);
+    INFO(ck << " -> " << err);
+    CHECK(rc == 2);
+    CHECK(err.find(part) != std::string::npos);
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  };
+  refused(d.path("ck.png"), "--checkpoint writes an OpenEXR");
+  CHECK(!fs::exists(d.path("ck.png")));
+  refused(d.path("box.json"), "input scene file");
+  CHECK(read_text(d.path("box.json")) == scene_text);
+  // An existing EXR that is not a checkpoint (an image, a partial render) is never replaced.
+  REQUIRE(rendeq_cmd(base) == 0);
+  fs::copy_file(d.path("o.exr"), d.path("image.exr"));
+  const std::string image = read_text(d.path("image.exr"));
+  refused(d.path("image.exr"), "not a rendeq checkpoint; rendeq does not overwrite it");
+  CHECK(read_text(d.path("image.exr")) == image);
+  REQUIRE(rendeq_cmd("render " + d.path("box.json") + " --resolution 8x8 --samples 0:2 -q -o " + d.path("part.exr")) == 0);
+  refused(d.path("part.exr"), "not a rendeq checkpoint (a partial render)");
+  // A real checkpoint is still offered to --resume.
+  REQUIRE(rendeq_cmd(base + " --checkpoint " + d.path("ck.exr")) == 0);
+  refused(d.path("ck.exr"), "continue it with --resume");
 }

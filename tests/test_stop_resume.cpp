@@ -54,10 +54,10 @@ int rendeq_cmd(const std::string& args, std::string* err = nullptr) {
 }
 
 // A render of the Cornell box that takes seconds: 64x64 and many samples.
-// With a checkpoint after every pass beside `out` (NAME.ck), to know when the first pass is done.
+// With a checkpoint after every pass beside `out` (NAME.ck.exr), to know when the first pass is done.
 std::vector<std::string> long_render(const std::string& out, int spp = 100000) {
   return {"render", kBox, "--resolution", "64x64", "--spp", std::to_string(spp), "--threads", "2", "-q",
-          "--checkpoint", out + ".ck", "--checkpoint-every", "0", "-o", out};
+          "--checkpoint", out + ".ck.exr", "--checkpoint-every", "0", "-o", out};
 }
 
 }  // namespace
@@ -68,7 +68,7 @@ TEST_CASE("SIGTERM and SIGINT write the render done so far with its true spp, ex
     auto args = long_render(d / "out.exr");
     if (sig == SIGINT) *(std::find(args.begin(), args.end(), "--spp")) = "--time", args[5] = "60";  // progressive
     Proc p(args, d / "err.txt");
-    wait_for(d / "out.exr.ck");
+    wait_for(d / "out.exr.ck.exr");
     sleep_s(0.5);
     kill(p.pid, sig);
     const int rc = p.wait(20);
@@ -81,9 +81,9 @@ TEST_CASE("SIGTERM and SIGINT write the render done so far with its true spp, ex
     CHECK(spp < 100000);
     CHECK(attrs["rendeq:stop_reason"] == "interrupted");
     // No temporary left behind; the checkpoint holds the same samples.
-    CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr", "out.exr.ck"});
+    CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr", "out.exr.ck.exr"});
     PartialInfo ck;
-    read_partial(d / "out.exr.ck", ck);
+    read_partial(d / "out.exr.ck.exr", ck);
     CHECK(ck.end == std::uint64_t(spp));
   }
 }
@@ -94,7 +94,7 @@ TEST_CASE("an interrupted partial render records the range it holds, merge refus
   args.insert(args.end(), {"--samples", "0:100000"});
   args.erase(std::find(args.begin(), args.end(), "--spp"), std::find(args.begin(), args.end(), "--spp") + 2);
   Proc p(args, d / "err.txt");
-  wait_for(d / "a.exr.ck");
+  wait_for(d / "a.exr.ck.exr");
   sleep_s(0.5);
   kill(p.pid, SIGINT);
   const int rc = p.wait(20);
@@ -119,7 +119,7 @@ TEST_CASE("an interrupted partial render records the range it holds, merge refus
 TEST_CASE("a SIGINT inherited as ignored stays ignored", "[stop][cli]") {
   Dir d("ignored");
   Proc p(long_render(d / "out.exr", 600), d / "err.txt", /*ignore_int=*/true);
-  wait_for(d / "out.exr.ck");
+  wait_for(d / "out.exr.ck.exr");
   kill(p.pid, SIGINT);
   const int rc = p.wait(120);
   INFO("stderr: " << p.err());

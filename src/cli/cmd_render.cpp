@@ -135,6 +135,16 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
   report(a, res, js);
 }
 
+// An existing file at --checkpoint (other than the one resumed) is never replaced: a checkpoint is
+// continued with --resume, anything else is not rendeq's to overwrite.
+[[noreturn]] void refuse_existing_checkpoint(const std::string& ck) {
+  if (partial_kind(ck) == "checkpoint")
+    throw IoError(ck + ": a checkpoint exists; continue it with --resume " + ck + ", or remove it to start again");
+  throw IoError(ck + ": --checkpoint names an existing file that is not a rendeq checkpoint" +
+                (partial_kind(ck).empty() ? std::string() : " (a partial render)") +
+                "; rendeq does not overwrite it: name a new file");
+}
+
 // Checks what can be checked before the render: options, outputs against inputs, the scene.
 std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   LoadOptions lo;
@@ -153,16 +163,15 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   // The checkpoint may be the file resumed from (it is then replaced atomically by a longer one).
   std::error_code ec;
   const bool same_ck = !a.resume.empty() && !a.checkpoint.empty() && fs::equivalent(a.resume, a.checkpoint, ec);
-  if (!a.checkpoint.empty() && !same_ck && fs::exists(a.checkpoint))
-    throw IoError(a.checkpoint + ": a checkpoint exists; continue it with --resume " + a.checkpoint +
-                  ", or remove it to start again");
   if (!a.resume.empty() && !fs::exists(a.resume)) throw IoError(a.resume + ": no such checkpoint to resume");
-  // Outputs are checked before the render starts, not after an hour.
+  // Outputs are checked before the render starts, not after an hour; the checkpoint too (never an input).
   const std::vector<std::string> outputs{a.out, a.png, a.stats, same_ck ? std::string() : a.checkpoint};
   std::vector<std::string> inputs{a.scene};
   if (!a.resume.empty()) inputs.push_back(a.resume);
   check_outputs(outputs, inputs);
   if (same_ck) check_outputs({a.out, a.png, a.stats}, {a.checkpoint});
+  check_image_name(a.checkpoint, "--checkpoint", ".exr");
+  if (!a.checkpoint.empty() && !same_ck && fs::exists(a.checkpoint)) refuse_existing_checkpoint(a.checkpoint);
   auto scene = load_scene(a.scene, lo);
   inputs.insert(inputs.end(), scene->inputs.begin(), scene->inputs.end());
   check_outputs(outputs, inputs);

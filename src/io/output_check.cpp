@@ -134,7 +134,7 @@ void check_image_name(const std::string& path, const std::string& option, const 
   std::string msg = path + ": " + (got == ext && link ? "is a symlink to " + target + "; " : "") + option + " writes " +
                     what + ", " + (bad.empty() ? "but the name has no extension" : "but the name ends in " + bad);
   if (got != ext) msg += ": name it " + fs::path(path).replace_extension(ext).string();
-  if (exr && got == ".png") msg += " (and add --png " + path + " for a tonemapped preview)";
+  if (exr && got == ".png" && option == "-o") msg += " (and add --png " + path + " for a tonemapped preview)";
   throw IoError(msg);
 }
 
