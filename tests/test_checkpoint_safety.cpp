@@ -1,6 +1,7 @@
 // Nothing lost (issue 29): a second signal never cancels the write the first asked for; a checkpoint
 // that cannot be written is a warning and the render still writes its output; --checkpoint names an
-// .exr that is no input and no foreign file. Every process runs in the test's temporary directory.
+// .exr that is no input and no foreign file; a file-size limit is a failed write (exit 1), not a
+// SIGXFSZ death. Every process runs in the test's temporary directory.
 #include <catch2/catch.hpp>
 #include <sys/file.h>
 #include <filesystem>
@@ -118,4 +119,18 @@ TEST_CASE("the checkpoint is an .exr that is no input of the run and no foreign 
   // A real checkpoint is still offered to --resume.
   REQUIRE(rendeq_cmd(base + " --checkpoint " + d.path("ck.exr")) == 0);
   refused(d.path("ck.exr"), "continue it with --resume");
+}
+
+TEST_CASE("a file-size limit (ulimit -f) is a failed write, exit 1, no temporary left", "[outputs][cli][issue29]") {
+  TempDir d("xfsz");
+  const std::string old = d.write("o.exr", "OLD");
+  std::string err;
+  const int rc = run_command("cd '" + d.dir.string() + "' && ulimit -f 2 && exec " + kBin + " render " + kBox +
+                                 " --resolution 64x64 --spp 1 -q -o o.exr",
+                             &err);
+  INFO(err);
+  CHECK(rc == 1);
+  CHECK(err.find("o.exr: cannot write (File too large); the previous o.exr is unchanged") != std::string::npos);
+  CHECK(read_text(old) == "OLD");
+  CHECK(d.files() == std::vector<std::string>{"o.exr"});
 }

@@ -1,4 +1,5 @@
 // rendeq: the command-line tool, a thin layer over the library.
+#include <csignal>
 #include <iostream>
 #include <vector>
 #include "cli/commands.hpp"
@@ -35,6 +36,9 @@ int main(int argc, char** argv) {
     }
   }
   cli::exit_cleanly_on_signals();
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG, reported as a failed write (exit 1,
+  // no temporary left), instead of SIGXFSZ killing the process mid-write [setrlimit(2)].
+  std::signal(SIGXFSZ, SIG_IGN);
   int rc = run_cli(argc, argv);
   if (cli::g_share) {
     cli::g_share.reset();
