@@ -1,7 +1,8 @@
 // Nothing lost (issue 29): a second signal never cancels the write the first asked for; a checkpoint
 // that cannot be written is a warning and the render still writes its output; --checkpoint names an
 // .exr that is no input and no foreign file; a file-size limit is a failed write (exit 1), not a
-// SIGXFSZ death. Every process runs in the test's temporary directory.
+// SIGXFSZ death; temporaries a killed run left are removed by the next run, and only those. Every
+// process runs in the test's temporary directory.
 #include <catch2/catch.hpp>
 #include <sys/file.h>
 #include <filesystem>
@@ -133,4 +134,28 @@ TEST_CASE("a file-size limit (ulimit -f) is a failed write, exit 1, no temporary
   CHECK(err.find("o.exr: cannot write (File too large); the previous o.exr is unchanged") != std::string::npos);
   CHECK(read_text(old) == "OLD");
   CHECK(d.files() == std::vector<std::string>{"o.exr"});
+}
+
+TEST_CASE("the temporaries a killed run left are removed by the next run, only its own", "[outputs][cli][issue29]") {
+  TempDir d("stale");
+  // Left by kill -9: rendeq's names for o.exr and ck.exr. Not its own: other names, another output's.
+  for (const char* f : {".o.exr.0123456789ab.tmp", ".ck.exr.fedcba987654.tmp", ".o.exr.0123456789AB.tmp",
+                        ".o.exr.0123.tmp", ".o.exr.0123456789ab.tmp.keep", ".p.exr.0123456789ab.tmp", "o.exr.tmp"})
+    d.write(f, "x");
+  // A temporary another running rendeq is writing holds its lock: it stays.
+  const std::string live = d.write(".o.exr.aaaaaaaaaaaa.tmp", "being written");
+  const int fd = ::open(live.c_str(), O_RDONLY | O_CLOEXEC);
+  REQUIRE(::flock(fd, LOCK_EX) == 0);
+  std::string err;
+  const int rc = rendeq_cmd("render " + kBox + " --resolution 8x8 --spp 2 -q -o " + d.path("o.exr") + " --checkpoint " +
+                                d.path("ck.exr"),
+                            &err);
+  ::close(fd);
+  INFO(err);
+  CHECK(rc == 0);
+  CHECK(err.find("removed " + d.path(".o.exr.0123456789ab.tmp") + ", left by an interrupted write of " + d.path("o.exr")) !=
+        std::string::npos);
+  CHECK(d.files() == std::vector<std::string>{".o.exr.0123.tmp", ".o.exr.0123456789AB.tmp", ".o.exr.0123456789ab.tmp.keep",
+                                              ".o.exr.aaaaaaaaaaaa.tmp", ".p.exr.0123456789ab.tmp", "ck.exr", "o.exr",
+                                              "o.exr.tmp"});
 }

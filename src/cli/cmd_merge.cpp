@@ -21,6 +21,7 @@ int run(const MergeArgs& a) {
   check_outputs({a.out, a.png}, a.parts);
   check_image_name(a.out, "-o", ".exr");
   check_image_name(a.png, "--png", ".png");
+  for (const std::string& o : {a.out, a.png}) remove_stale_temporaries_of(o);
   PartialInfo info;
   Film film = merge_partials(a.parts, info);
   const SamplerKind sampler = enum_from_name<SamplerKind>(info.sampler).value_or(SamplerKind::kSobol);

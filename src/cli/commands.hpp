@@ -26,6 +26,8 @@ SampleShare* mpi_share();
 std::pair<int, int> parse_resolution(const std::string& s);
 // Prints each warning as "rendeq: warning: ..." on stderr (escaped; docs/robustness.md, "Warnings").
 void print_warnings(const std::vector<std::string>& warnings);
+// Removes the temporaries a killed run left beside `output` (output.hpp) and says so on stderr.
+void remove_stale_temporaries_of(const std::string& output);
 // Is every pixel of the image 0 (a render that saw no light)?
 bool is_black_image(const Image& img);
 // Runs scripts/NAME (python3-matplotlib) from the source tree with the arguments; false on failure.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include "cli/commands.hpp"
+#include "rendeq/io/output.hpp"
 #include "rendeq/scene/input.hpp"
 
 namespace rendeq::cli {
@@ -35,6 +36,12 @@ std::pair<int, int> parse_resolution(const std::string& s) {
 
 void print_warnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::fprintf(stderr, "rendeq: warning: %s\n", rendeq::printable(w).c_str());
+}
+
+void remove_stale_temporaries_of(const std::string& output) {
+  for (const std::string& t : remove_stale_temporaries(output))
+    std::fprintf(stderr, "rendeq: removed %s, left by an interrupted write of %s\n", rendeq::printable(t).c_str(),
+                 rendeq::printable(output).c_str());
 }
 
 bool is_black_image(const Image& img) {

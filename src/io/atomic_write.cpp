@@ -1,11 +1,14 @@
 // Atomic writes (docs/rendering.md, "Outputs are never lost"): an exclusive temporary file with a random name
 // beside the target, written through its descriptor, fsync'ed, renamed into place; removed on every
 // error path, and by remove_pending_temporaries() from a signal handler.
+#include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -86,6 +89,16 @@ int make_temp(const std::string& target, TempFile& out) {
     t.fd = open_exclusive(t.path, existed ? 0600 : 0666);
     if (t.fd < 0 && errno == EEXIST) continue;  // taken (or a planted name): draw another
     if (t.fd < 0) return errno;
+    // Held until the process ends (remove_stale_temporaries leaves locked temporaries alone). One
+    // removed between open and flock by another process's cleanup is no longer at its name: retry.
+    // A file system without flock leaves it unlocked (and such temporaries are never removed).
+    struct stat mine, named;
+    const bool taken = ::flock(t.fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+    if (taken || ::fstat(t.fd, &mine) != 0 || ::lstat(t.path.c_str(), &named) != 0 || mine.st_ino != named.st_ino ||
+        mine.st_dev != named.st_dev) {
+      ::close(t.fd);
+      continue;
+    }
     if (existed) {
       if (::geteuid() == 0) (void)::fchown(t.fd, st.st_uid, st.st_gid);  // root keeps the owner; best effort
       if (::fchmod(t.fd, st.st_mode & 0777) != 0) {
@@ -182,6 +195,52 @@ void write_atomically(const std::string& path, const std::function<void(const st
         mine.st_ino != named.st_ino)
       throw WriteError("the temporary file " + t.path + " was replaced during the write");
   });
+}
+
+namespace {
+// ".NAME.<12 lowercase hex digits>.tmp" for this NAME (make_temp's names; NAME cut to 200 bytes there).
+bool is_temp_name(const std::string& entry, const std::string& name) {
+  const std::size_t n = name.size();
+  if (entry.size() != 1 + n + 1 + 12 + 4 || entry[0] != '.' || entry.compare(1, n, name) != 0 || entry[1 + n] != '.' ||
+      entry.compare(entry.size() - 4, 4, ".tmp") != 0)
+    return false;
+  for (std::size_t i = n + 2; i < n + 14; ++i)
+    if (!std::isxdigit(static_cast<unsigned char>(entry[i])) || std::isupper(static_cast<unsigned char>(entry[i])))
+      return false;
+  return true;
+}
+
+// Removes dir/entry if it is a regular file of this user that no process holds locked.
+bool remove_if_stale(const std::string& p) {
+  const int fd = ::open(p.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return false;
+  struct stat mine, named;
+  bool stale = ::fstat(fd, &mine) == 0 && S_ISREG(mine.st_mode) && mine.st_uid == ::geteuid() &&
+               ::flock(fd, LOCK_EX | LOCK_NB) == 0 && ::lstat(p.c_str(), &named) == 0 && named.st_ino == mine.st_ino &&
+               named.st_dev == mine.st_dev;
+  if (stale) stale = ::unlink(p.c_str()) == 0;
+  ::close(fd);
+  return stale;
+}
+}  // namespace
+
+std::vector<std::string> remove_stale_temporaries(const std::string& path) noexcept {
+  std::vector<std::string> removed;
+  try {
+    if (path.empty()) return removed;
+    const fs::path target(resolve_output(path));
+    const std::string name = target.filename().string();
+    if (name.size() > 200) return removed;  // its temporaries' names are cut: not only its own
+    const std::string dir = target.parent_path().string();
+    DIR* d = ::opendir(dir.c_str());
+    if (!d) return removed;
+    while (const dirent* e = ::readdir(d))
+      if (is_temp_name(e->d_name, name) && remove_if_stale((fs::path(dir) / e->d_name).string()))
+        removed.push_back((fs::path(dir) / e->d_name).string());
+    ::closedir(d);
+  } catch (...) {
+  }
+  return removed;
 }
 
 void remove_pending_temporaries() noexcept {

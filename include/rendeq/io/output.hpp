@@ -62,6 +62,14 @@ void write_atomically(const std::string& path, const std::function<void(const st
 // that continues afterwards fails; call it only right before the process ends.
 void remove_pending_temporaries() noexcept;
 
+// Removes the temporaries that writes of `path` left behind when their process was killed (kill -9,
+// power loss): regular files of this user beside resolve_output(path) named exactly as make_temp
+// names them, ".NAME.<12 hex digits>.tmp", that no process holds. A write holds flock(LOCK_EX) on
+// its temporary from its creation to its rename (locks end with their process: flock(2)), so the
+// temporary of a write still running in another process is never touched. Returns the paths
+// removed; never throws (what cannot be removed stays).
+std::vector<std::string> remove_stale_temporaries(const std::string& path) noexcept;
+
 // An exclusive temporary file beside a (resolved) target: what write_atomically* use.
 struct TempFile {
   int fd = -1;
