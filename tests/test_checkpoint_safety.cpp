@@ -158,4 +158,10 @@ TEST_CASE("the temporaries a killed run left are removed by the next run, only i
   CHECK(d.files() == std::vector<std::string>{".o.exr.0123.tmp", ".o.exr.0123456789AB.tmp", ".o.exr.0123456789ab.tmp.keep",
                                               ".o.exr.aaaaaaaaaaaa.tmp", ".p.exr.0123456789ab.tmp", "ck.exr", "o.exr",
                                               "o.exr.tmp"});
+  // Killed while writing the checkpoint it resumes from (--resume ck.exr --checkpoint ck.exr).
+  d.write(".ck.exr.00000000beef.tmp", "x");
+  REQUIRE(rendeq_cmd("render " + kBox + " --resolution 8x8 --spp 4 -q -o " + d.path("o.exr") + " --checkpoint " +
+                         d.path("ck.exr") + " --resume " + d.path("ck.exr"),
+                     &err) == 0);
+  CHECK(!fs::exists(d.dir / ".ck.exr.00000000beef.tmp"));
 }

@@ -172,7 +172,7 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   if (same_ck) check_outputs({a.out, a.png, a.stats}, {a.checkpoint});
   check_image_name(a.checkpoint, "--checkpoint", ".exr");
   if (!a.checkpoint.empty() && !same_ck && fs::exists(a.checkpoint)) refuse_existing_checkpoint(a.checkpoint);
-  for (const std::string& o : outputs) remove_stale_temporaries_of(o);
+  for (const std::string& o : {a.out, a.png, a.stats, a.checkpoint}) remove_stale_temporaries_of(o);  // resumed one too
   auto scene = load_scene(a.scene, lo);
   inputs.insert(inputs.end(), scene->inputs.begin(), scene->inputs.end());
   check_outputs(outputs, inputs);
