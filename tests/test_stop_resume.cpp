@@ -15,6 +15,7 @@
 #include <thread>
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/partial.hpp"
+#include "cli_process.hpp"
 #include "cli_support.hpp"
 
 using namespace rendeq;
@@ -32,58 +33,6 @@ struct Dir : TempDir {
   explicit Dir(const std::string& tag) : TempDir("stop-" + tag) {}
   std::string operator/(const std::string& n) const { return path(n); }
 };
-
-// A rendeq process with stderr in a file; SIGINT ignored if asked (as for a background job).
-struct Proc {
-  pid_t pid = -1;
-  std::string err_file;
-  Proc(const std::vector<std::string>& args, const std::string& err, bool ignore_int = false) : err_file(err) {
-    std::vector<std::string> all{kBin};
-    all.insert(all.end(), args.begin(), args.end());
-    // The child runs in the directory of its stderr file (the test's own temporary directory), so what
-    // a command writes beside it (converge's .cache/references) stays there. Made before fork: the
-    // child only calls async-signal-safe functions.
-    const std::string cwd = std::filesystem::path(err).parent_path().string();
-    std::vector<char*> argv;
-    for (auto& s : all) argv.push_back(const_cast<char*>(s.c_str()));
-    argv.push_back(nullptr);
-    pid = fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      if (ignore_int) signal(SIGINT, SIG_IGN);
-      int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 2);
-      dup2(fd, 1);
-      if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
-      execv(kBin.c_str(), argv.data());
-      _exit(127);
-    }
-  }
-  // Exit code (128 + signal if killed by one); -1 if it was still running after `timeout` s (then killed).
-  int wait(double timeout) {
-    auto t0 = Clock::now();
-    int status = 0;
-    while (waitpid(pid, &status, WNOHANG) == 0) {
-      if (std::chrono::duration<double>(Clock::now() - t0).count() > timeout) {
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        return -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  std::string err() const { return read_text(err_file); }
-};
-
-void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
-
-// Waits (at most 60 s) until `path` exists: a checkpoint written after the first pass, so that a
-// signal sent then does not fall into the first pass (which it would cut, writing nothing).
-void wait_for(const std::string& path) {
-  auto t0 = Clock::now();
-  while (!fs::exists(path) && std::chrono::duration<double>(Clock::now() - t0).count() < 60) sleep_s(0.02);
-}
 
 std::map<std::string, std::string> exr_attrs(const std::string& path, Image* img = nullptr) {
   std::map<std::string, std::string> attrs;
@@ -105,10 +54,10 @@ int rendeq_cmd(const std::string& args, std::string* err = nullptr) {
 }
 
 // A render of the Cornell box that takes seconds: 64x64 and many samples.
-// With a checkpoint after every pass beside `out` (NAME.ck), to know when the first pass is done.
+// With a checkpoint after every pass beside `out` (NAME.ck.exr), to know when the first pass is done.
 std::vector<std::string> long_render(const std::string& out, int spp = 100000) {
   return {"render", kBox, "--resolution", "64x64", "--spp", std::to_string(spp), "--threads", "2", "-q",
-          "--checkpoint", out + ".ck", "--checkpoint-every", "0", "-o", out};
+          "--checkpoint", out + ".ck.exr", "--checkpoint-every", "0", "-o", out};
 }
 
 }  // namespace
@@ -119,7 +68,7 @@ TEST_CASE("SIGTERM and SIGINT write the render done so far with its true spp, ex
     auto args = long_render(d / "out.exr");
     if (sig == SIGINT) *(std::find(args.begin(), args.end(), "--spp")) = "--time", args[5] = "60";  // progressive
     Proc p(args, d / "err.txt");
-    wait_for(d / "out.exr.ck");
+    wait_for(d / "out.exr.ck.exr");
     sleep_s(0.5);
     kill(p.pid, sig);
     const int rc = p.wait(20);
@@ -132,9 +81,9 @@ TEST_CASE("SIGTERM and SIGINT write the render done so far with its true spp, ex
     CHECK(spp < 100000);
     CHECK(attrs["rendeq:stop_reason"] == "interrupted");
     // No temporary left behind; the checkpoint holds the same samples.
-    CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr", "out.exr.ck"});
+    CHECK(d.files() == std::vector<std::string>{"err.txt", "out.exr", "out.exr.ck.exr"});
     PartialInfo ck;
-    read_partial(d / "out.exr.ck", ck);
+    read_partial(d / "out.exr.ck.exr", ck);
     CHECK(ck.end == std::uint64_t(spp));
   }
 }
@@ -145,7 +94,7 @@ TEST_CASE("an interrupted partial render records the range it holds, merge refus
   args.insert(args.end(), {"--samples", "0:100000"});
   args.erase(std::find(args.begin(), args.end(), "--spp"), std::find(args.begin(), args.end(), "--spp") + 2);
   Proc p(args, d / "err.txt");
-  wait_for(d / "a.exr.ck");
+  wait_for(d / "a.exr.ck.exr");
   sleep_s(0.5);
   kill(p.pid, SIGINT);
   const int rc = p.wait(20);
@@ -170,7 +119,7 @@ TEST_CASE("an interrupted partial render records the range it holds, merge refus
 TEST_CASE("a SIGINT inherited as ignored stays ignored", "[stop][cli]") {
   Dir d("ignored");
   Proc p(long_render(d / "out.exr", 600), d / "err.txt", /*ignore_int=*/true);
-  wait_for(d / "out.exr.ck");
+  wait_for(d / "out.exr.ck.exr");
   kill(p.pid, SIGINT);
   const int rc = p.wait(120);
   INFO("stderr: " << p.err());

@@ -135,6 +135,16 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
   report(a, res, js);
 }
 
+// An existing file at --checkpoint (other than the one resumed) is never replaced: a checkpoint is
+// continued with --resume, anything else is not rendeq's to overwrite.
+[[noreturn]] void refuse_existing_checkpoint(const std::string& ck) {
+  if (partial_kind(ck) == "checkpoint")
+    throw IoError(ck + ": a checkpoint exists; continue it with --resume " + ck + ", or remove it to start again");
+  throw IoError(ck + ": --checkpoint names an existing file that is not a rendeq checkpoint" +
+                (partial_kind(ck).empty() ? std::string() : " (a partial render)") +
+                "; rendeq does not overwrite it: name a new file");
+}
+
 // Checks what can be checked before the render: options, outputs against inputs, the scene.
 std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   LoadOptions lo;
@@ -154,16 +164,16 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   // The checkpoint may be the file resumed from (it is then replaced atomically by a longer one).
   std::error_code ec;
   const bool same_ck = !a.resume.empty() && !a.checkpoint.empty() && fs::equivalent(a.resume, a.checkpoint, ec);
-  if (!a.checkpoint.empty() && !same_ck && fs::exists(a.checkpoint))
-    throw IoError(a.checkpoint + ": a checkpoint exists; continue it with --resume " + a.checkpoint +
-                  ", or remove it to start again");
   if (!a.resume.empty() && !fs::exists(a.resume)) throw IoError(a.resume + ": no such checkpoint to resume");
-  // Outputs are checked before the render starts, not after an hour.
+  // Outputs are checked before the render starts, not after an hour; the checkpoint too (never an input).
   const std::vector<std::string> outputs{a.out, a.png, a.stats, same_ck ? std::string() : a.checkpoint};
   std::vector<std::string> inputs{a.scene};
   if (!a.resume.empty()) inputs.push_back(a.resume);
   check_outputs(outputs, inputs);
   if (same_ck) check_outputs({a.out, a.png, a.stats}, {a.checkpoint});
+  check_image_name(a.checkpoint, "--checkpoint", ".exr");
+  if (!a.checkpoint.empty() && !same_ck && fs::exists(a.checkpoint)) refuse_existing_checkpoint(a.checkpoint);
+  for (const std::string& o : {a.out, a.png, a.stats, a.checkpoint}) remove_stale_temporaries_of(o);  // resumed one too
   auto scene = load_scene(a.scene, lo);
   inputs.insert(inputs.end(), scene->inputs.begin(), scene->inputs.end());
   check_outputs(outputs, inputs);
@@ -206,8 +216,9 @@ int run(const RenderArgs& a) {
   const PartialInfo info = sample_info(a, *scene, st, range_end);
   Film resumed;
   if (!a.resume.empty()) load_resume(a, info, range_end, st, resumed);
+  CheckpointLog ck_log;
   if (!a.checkpoint.empty()) {
-    st.checkpoint = [&a, &info](const Film& film, int spp) { write_checkpoint(a, info, film, spp); };
+    st.checkpoint = [&](const Film& film, int spp) { write_checkpoint(a, info, film, spp, ck_log, scene->warnings); };
     st.checkpoint_every = a.checkpoint_every;
   }
 
@@ -223,12 +234,16 @@ int run(const RenderArgs& a) {
     return signals.exit_code() ? signals.exit_code() : 1;
   }
   const bool interrupted = res.stats.stop_reason == "interrupted";
-  if (!a.checkpoint.empty() && res.stats.spp > res.stats.resumed_spp) write_checkpoint(a, info, res.film, res.stats.spp);
+  bool ck_final = false;
+  if (!a.checkpoint.empty() && res.stats.spp > res.stats.resumed_spp)
+    ck_final = write_checkpoint(a, info, res.film, res.stats.spp, ck_log, scene->warnings);
+  checkpoint_summary(a, ck_log, scene->warnings);
   if (range_end > 0) write_partial_render(a, st, *scene, res, info, interrupted);
   else write_image(a, st, *scene, res, local, share);
   if (interrupted || signals.signal()) {
     std::fprintf(stderr, "interrupted: wrote %s at %d spp%s%s\n", a.out.c_str(), res.stats.spp,
-                 a.checkpoint.empty() ? "" : "; continue with --resume ", a.checkpoint.c_str());
+                 a.checkpoint.empty() ? "" : ck_final ? "; continue with --resume " : "; the checkpoint could not be written: ",
+                 a.checkpoint.c_str());
     return signals.exit_code() ? signals.exit_code() : 130;
   }
   return 0;
