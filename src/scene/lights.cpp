@@ -61,7 +61,7 @@ bool finish_planar(const Light& l, const Vec3& p_ref, const Vec3& p, const Vec3&
   Vec3 d = p - p_ref;
   float dist = glm::length(d);
   if (!(dist > 0.f)) return false;
-  ls.wi = d / dist;
+  ls.wi = d * (1.f / dist);
   ls.Li = area_emission(l, l.n, -ls.wi);
   if (is_black(ls.Li)) return false;
   ls.pdf = omega > 0.0 ? float(1.0 / omega) : area_to_solid_angle(1.f / l.area, dist, glm::dot(l.n, ls.wi));

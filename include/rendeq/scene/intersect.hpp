@@ -76,9 +76,12 @@ void instance_hit(const std::vector<Mesh>& meshes, const Instance& in, std::uint
 // coordinate. The widening covers Embree's own single-precision intersection, whose error scales
 // with the coordinates' magnitude on all axes (a point exactly on the plane x = 0 has no error in x,
 // yet a ray leaving it must not re-hit that plane).
+// (The maxima by comparison: glm::max calls libm's fmaxf per component; the inputs are not NaN.)
 inline Vec3 interpolation_error(const Vec3& a, const Vec3& b, const Vec3& c) {
-  Vec3 e = gamma_f(7) * (a + b + c);
-  return glm::max(e, Vec3(gamma_f(7) * max_component(glm::max(a, glm::max(b, c)))));
+  const Vec3 e = gamma_f(7) * (a + b + c);
+  auto mx = [](float x, float y) { return x < y ? y : x; };
+  const float m = gamma_f(7) * mx(mx(mx(a.x, b.x), c.x), mx(mx(mx(a.y, b.y), c.y), mx(mx(a.z, b.z), c.z)));
+  return Vec3(mx(e.x, m), mx(e.y, m), mx(e.z, m));
 }
 // True if anything lies on the segment o + t d, t in (0, tmax).
 bool occluded(const Scene& s, const Vec3& o, const Vec3& d, float tmax);
