@@ -175,10 +175,15 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   return scene;
 }
 
-// A black image that the warnings before the render did not foresee (docs/robustness.md, "Warnings").
-void warn_if_black(const RenderArgs& a, Scene& scene, const RenderResult& res) {
+// A black image that the warnings before the render did not foresee, and dropped NaN samples
+// (docs/robustness.md, "Warnings"); printed also with --quiet, and in the stats.
+void warn_after_render(const RenderArgs& a, Scene& scene, const RenderResult& res) {
   if (res.stats.spp > 0 && is_black_image(res.image) && dark_scene_reason(scene).empty()) {  // else said before
     scene.warnings.push_back(a.scene + ": the image is black (every pixel is 0), with an estimated error of 0");
+    print_warnings({scene.warnings.back()});
+  }
+  if (std::string w = dropped_samples_warning(a.scene, res.stats); !w.empty()) {
+    scene.warnings.push_back(std::move(w));
     print_warnings({scene.warnings.back()});
   }
 }
@@ -216,7 +221,7 @@ int run(const RenderArgs& a) {
   RenderResult res = render(*scene, st);  // one render loop; the local models are one of its kernels
 
   if (share && share->rank() != 0) return 0;  // MPI: rank 0 writes
-  warn_if_black(a, *scene, res);
+  warn_after_render(a, *scene, res);
   if (res.stats.spp == 0) {
     std::fprintf(stderr, "rendeq: interrupted before the first pass finished: nothing written\n");
     return signals.exit_code() ? signals.exit_code() : 1;

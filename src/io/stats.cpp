@@ -1,4 +1,5 @@
 #include "rendeq/io/stats.hpp"
+#include <cstdio>
 #include <set>
 #include "rendeq/film/film.hpp"
 #include "rendeq/io/output.hpp"
@@ -39,6 +40,15 @@ std::pair<std::uint64_t, std::uint64_t> texture_memory(const Scene& scene) {
 }
 
 }  // namespace
+
+std::string dropped_samples_warning(const std::string& name, const RenderStats& s) {
+  if (s.nan_samples == 0) return "";
+  char pct[32];
+  std::snprintf(pct, sizeof pct, "%.3g", s.paths ? 100.0 * double(s.nan_samples) / double(s.paths) : 100.0);
+  return name + ": " + std::to_string(s.nan_samples) + " of " + std::to_string(s.paths) + " samples (" + pct +
+         " %) were NaN, infinite or negative and were dropped (counted as 0): the image is darker than the scene "
+         "(--debug-nan locates the first)";
+}
 
 nlohmann::json stats_json(const RenderStats& s, const RenderSettings& st, const Scene& scene) {
   nlohmann::json j;

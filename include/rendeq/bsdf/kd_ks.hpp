@@ -11,6 +11,7 @@
 //   Vec3 sample_lobe(wo, u) const;            a direction drawn from the lobe (may be below the horizon)
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include "rendeq/bsdf/common.hpp"
 #include "rendeq/math/warp.hpp"
@@ -22,7 +23,12 @@ struct KdKsMixture {
   static constexpr std::array<ParamSpec, 3> kParams{{
       {"kd", ParamKind::kColor, 0.5f, "diffuse reflectance"},
       {"ks", ParamKind::kColor, 0.5f, "specular reflectance (kd+ks <= 1)"},
-      {"shininess", ParamKind::kScalar, 10.f, "lobe exponent n >= 0"}}};
+      {"shininess", ParamKind::kScalar, 10.f, "lobe exponent n in [0, 1e6]"}}};
+  // The largest exponent accepted: up to it the lobe is resolved by single-precision directions and
+  // the albedo matches its limit (docs/robustness.md, "Glossy limits (shininess up to 1e6)"); beyond
+  // it the lobe is narrower than a float direction's rounding (about 6e-8 rad), cos^n of a sampled
+  // direction underflows and its pdf squared (MIS) overflows: up to 43 % NaN samples at 1e30.
+  static constexpr double kMaxShininess = 1e6;
 
   Color kd{param_spec(kParams, "kd").default_value}, ks{param_spec(kParams, "ks").default_value};
   float n = param_spec(kParams, "shininess").default_value;
@@ -35,6 +41,13 @@ struct KdKsMixture {
     b.kd = p.color(param_spec(kParams, "kd"));
     b.ks = p.color(param_spec(kParams, "ks"));
     b.n = p.scalar(param_spec(kParams, "shininess"));
+    if (double(b.n) > kMaxShininess) {
+      char v[32];
+      std::snprintf(v, sizeof v, "%g", double(b.n));
+      throw ParamError(std::string(Self::kName) + ": shininess " + v +
+                       " is above the limit of 1e6 (a narrower lobe is not resolved in single precision; "
+                       "for a perfect mirror use a mirror material)");
+    }
     if (max_component(b.kd + b.ks) > 1.f + 1e-6f)
       throw ParamError(std::string(Self::kName) + ": kd + ks > 1 in some channel creates energy (use kd+ks <= 1)");
     const float d = luminance(b.kd), s = luminance(b.ks);
