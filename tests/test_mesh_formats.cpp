@@ -293,3 +293,48 @@ TEST_CASE("bad PLY and glTF files are errors naming the file and the element", "
     CHECK(std::string(e.what()).find(t.path("absent.ply") + ": cannot open the mesh file") == 0);
   }
 }
+
+// Issue 29, item 9: what Assimp lets through or misreports.
+TEST_CASE("PLY extra numbers and negative indices, and singular glTF node matrices, are errors", "[mesh][formats][badinput]") {
+  rendeq::testing::TempDir t("mesh-formats-29");
+  const Ball b = ball(6, 4);
+  auto error = [&](const std::string& name, const std::string& text) {
+    t.write(name, text);
+    try {
+      load_scene(t.write("bad.json", scene_json(name)));
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string ascii = ply_text(b, "ascii");
+  REQUIRE(error("good.ply", ascii).empty());
+  std::string extra = ascii;
+  extra.insert(extra.size() - 1, " 7");  // the last face line: "3 a b c 7"
+  std::string msg = error("extra.ply", extra);
+  INFO(msg);
+  CHECK(msg.find(t.path("extra.ply") + ":") == 0);
+  CHECK(msg.find("element 'face' item " + std::to_string(b.idx.size() / 3)) != std::string::npos);
+  CHECK(msg.find("needs 4 numbers, the line has 5") != std::string::npos);
+  std::string neg = ascii;
+  const std::size_t last = neg.rfind("\n3 ") + 3;
+  neg.replace(last, neg.find(' ', last) - last, "-5");  // the last face's first index
+  msg = error("neg.ply", neg);
+  CAPTURE(msg);
+  CHECK(msg.find("vertex index -5 is negative") != std::string::npos);
+  std::string le = ply_text(b, "binary_little_endian");
+  le.replace(le.size() - 4, 4, std::string("\xfb\xff\xff\xff", 4));  // the last index: -5 as a 32-bit integer
+  msg = error("neg_le.ply", le);
+  CAPTURE(msg);
+  CHECK(msg.find("-5") != std::string::npos);
+  CHECK(msg.find("4294967291") == std::string::npos);
+  // A glTF node matrix of zeros (was accepted: every vertex at the origin).
+  std::string g = gltf_text(b, b.idx.size());
+  const std::string node = R"("nodes": [{"mesh": 0}])";
+  REQUIRE(g.find(node) != std::string::npos);
+  REQUIRE(error("good.gltf", g).empty());
+  g.replace(g.find(node), node.size(), R"("nodes": [{"mesh": 0, "name": "flat", "matrix": [0,0,0,0, 0,0,0,0, 0,0,0,0, 0,0,0,1]}])");
+  msg = error("zero.gltf", g);
+  CAPTURE(msg);
+  CHECK(msg.find(t.path("zero.gltf") + ": node 'flat': its transform matrix is singular") == 0);
+}

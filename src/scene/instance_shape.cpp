@@ -84,11 +84,16 @@ Instance make_instance(Loader& ld, const Node& s, Boxes& boxes) {
     for (const Vec3& v : ld.scene.meshes[in.mesh].p) it->second.first = glm::min(it->second.first, DVec3(v)),
                                                      it->second.second = glm::max(it->second.second, DVec3(v));
   const auto& [lo, hi] = it->second;
+  DVec3 corner[8];
   for (int i = 0; i < 8; ++i) {
     DVec3 c(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
-    if (!is_finite(Vec3(in.to_world * glm::dvec4(c, 1.0))))
-      s["transform"].error("the transform takes the shape's vertices beyond single precision");
+    corner[i] = DVec3(in.to_world * glm::dvec4(c, 1.0));
+    if (!is_finite(Vec3(corner[i]))) s["transform"].error("the transform takes the shape's vertices beyond single precision");
   }
+  for (const DVec3& w : corner)  // and within the coordinate limit (loader.hpp)
+    for (int k = 0; k < 3; ++k)
+      if (!(std::fabs(w[k]) <= kMaxCoordinate))
+        s["transform"].error(Node::beyond_coordinates("the copy's bounding-box corner", w[k]));
   return in;
 }
 

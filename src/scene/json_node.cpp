@@ -56,7 +56,11 @@ Transform parse_transform(const Node& t) {
     m.array(16);
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) tr.m[c][r] = m.at(std::size_t(4 * r + c)).number();  // row-major in file
+    if (tr.m[0][3] != 0.0 || tr.m[1][3] != 0.0 || tr.m[2][3] != 0.0 || tr.m[3][3] != 1.0)
+      m.error("the last row must be 0, 0, 0, 1 (an affine transform; projective matrices are not supported)");
     glm::dmat3 a(tr.m);
+    if (!(std::fabs(glm::determinant(a)) > 0.0) || !std::isfinite(glm::determinant(a)))
+      m.error("the matrix is singular (its 3x3 part has determinant 0): it flattens the shape");
     double sx = glm::length(a[0]), sy = glm::length(a[1]), sz = glm::length(a[2]);
     tr.scale = sx;
     tr.uniform_scale = std::fabs(sx - sy) <= 1e-9 * sx && std::fabs(sx - sz) <= 1e-9 * sx &&

@@ -104,6 +104,25 @@ struct Node {
     array(3);
     return Vec3(float(at(0).number()), float(at(1).number()), float(at(2).number()));
   }
+  // A position: a triple whose components lie within kMaxCoordinate (loader.hpp).
+  Vec3 point(const std::string& what) const {
+    const Vec3 p = vec3();
+    for (std::size_t i = 0; i < 3; ++i)
+      if (std::fabs(double(p[int(i)])) > kMaxCoordinate) at(i).error(beyond_coordinates(what, at(i).number()));
+    return p;
+  }
+  static std::string beyond_coordinates(const std::string& what, double v) {
+    return what + " coordinate " + number_text(v) + " is beyond the limit of 1e16 (rays must stay within "
+           "Embree's valid range, about 1.8e18; keep the scene near the origin)";
+  }
+  // Every point of `ps` (a mesh's vertices after its transform) within kMaxCoordinate, else an error here.
+  void check_points(const std::vector<Vec3>& ps) const {
+    for (std::size_t k = 0; k < ps.size(); ++k)
+      for (int i = 0; i < 3; ++i)
+        if (!(std::fabs(double(ps[k][i])) <= kMaxCoordinate))
+          error(std::isfinite(ps[k][i]) ? beyond_coordinates("vertex " + std::to_string(k) + " (after the transform)", ps[k][i])
+                                        : "mesh has a non-finite vertex position");
+  }
   // An RGB colour: a triple or one number (grey); non-negative.
   Color color() const {
     Color c = j.is_number() ? Color(float(number())) : vec3();

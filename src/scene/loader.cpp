@@ -2,7 +2,9 @@
 // pointer or line:column) and the problem; unknown keys get the closest valid one; duplicate keys and
 // non-finite numbers are refused. The parts: json_node (values and their places), scene_builder
 // (materials, shapes, lights, camera), mesh_shape and obj_text (OBJ and MTL), input (file reading).
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include "fail.hpp"
 #include "json_node.hpp"
@@ -29,6 +31,16 @@ void parse_bvh_options(const Node& r, BvhOptions& bvh) {
     else r["bvh_quality"].error(detail::unknown_type("BVH quality", q, {"low", "medium", "high"}));
   }
   if (r.has("compact_bvh")) bvh.compact = r["compact_bvh"].boolean();
+}
+
+// The corners of an orthographic camera's image within kMaxCoordinate (loader.hpp): its rays start
+// there. Checked with the final resolution (its aspect ratio sets the width).
+void check_camera_extent(const Camera& cam, const std::string& path) {
+  if (cam.type != Camera::Type::kOrthographic) return;
+  const double m = std::max({std::fabs(double(cam.position.x)), std::fabs(double(cam.position.y)),
+                             std::fabs(double(cam.position.z))}) + std::hypot(double(cam.half_w), double(cam.half_h));
+  if (!(m <= kMaxCoordinate))
+    detail::fail(path, "/camera/height", Node::beyond_coordinates("the orthographic image's corner", m));
 }
 
 }  // namespace
@@ -67,6 +79,7 @@ std::unique_ptr<Scene> load_scene_from_string(const std::string& text, const std
     scene->camera.height = opt.resolution->second;
   }
   scene->camera.finalize();
+  check_camera_extent(scene->camera, path);
   if (std::string dark = dark_scene_reason(*scene); !dark.empty()) scene->warnings.push_back(path + ": " + dark);
   scene->cost.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (opt.commit) scene->commit();

@@ -103,7 +103,8 @@ void add_ai_mesh(const std::string& file, const aiMesh& m, unsigned mi, const gl
     for (unsigned k = 0; k < face.mNumIndices; ++k) {
       const unsigned i = face.mIndices[k];
       if (i >= m.mNumVertices)
-        fail_plain(file, where + " face " + std::to_string(f) + ": vertex index " + std::to_string(i) +
+        fail_plain(file, where + " face " + std::to_string(f) + ": vertex index " +  // a signed index read as unsigned
+                             (i >= 0x80000000u ? std::to_string(std::int32_t(i)) : std::to_string(i)) +
                              " out of range (the mesh has " + std::to_string(m.mNumVertices) + " vertices)");
       if (ids[i] == 0xffffffffu) ids[i] = join.id(p[i], n[i], uv.empty() ? Vec2(0.f) : uv[i], out, at);
       // A polygon as the fan (v0, v_k-1, v_k), as quad shapes split (docs/scene-format.md, "shapes").
@@ -124,6 +125,10 @@ void add_node(const std::string& file, const aiScene& sc, const aiNode& node, co
   glm::dmat4 local;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) local[c][r] = a[r][c];
+  const double det = glm::determinant(glm::dmat3(local));  // a singular node matrix flattens its meshes
+  if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
+    fail_plain(file, "node '" + shown(node.mName.C_Str()) + "': its transform matrix is singular (determinant " +
+                         std::to_string(det) + ")");
   const glm::dmat4 m = parent * local;
   for (unsigned i = 0; i < node.mNumMeshes; ++i)
     add_ai_mesh(file, *sc.mMeshes[node.mMeshes[i]], node.mMeshes[i], m, tr, material, out, at);

@@ -71,14 +71,19 @@ void check_ascii(const std::string& file, std::istream& in, int line_no, const s
       std::vector<std::string> tok;
       for (std::string t; ls >> t;) tok.push_back(t);
       std::size_t want = 0;
+      const std::string at = file + ":" + std::to_string(line_no);
       for (const Property& pr : e.props) {
-        if (!pr.count_size) ++want;
-        else if (want < tok.size()) want += 1 + std::strtoull(tok[want].c_str(), nullptr, 10);
-        else ++want;
+        if (!pr.count_size || want >= tok.size()) {
+          ++want;
+          continue;
+        }
+        const std::size_t n = std::strtoull(tok[want].c_str(), nullptr, 10);
+        for (std::size_t k = want + 1; e.name == "face" && k <= want + n && k < tok.size(); ++k)
+          if (tok[k][0] == '-') fail_plain(at, item(e, i) + ": vertex index " + shown(tok[k]) + " is negative");
+        want += 1 + n;
       }
-      if (tok.size() < want)
-        fail_plain(file + ":" + std::to_string(line_no), item(e, i) + " needs " + std::to_string(want) +
-                                                           " numbers, the line has " + std::to_string(tok.size()));
+      if (tok.size() != want)  // Assimp ignores extra numbers: a line with them is not what was meant
+        fail_plain(at, item(e, i) + " needs " + std::to_string(want) + " numbers, the line has " + std::to_string(tok.size()));
     }
 }
 

@@ -152,6 +152,7 @@ struct Loader {
       double len = glm::length(n);
       mesh.ng[t] = len > 0.0 && std::isfinite(len) ? Vec3(n / len) : Vec3(0.f);
     }
+    std::size_t zero_area = 0;
     for (std::size_t t = 0; t < nt; ++t) {
       const auto& em = tri_emission[tri_emission.size() == 1 ? 0 : t];
       if (!em) continue;
@@ -169,10 +170,12 @@ struct Loader {
       if (make_triangle_light(mesh.p[ix[0]], mesh.p[ix[1]], mesh.p[ix[2]], *em, l)) {
         mesh.light[t] = std::int32_t(scene.lights.size());
         scene.lights.push_back(l);
-      }
+      } else ++zero_area;
     }
-    for (const Vec3& v : mesh.p)
-      if (!is_finite(v)) where.error("mesh has a non-finite vertex position");
+    if (zero_area)  // docs/robustness.md, "Warnings": an emitter that emits nothing is said
+      scene.warnings.push_back(file + ": " + where.ptr + ": " + std::to_string(zero_area) + " of its emitting triangles " +
+                               "have zero area and emit nothing");
+    where.check_points(mesh.p);
     scene.meshes.push_back(std::move(mesh));
   }
 
@@ -180,7 +183,7 @@ struct Loader {
     Node v = s.require("vertices");
     v.array(4);
     Mesh m;
-    for (std::size_t i = 0; i < 4; ++i) m.p.push_back(tr.point(v.at(i).vec3()));
+    for (std::size_t i = 0; i < 4; ++i) m.p.push_back(tr.point(v.at(i).point("vertex")));
     // Split along the v0-v2 diagonal: (v0,v1,v2) and (v0,v2,v3) (docs/scene-format.md, "shapes").
     m.idx = {0, 1, 2, 0, 2, 3};
     m.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};  // v0 at st (0, 0), v1 at (1, 0), v3 at (0, 1)
@@ -192,7 +195,7 @@ struct Loader {
     Node v = s.require("vertices");
     Node ix = s.require("indices");
     Mesh m;
-    for (std::size_t i = 0; i < v.array().size(); ++i) m.p.push_back(tr.point(v.at(i).vec3()));
+    for (std::size_t i = 0; i < v.array().size(); ++i) m.p.push_back(tr.point(v.at(i).point("vertex")));
     if (ix.array().size() % 3 != 0) ix.error("indices must come in threes");
     for (std::size_t i = 0; i < ix.j.size(); ++i) {
       double k = ix.at(i).integer("index");
@@ -230,10 +233,13 @@ struct Loader {
   void shape_sphere(const Node& s, const Transform& tr, std::uint32_t mat, const std::optional<Emission>& em) {
     if (!tr.uniform_scale) s["transform"].error("a sphere takes only a uniform scale, rotations and a translation");
     Sphere sp;
-    sp.center = DVec3(tr.point(s.has("center") ? s["center"].vec3() : Vec3(0.f)));
+    sp.center = DVec3(tr.point(s.has("center") ? s["center"].point("center") : Vec3(0.f)));
     double r = s.has("radius") ? s["radius"].number() : 1.0;
     if (!(r > 0.0)) s["radius"].error("radius must be positive");
     sp.radius = r * tr.scale;
+    for (int i = 0; i < 3; ++i)  // the sphere's extent, after the transform
+      if (!(std::fabs(sp.center[i]) + sp.radius <= kMaxCoordinate))
+        s.error(Node::beyond_coordinates("extent (center +- radius, after the transform)", std::fabs(sp.center[i]) + sp.radius));
     sp.material = mat;
     // The rotation part of the transform (uniform scale divided out); its inverse is its transpose.
     sp.to_local = glm::transpose(glm::mat3(glm::dmat3(tr.m) / tr.scale));
@@ -269,8 +275,8 @@ struct Loader {
     if (type == "pinhole") cam.type = Camera::Type::kPinhole;
     else if (type == "orthographic") cam.type = Camera::Type::kOrthographic;
     else c["type"].error("camera type must be 'pinhole' or 'orthographic', found '" + shown(type) + "'");
-    cam.position = c.require("position").vec3();
-    cam.look_at = c.require("look_at").vec3();
+    cam.position = c.require("position").point("position");
+    cam.look_at = c.require("look_at").point("look_at");
     cam.up = c.has("up") ? c["up"].vec3() : Vec3(0, 1, 0);
     if (c.has("fov")) cam.fov_deg = float(c["fov"].number_in(1e-3, 179.0, "fov (degrees)"));
     if (c.has("height")) cam.ortho_height = float(c["height"].number_in(1e-30, 3e38, "height"));
@@ -361,7 +367,7 @@ struct Loader {
     if (type == "point") {
       l.expect_object({"type", "position", "intensity"});
       light.type = Light::Type::kPoint;
-      light.p = l.require("position").vec3();
+      light.p = l.require("position").point("position");
       light.value = l.require("intensity").emitted("intensity");
     } else if (type == "directional") {
       l.expect_object({"type", "direction", "irradiance"});

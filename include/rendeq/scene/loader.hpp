@@ -20,6 +20,12 @@ struct SceneError : std::runtime_error {
 // sample non-finite. Samples above 2^35 are clamped by the film anyway (docs/distributed.md, "Determinism").
 inline constexpr double kMaxEmission = 1e30;
 
+// The largest |coordinate| accepted for a camera, a light, a vertex and a sphere's extent (after the
+// shape's transform), and for the corners of an orthographic camera's image. Embree requires every
+// ray's |org|, |dir|, tnear and tfar finite and below about 1.844e18 (its ray.valid() assertion aborts
+// the process otherwise); 1e16 leaves two orders of magnitude for ray lengths and offsets.
+inline constexpr double kMaxCoordinate = 1e16;
+
 struct LoadOptions {
   std::optional<std::pair<int, int>> resolution;  // overrides the camera's
   bool commit = true;                             // build the Embree scene
