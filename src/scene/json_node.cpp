@@ -82,9 +82,13 @@ Transform parse_transform(const Node& t) {
   return tr;
 }
 
-json parse_scene_json(const std::string& text, const std::string& path) {
-  // Duplicate keys are refused (nlohmann-json silently keeps the last one). The parse callback sees
-  // the events in document order; a stack of open containers gives the JSON pointer of each key.
+namespace {
+
+// A SAX pass over the text that finds the first duplicate key and its JSON pointer (nlohmann-json
+// silently keeps the last one). Linear in the text: a set of keys per open object; the pointer is
+// built only for the duplicate. (The DOM parser's callback variant is quadratic in the number of
+// object-valued keys of one object: 215 s for 160,000.)
+struct DuplicateKeys : nlohmann::json_sax<json> {
   struct Open {
     bool object;
     std::set<std::string> keys;
@@ -93,28 +97,38 @@ json parse_scene_json(const std::string& text, const std::string& path) {
   };
   std::vector<Open> stack;
   std::string dup, dup_ptr;
-  auto pointer = [&] {
-    std::string p;
-    for (const Open& o : stack) p += "/" + (o.object ? o.key : std::to_string(o.index));
-    return p;
-  };
-  auto cb = [&](int /*depth*/, json::parse_event_t ev, json& parsed) {
-    using E = json::parse_event_t;
-    if ((ev == E::object_start || ev == E::array_start || ev == E::value) && !stack.empty() && !stack.back().object)
-      ++stack.back().index;
-    if (ev == E::object_start) stack.push_back({true, {}, {}, -1});
-    else if (ev == E::array_start) stack.push_back({false, {}, {}, -1});
-    else if ((ev == E::object_end || ev == E::array_end) && !stack.empty()) stack.pop_back();
-    else if (ev == E::key && !stack.empty()) {
-      std::string k = parsed.get<std::string>();
-      stack.back().key = k;
-      if (!stack.back().keys.insert(k).second && dup.empty()) dup = k, dup_ptr = pointer();
-    }
-    return true;
-  };
+
+  void element() {
+    if (!stack.empty() && !stack.back().object) ++stack.back().index;
+  }
+  bool value() { return element(), true; }
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return element(), stack.push_back({true, {}, {}, -1}), true; }
+  bool start_array(std::size_t) override { return element(), stack.push_back({false, {}, {}, -1}), true; }
+  bool end_object() override { return stack.pop_back(), true; }
+  bool end_array() override { return stack.pop_back(), true; }
+  bool key(string_t& k) override {
+    stack.back().key = k;
+    if (stack.back().keys.insert(k).second) return true;
+    dup = k;
+    for (const Open& o : stack) dup_ptr += "/" + (o.object ? o.key : std::to_string(o.index));
+    return false;  // the first one is reported: stop
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+};
+
+}  // namespace
+
+json parse_scene_json(const std::string& text, const std::string& path) {
   json root;
   try {
-    root = json::parse(text, cb, /*allow_exceptions=*/true, /*ignore_comments=*/false);
+    root = json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);
   } catch (const json::parse_error& e) {
     auto [line, col] = line_col(text, e.byte > 0 ? e.byte - 1 : 0);
     std::string msg = e.what();
@@ -137,8 +151,11 @@ json parse_scene_json(const std::string& text, const std::string& path) {
     auto pos = msg.find("] ");
     fail_plain(where, (pos != std::string::npos ? msg.substr(pos + 2) : msg) + " (not representable as a finite number)");
   }
-  if (!dup.empty())
-    fail(path, dup_ptr, "duplicate key '" + shown(dup) + "' (each key may appear once per object)");
+  // The text is valid JSON here (the parse above threw otherwise).
+  DuplicateKeys d;
+  json::sax_parse(text, &d, json::input_format_t::json, /*strict=*/true, /*ignore_comments=*/false);
+  if (!d.dup.empty())
+    fail(path, d.dup_ptr, "duplicate key '" + shown(d.dup) + "' (each key may appear once per object)");
 
   return root;
 }
