@@ -59,3 +59,70 @@ TEST_CASE("an object of 160,000 object-valued keys parses in linear time", "[lim
   // A syntax error after a duplicate is reported as the syntax error, with its line and column.
   expect_scene_error("{\"a\": 1, \"a\": 2,\n  ]", "s.json", {"s.json:2:3: syntax error"});
 }
+
+TEST_CASE("mesh files' declared sizes are checked before they are read", "[limits][mesh][badinput]") {
+  rendeq::testing::TempDir t("declared-sizes");
+  auto scene = [&](const std::string& mesh) {
+    return t.write("s.json", "{" + kPlain + R"(, "shapes": [{"type": "mesh", "file": ")" + mesh + "\"}]}");
+  };
+  // A 28-byte .glb whose JSON chunk claims 0xfffffff0 bytes (ran 32 s at 4.2 GB).
+  t.write("huge.glb", "glTF" + le32(2) + le32(28) + le32(0xfffffff0u) + "JSON" + std::string(8, ' '));
+  std::string msg = load_error_of(scene("huge.glb"));
+  INFO(msg);
+  CHECK(msg.find(t.path("huge.glb") + ": the chunk at byte 12 declares 4294967280 bytes, more than the file's "
+                 "remaining 8") != std::string::npos);
+  t.write("len.glb", "glTF" + le32(2) + le32(4000000) + le32(4) + "JSON" + "{}  ");
+  msg = load_error_of(scene("len.glb"));
+  CHECK(msg.find("its header declares 4000000 bytes, the file has 24") != std::string::npos);
+  // A sparse 3 GiB PLY is refused by its size, not read.
+  t.write("big.ply", "ply\nformat ascii 1.0\n");
+  fs::resize_file(t.path("big.ply"), 3ull << 30);
+  msg = load_error_of(scene("big.ply"));
+  CHECK(msg.find("it is 3221225472 bytes, more than the limit of 2 GiB") != std::string::npos);
+  // An OBJ whose first line never ends (a 7 GB file of NUL bytes reached 14.7 GB): 17 MiB here.
+  t.write("nul.obj", std::string(17u << 20, '\0'));
+  msg = load_error_of(scene("nul.obj"));
+  CHECK(msg.find(t.path("nul.obj") + ":1: the line is longer than the limit of 16 MiB") != std::string::npos);
+}
+
+TEST_CASE("an image's declared size is checked before it is decoded", "[limits][texture][badinput]") {
+  rendeq::testing::TempDir t("declared-images");
+  // A PNG header declaring 100000 x 100000 (was "unknown image type"): signature, IHDR length, type,
+  // width, height, depth, colour type, ... (the CRC is not needed to be refused).
+  auto be32 = [](std::uint32_t v) {
+    std::string s(4, '\0');
+    for (int i = 0; i < 4; ++i) s[std::size_t(i)] = char((v >> (24 - 8 * i)) & 0xff);
+    return s;
+  };
+  t.write("big.png", std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + "IHDR" + be32(100000) + be32(100000) +
+                         std::string("\x08\x02\x00\x00\x00", 5) + be32(0));
+  const std::string path = t.write("s.json", "{" + kPlain + R"(, "materials": {"m": {"type": "lambert", "albedo": {"texture": "big.png"}}},
+      "shapes": [{"type": "quad", "material": "m", "vertices": [[-1,-1,0],[1,-1,0],[1,1,0],[-1,1,0]]}]})");
+  const std::string msg = load_error_of(path);
+  INFO(msg);
+  CHECK(msg.find("big.png") != std::string::npos);
+  CHECK(msg.find("has 100000x100000 texels, more than the limit of 134217728") != std::string::npos);
+}
+
+// compare and report read whole EXRs: a small file may declare 12000 x 12000 pixels (3.4 GB). The data
+// window is patched into a 4x4 EXR's header; it is refused before the pixels are read.
+TEST_CASE("compare and report refuse an EXR whose data window is too big", "[limits][compare][badinput]") {
+  rendeq::testing::TempDir t("declared-exr");
+  Image small(4, 4);
+  write_exr(t.path("small.exr"), {{"", &small}});
+  std::string bytes = rendeq::testing::read_text(t.path("small.exr"));
+  const std::string tag = std::string("dataWindow\0box2i\0", 17);
+  const std::size_t at = bytes.find(tag);
+  REQUIRE(at != std::string::npos);
+  bytes.replace(at + tag.size() + 4 + 8, 8, le32(11999) + le32(11999));  // after the size: xMin yMin xMax yMax
+  t.write("big.exr", bytes + std::string(8192, '\0'));  // room for the 750 line offsets OpenEXR reads first
+  CHECK_NOTHROW(read_exr(t.path("small.exr")));
+  try {
+    read_exr(t.path("big.exr"));
+    FAIL("read");
+  } catch (const IoError& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()) == t.path("big.exr") + ": its data window is 12000x12000 pixels, more than the limit "
+                                                        "of 134217728 (2^27) pixels");
+  }
+}

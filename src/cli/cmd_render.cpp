@@ -29,6 +29,20 @@ constexpr std::uint64_t kMaxPixels = 1ull << 28;
 // Refuses up front a render whose buffers would not fit in this machine's memory: the film's exact
 // sums (144 B per pixel, film.hpp), the mean and variance images, a copy for the error estimate or a
 // checkpoint, the resumed film, and the planes of a partial or checkpoint file.
+// The memory available to this process: MemAvailable of /proc/meminfo (the kernel's estimate of
+// what can be allocated without swapping [proc(5)]), else the machine's total.
+double available_memory() {
+  if (std::FILE* f = std::fopen("/proc/meminfo", "r")) {
+    char line[256];
+    unsigned long long kb = 0;
+    while (std::fgets(line, sizeof line, f))
+      if (std::sscanf(line, "MemAvailable: %llu kB", &kb) == 1) break;
+    std::fclose(f);
+    if (kb > 0) return double(kb) * 1024.0;
+  }
+  return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
+}
+
 void check_memory(const Camera& cam, const RenderArgs& a) {
   const double px = double(cam.width) * double(cam.height);
   double per_px = 24 + 144;
@@ -36,10 +50,10 @@ void check_memory(const Camera& cam, const RenderArgs& a) {
   if (!a.resume.empty()) per_px += 144;
   if (!a.samples.empty() || !a.checkpoint.empty()) per_px += 144;
   const double need = px * per_px;
-  const double have = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
+  const double have = available_memory();
   if (have > 0 && need > have) {
     char msg[200];
-    std::snprintf(msg, sizeof msg, "%dx%d pixels need %.1f GiB, more than this machine's %.1f GiB of memory",
+    std::snprintf(msg, sizeof msg, "%dx%d pixels need %.1f GiB, more than the %.1f GiB of memory available",
                   cam.width, cam.height, need / 1073741824.0, have / 1073741824.0);
     throw CLI::ValidationError("film", msg);
   }

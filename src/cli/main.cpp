@@ -1,5 +1,6 @@
 // rendeq: the command-line tool, a thin layer over the library.
 #include <iostream>
+#include <new>
 #include <vector>
 #include "cli/commands.hpp"
 #include "cli/signals.hpp"
@@ -85,6 +86,12 @@ int run_cli(int argc, char** argv) {
   } catch (const IoError& e) {
     std::cerr << "rendeq: " << printable(e.what()) << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    // A failure during the work (docs/robustness.md, "Size limits"): nothing half-written is left,
+    // outputs are written by rename only.
+    std::cerr << "rendeq: out of memory: an allocation failed (the input or the render needs more memory than is "
+                 "available)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "rendeq: error: " << printable(e.what()) << "\n";
     return 1;

@@ -15,6 +15,7 @@
 #include <cstring>
 #include "exr_stream.hpp"
 #include "rendeq/io/output.hpp"
+#include "rendeq/io/exr_read.hpp"
 
 namespace rendeq {
 
@@ -47,7 +48,14 @@ Image read_exr(const std::string& path, const std::string& prefix, std::map<std:
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();
-    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    // The declared size before anything is allocated (docs/robustness.md, "Size limits"): a small
+    // compressed file may declare 12000 x 12000 pixels (3.4 GB as float RGB).
+    const std::int64_t w64 = std::int64_t(dw.max.x) - dw.min.x + 1, h64 = std::int64_t(dw.max.y) - dw.min.y + 1;
+    const std::string size = std::to_string(w64) + "x" + std::to_string(h64) + " pixels";
+    if (w64 <= 0 || h64 <= 0) throw IoError(path + ": its data window is empty (" + size + ")");
+    if (w64 * h64 > std::int64_t(kMaxImageTexels))
+      throw IoError(path + ": its data window is " + size + ", more than the limit of 134217728 (2^27) pixels");
+    const int w = int(w64), h = int(h64);
     Image img(w, h);
     Imf::FrameBuffer fb;
     const char* names[3] = {"R", "G", "B"};

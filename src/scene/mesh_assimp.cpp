@@ -9,6 +9,7 @@
 #include <assimp/scene.h>
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 #include <unordered_map>
 #include "fail.hpp"
 
@@ -157,6 +158,36 @@ class AssimpLog : public Assimp::LogStream {
   std::vector<std::string> messages;
 };
 
+// The declared sizes of a mesh file before Assimp reads it (docs/robustness.md, "Size limits"): the
+// file size against kMaxAssimpBytes; a .glb's header length and chunk lengths [glTF 2.0, sec. 4.4
+// "Binary glTF Layout": a 12-byte header magic, version, length; chunks of length, type, data]
+// against the file's size (a 588-byte .glb claiming a 4 GB JSON chunk ran 32 s at 4.2 GB).
+void check_declared_size(const std::string& file, const fs::path& p) {
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(p, ec);
+  if (ec) return;  // Assimp says why it cannot read it
+  if (size > kMaxAssimpBytes)
+    fail_plain(file, "it is " + std::to_string(size) + " bytes, more than the limit of 2 GiB for a PLY, STL or glTF file");
+  if (lower_ext(p) != ".glb") return;
+  std::ifstream in(file, std::ios::binary);
+  auto u32 = [&](std::uint64_t at) -> std::uint64_t {
+    unsigned char b[4] = {0, 0, 0, 0};
+    in.seekg(std::streamoff(at));
+    if (!in.read(reinterpret_cast<char*>(b), 4)) fail_plain(file, "truncated: the .glb header or a chunk header is cut off");
+    return std::uint64_t(b[0]) | std::uint64_t(b[1]) << 8 | std::uint64_t(b[2]) << 16 | std::uint64_t(b[3]) << 24;
+  };
+  if (u32(0) != 0x46546C67u) fail_plain(file, "not a binary glTF file (no 'glTF' magic)");
+  if (const std::uint64_t len = u32(8); len != size)
+    fail_plain(file, "its header declares " + std::to_string(len) + " bytes, the file has " + std::to_string(size));
+  for (std::uint64_t at = 12; at < size;) {
+    const std::uint64_t len = u32(at);
+    if (len > size - at - 8 || at + 8 > size)
+      fail_plain(file, "the chunk at byte " + std::to_string(at) + " declares " + std::to_string(len) +
+                           " bytes, more than the file's remaining " + std::to_string(size - std::min(size, at + 8)));
+    at += 8 + len;
+  }
+}
+
 }  // namespace
 
 bool assimp_extension(const fs::path& p) {
@@ -178,6 +209,7 @@ Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t mate
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) fail_plain(file, "cannot open the mesh file: it is missing or not a regular file");
   inputs.push_back(file);
+  check_declared_size(file, p);
   if (lower_ext(p) == ".ply") check_ply_body(file);  // src/scene/ply_check.cpp
   Assimp::Importer imp;
   AssimpLog log;

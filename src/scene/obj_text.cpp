@@ -116,6 +116,7 @@ class CheckedObj : public std::streambuf {
       : file_(f), check_(std::move(check)), scan_(Line{&check_}), mtls_(mtls), bufs_{std::vector<char>(1 << 20),
                                                                                        std::vector<char>(1 << 20)} {}
   std::exception_ptr error;
+  void name(const std::string& file) { scan_.file = file; }  // for the long-line message
   // Reads and checks what tinyobjloader left unread.
   void drain() {
     while (!done_) next();
@@ -189,6 +190,7 @@ ObjData parse_obj(const fs::path& p, std::vector<std::string>& inputs) {
   ObjData d;
   MtlTexts mtls(p, inputs, d.mtl_warnings, d.mtl_textures);
   CheckedObj in(file, ObjChecker(obj), mtls);
+  in.name(obj);
   // As tinyobj::ObjReader::ParseFromFile with its default config (triangulate, vertex colours), but
   // from the checked stream and the MTL texts read here.
   std::istream is(&in);

@@ -14,6 +14,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+#include "rendeq/scene/input.hpp"
+#include "rendeq/scene/loader.hpp"
 
 namespace rendeq::detail {
 
@@ -57,9 +59,14 @@ inline bool parse_int(std::string_view tok, long& v) {
 // Logical lines with their 1-based number: lines end at '\n' (a last line without one counts), one
 // trailing '\r' is dropped, a trailing backslash continues a line (as tinyobjloader reads them), '#'
 // starts a comment, tokens are separated by the C locale's white space. `F` is called as f(line, tokens).
+// A line (physical, or joined by backslashes) longer than kMaxLineBytes is refused as "FILE:LINE:
+// ..." with `file` (docs/robustness.md, "Size limits"): a 7 GB OBJ of NUL bytes is one line, which
+// was held in memory twice (14.7 GB).
+inline constexpr std::size_t kMaxLineBytes = std::size_t(16) << 20;  // 16 MiB
 template <class F> class LineScanner {
  public:
   explicit LineScanner(F f) : f_(std::forward<F>(f)) {}
+  std::string file;  // names the text in the long-line message
 
   // The next piece of the text.
   void feed(std::string_view s) {
@@ -77,6 +84,7 @@ template <class F> class LineScanner {
       start = nl + 1;
     }
     cut_.append(s.substr(start));
+    if (cut_.size() > kMaxLineBytes) too_long(n_ + 1);
   }
 
   // The end of the text.
@@ -101,11 +109,16 @@ template <class F> class LineScanner {
       return;
     }
     joined_.append(v);
+    if (joined_.size() > kMaxLineBytes) too_long(first_);
     if (!joined_.empty() && joined_.back() == '\\') return joined_.pop_back();
     cont_ = false;
     logical(first_, joined_);
   }
 
+  [[noreturn]] void too_long(int line) const {
+    throw SceneError(printable(file + ":" + std::to_string(line) + ": the line is longer than the limit of 16 MiB " +
+                               "(is it a text file?)"));
+  }
   void logical(int line, std::string_view v) {
     if (std::size_t hash = v.find('#'); hash != std::string_view::npos) v = v.substr(0, hash);
     toks_.clear();

@@ -95,17 +95,37 @@ std::string stb_reason() {
   return r ? r : "unknown reason";
 }
 
-// PNG, JPEG, BMP, TGA, HDR ... by stb_image, 3 channels (grey is copied, alpha dropped).
+// A PNG's size from its IHDR chunk (PNG spec, sec. 11.2.2: the signature, then IHDR's length, type,
+// width and height as big-endian 32-bit numbers), or false: stb_image's info refuses a PNG over 2^30
+// bytes decoded without saying why ("unknown image type").
+bool png_size(const std::string& b, std::uint64_t& w, std::uint64_t& h) {
+  if (b.size() < 24 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || b.compare(12, 4, "IHDR") != 0) return false;
+  auto be32 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = v << 8 | std::uint8_t(b[at + i]);
+    return v;
+  };
+  w = be32(16), h = be32(20);
+  return true;
+}
+
+std::string too_many_texels(std::uint64_t w, std::uint64_t h) {
+  return "has " + std::to_string(w) + "x" + std::to_string(h) + " texels, more than the limit of " +
+         std::to_string(kMaxImageTexels);
+}
+
+// PNG, JPEG, BMP, TGA, HDR ... by stb_image, 3 channels (grey is copied, alpha dropped). The size
+// from the header is checked before anything is decoded.
 TextureImage decode_stb(const std::string& bytes, bool srgb) {
   const auto* buf = reinterpret_cast<const stbi_uc*>(bytes.data());
   const int len = int(bytes.size());
   int w = 0, h = 0, comp = 0;
+  std::uint64_t pw = 0, ph = 0;
+  if (png_size(bytes, pw, ph) && pw * ph > kMaxImageTexels) throw ImageInputError(too_many_texels(pw, ph));
   if (!stbi_info_from_memory(buf, len, &w, &h, &comp))
     throw ImageInputError("is not an image rendeq can read (PNG, JPEG, BMP, TGA, HDR or EXR; stb_image: " + stb_reason() + ")");
   if (w <= 0 || h <= 0) throw ImageInputError("is " + std::to_string(w) + "x" + std::to_string(h) + " texels");
-  if (std::uint64_t(w) * std::uint64_t(h) > kMaxImageTexels)
-    throw ImageInputError("has " + std::to_string(w) + "x" + std::to_string(h) + " texels, more than the limit of " +
-                          std::to_string(kMaxImageTexels));
+  if (std::uint64_t(w) * std::uint64_t(h) > kMaxImageTexels) throw ImageInputError(too_many_texels(w, h));
   TextureImage im;
   im.width = w, im.height = h;
   const std::size_t n = std::size_t(w) * std::size_t(h);

@@ -22,6 +22,9 @@ struct InputFileError : std::runtime_error {
 inline constexpr std::uint64_t kMaxSceneBytes = 64ull << 20;  // 64 MiB
 inline constexpr std::uint64_t kMaxMtlBytes = 256ull << 20;   // 256 MiB
 inline constexpr std::uint64_t kMaxObjBytes = 8ull << 30;     // 8 GiB
+// PLY, STL and glTF files are read whole by Assimp (and parsed into its own structures), so their
+// limit is lower; a .glb's chunk lengths must also fit in the file (docs/meshes.md).
+inline constexpr std::uint64_t kMaxAssimpBytes = 2ull << 30;  // 2 GiB
 
 // The whole content of the regular file `path`. The type is checked with stat() before the file is
 // opened (a FIFO, device, socket or directory is refused, never opened, so nothing blocks), the file
