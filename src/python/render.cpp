@@ -10,6 +10,7 @@
 #include <thread>
 #include "python/render.hpp"
 #include "python/convert.hpp"
+#include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/io/stats.hpp"
 #include "rendeq/scene/warnings.hpp"
 
@@ -109,11 +110,15 @@ std::string black_warning(const std::string& name, const Scene& scene, const Ren
   return "";
 }
 
-// The stats JSON of the CLI's write_image (src/cli/cmd_render.cpp). The black-image warning goes into
+// The stats JSON of the CLI's write_image (src/cli/cmd_render.cpp). The warnings of the render go into
 // this render's stats only (the CLI adds it to the scene, which it renders once).
 std::string stats_text(const RenderResult& res, const RenderSettings& st, const SceneHandle& s) {
   auto js = stats_json(res.stats, st, *s.scene);
+  // What the CLI adds to the scene's warnings before and after its render (src/cli/cmd_render.cpp):
+  // what the integrator cannot render, a black image, dropped NaN samples.
+  for (const std::string& w : integrator_warnings(*s.scene, st.integrator)) js["warnings"].push_back(w);
   if (const std::string w = black_warning(s.name, *s.scene, res); !w.empty()) js["warnings"].push_back(w);
+  if (const std::string w = dropped_samples_warning(s.name, res.stats); !w.empty()) js["warnings"].push_back(w);
   js["resumed_spp"] = res.stats.resumed_spp;
   if (st.integrator == IntegratorKind::kLocal)
     js["local"] = {{"lighting", enum_name(st.local.lighting)}, {"shading", enum_name(st.local.shading)},

@@ -1,6 +1,7 @@
 """rendeq.render (docs/python.md, "Rendering"): the render loop of `rendeq render`, its options by
 the same names, its result as numpy arrays and the stats JSON as a dict."""
 import json
+import numbers
 import os
 import warnings
 
@@ -40,6 +41,24 @@ _OPTIONS = ("integrator", "estimator", "sampler", "texture_filter", "spp", "seed
             "tessellation", "classic_specular")
 
 
+# The integer options and their ranges (the CLI's: docs/rendering.md); checked here, so that a value
+# pybind11 cannot convert (2**40, -1 for the seed) or a bool (True is an int in Python) is a
+# ValueError naming the option, not a TypeError about the binding's signature.
+_INTEGERS = {"spp": (1, 1 << 24, "[1, 2^24]"), "seed": (0, (1 << 64) - 1, "[0, 2^64 - 1]"),
+             "max_depth": (-1, 1 << 20, "[-1, 2^20]"), "threads": (0, 4096, "[0, 4096]"),
+             "tessellation": (0, 1024, "[0, 1024]")}
+
+
+def _check_integer(name, value):
+    if value is None:
+        return
+    lo, hi, text = _INTEGERS[name]
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name} must be an integer in {text}, got {value!r}")
+    if not lo <= value <= hi:
+        raise ValueError(f"{name} must be in {text}, got {value}")
+
+
 def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimator="mis", time=0.0,
            target_error=0.0, max_depth=-1, threads=0, adaptive=False, effects="", kernel="planned",
            lighting=None, shading=None, ambient=None, tessellation=None, classic_specular=None,
@@ -55,6 +74,8 @@ def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimato
     opts = _rendeq.RenderOptions()
     given = locals()
     for name in _OPTIONS:
+        if name in _INTEGERS:
+            _check_integer(name, given[name])
         setattr(opts, name, given[name])
     handle = scene.handle()
     load_warnings = list(handle.warnings)

@@ -2,6 +2,7 @@
 editable, checked by the loader itself whenever it is rendered after a change."""
 import copy
 import json
+import math
 import os
 import warnings
 
@@ -38,6 +39,7 @@ class Scene:
         """The loader's scene of the current `data` (reloaded, and so checked, if it changed)."""
         text = self._text()
         if text != self._loaded_text:
+            _check_finite(self.data, self.name)
             self._handle = _rendeq.load_text(text, self.name, self.resolution)
             self._loaded_text = text
             self._warn(self._handle.warnings)
@@ -70,10 +72,34 @@ def load(path, resolution=None):
     return Scene(data, path, handle, res)
 
 
+def _non_finite(obj, pointer=""):
+    """The JSON pointer of the first NaN or infinite number in obj, or None: json.dumps writes them as
+    NaN and Infinity, which are not JSON (the loader would report a syntax error at that text)."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return pointer or "/"
+    if hasattr(obj, "tolist") and not isinstance(obj, (dict, list, tuple)):
+        obj = obj.tolist()
+        if isinstance(obj, float):
+            return _non_finite(obj, pointer)
+    items = obj.items() if isinstance(obj, dict) else enumerate(obj) if isinstance(obj, (list, tuple)) else ()
+    for k, v in items:
+        p = _non_finite(v, f"{pointer}/{k}")
+        if p is not None:
+            return p
+    return None
+
+
+def _check_finite(data, name):
+    p = _non_finite(data)
+    if p is not None:
+        raise _rendeq.SceneError(f"{name}: {p}: number is not finite (NaN and infinity are not JSON numbers)")
+
+
 def load_dict(data, name="<dict>", resolution=None):
     """Loads a scene from its JSON as Python dicts and lists (copied). `name` stands for the file in
     messages, and relative mesh paths resolve against its directory."""
     data = copy.deepcopy(data)
+    _check_finite(data, os.fspath(name))
     res = tuple(resolution) if resolution is not None else None
     text = json.dumps(data, sort_keys=True, default=_plain)
     return Scene(data, os.fspath(name), _rendeq.load_text(text, os.fspath(name), res), res)
