@@ -126,3 +126,33 @@ TEST_CASE("compare and report refuse an EXR whose data window is too big", "[lim
                                                         "of 134217728 (2^27) pixels");
   }
 }
+
+// Issue 29, item 9: stb_image does not check a paletted PNG's indices against its palette (it read
+// its uninitialised palette: nondeterministic texels). A 2x1 PNG with one palette entry, its IDAT a
+// stored (uncompressed) deflate block [RFC 1950, RFC 1951 sec. 3.2.4]; stb_image skips the CRCs.
+TEST_CASE("a PNG palette index beyond the palette is refused", "[limits][texture][badinput]") {
+  rendeq::testing::TempDir t("palette");
+  auto be32 = [](std::uint32_t v) {
+    std::string s(4, '\0');
+    for (int i = 0; i < 4; ++i) s[std::size_t(i)] = char((v >> (24 - 8 * i)) & 0xff);
+    return s;
+  };
+  auto chunk = [&](const std::string& type, const std::string& data) { return be32(std::uint32_t(data.size())) + type + data + be32(0); };
+  auto png = [&](unsigned char second) {
+    const std::string row = std::string("\0\0", 2) + char(second);  // filter 0, indices 0 and `second`
+    const std::string idat = std::string("\x78\x01\x01\x03\x00\xfc\xff", 7) + row + be32(0);
+    return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", be32(2) + be32(1) + std::string("\x08\x03\x00\x00\x00", 5)) +
+           chunk("PLTE", std::string("\x80\x40\x20", 3)) + chunk("IDAT", idat) + chunk("IEND", "");
+  };
+  auto scene = [&](const std::string& png_name) {
+    return t.write("s.json", "{" + kPlain + R"(, "materials": {"m": {"type": "lambert", "albedo": {"texture": ")" + png_name +
+                                 R"("}}}, "shapes": [{"type": "quad", "material": "m", "vertices": [[-1,-1,0],[1,-1,0],[1,1,0],[-1,1,0]]}]})");
+  };
+  t.write("good.png", png(0));
+  CHECK(load_error_of(scene("good.png")).empty());
+  t.write("bad.png", png(5));
+  const std::string msg = load_error_of(scene("bad.png"));
+  INFO(msg);
+  CHECK(msg.find("bad.png") != std::string::npos);
+  CHECK(msg.find("texel (1, 0) has a palette index beyond the PNG's palette of 1 entries") != std::string::npos);
+}

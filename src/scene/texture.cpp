@@ -109,6 +109,48 @@ bool png_size(const std::string& b, std::uint64_t& w, std::uint64_t& h) {
   return true;
 }
 
+// A paletted PNG (IHDR colour type 3) with its PLTE padded to 256 entries of `fill`, or "" if it is
+// not one with fewer. PNG spec, sec. 11.2.3: PLTE has 1 to 256 entries and an index beyond them is an
+// error, which stb_image does not check (it reads its uninitialised palette: nondeterministic
+// texels); decoded with two fills, such an index shows as a texel that differs. stb_image skips the
+// chunks' CRCs (its header: "no CRC checking"), so the padded chunk keeps the old one.
+std::string png_padded_palette(const std::string& b, char fill, std::size_t& entries) {
+  if (b.size() < 33 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || b[25] != 3) return "";
+  for (std::size_t at = 8; at + 12 <= b.size();) {
+    std::uint64_t len = 0;
+    for (std::size_t i = 0; i < 4; ++i) len = len << 8 | std::uint8_t(b[at + i]);
+    if (len > b.size() - at - 12) return "";
+    if (b.compare(at + 4, 4, "PLTE") == 0) {
+      if (len >= 768 || len % 3 != 0) return "";
+      entries = std::size_t(len / 3);
+      return b.substr(0, at) + std::string("\0\0\x03\0PLTE", 8) + b.substr(at + 8, len) + std::string(768 - len, fill) +
+             b.substr(at + 8 + len);
+    }
+    at += 12 + len;
+  }
+  return "";
+}
+
+// Refuses a paletted PNG with an index beyond its palette (png_padded_palette), naming the first texel.
+void check_palette_indices(const std::string& bytes, int w, int h) {
+  std::size_t entries = 0;
+  const std::string zero = png_padded_palette(bytes, '\0', entries), full = png_padded_palette(bytes, '\xff', entries);
+  if (zero.empty()) return;
+  int x = 0, y = 0, c = 0;
+  auto decode = [&](const std::string& b) {
+    return std::unique_ptr<stbi_uc, StbFree>(
+        stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(b.data()), int(b.size()), &x, &y, &c, 3));
+  };
+  std::unique_ptr<stbi_uc, StbFree> a = decode(zero), b = decode(full);
+  if (!a || !b) return;  // the caller's decode reports it
+  const std::size_t n = std::size_t(w) * std::size_t(h);
+  for (std::size_t i = 0; i < 3 * n; ++i)
+    if (a.get()[i] != b.get()[i])
+      throw ImageInputError("texel (" + std::to_string(i / 3 % std::size_t(w)) + ", " + std::to_string(i / 3 / std::size_t(w)) +
+                            ") has a palette index beyond the PNG's palette of " +
+                            std::to_string(entries) + " entries");
+}
+
 std::string too_many_texels(std::uint64_t w, std::uint64_t h) {
   return "has " + std::to_string(w) + "x" + std::to_string(h) + " texels, more than the limit of " +
          std::to_string(kMaxImageTexels);
@@ -146,6 +188,7 @@ TextureImage decode_stb(const std::string& bytes, bool srgb) {
   } else {
     std::unique_ptr<stbi_uc, StbFree> d(stbi_load_from_memory(buf, len, &w, &h, &comp, 3));
     if (!d) throw truncated();
+    check_palette_indices(bytes, w, h);
     for (int c = 0; c < 256; ++c) im.lut[std::size_t(c)] = srgb ? srgb_to_linear(float(c) / 255.f) : float(c) / 255.f;
     im.codes.assign(d.get(), d.get() + 3 * n);
     return im;  // codes: finite and non-negative by construction
