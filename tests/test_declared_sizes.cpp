@@ -83,6 +83,11 @@ TEST_CASE("mesh files' declared sizes are checked before they are read", "[limit
   t.write("nul.obj", std::string(17u << 20, '\0'));
   msg = load_error_of(scene("nul.obj"));
   CHECK(msg.find(t.path("nul.obj") + ":1: the line is longer than the limit of 16 MiB") != std::string::npos);
+  t.write("long.mtl", "newmtl a\n" + std::string(17u << 20, 'x') + "\n");
+  t.write("m.obj", "mtllib long.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+  msg = load_error_of(scene("m.obj"));
+  CAPTURE(msg);
+  CHECK(msg.find("long.mtl:2: the line is longer than the limit of 16 MiB") != std::string::npos);
 }
 
 TEST_CASE("an image's declared size is checked before it is decoded", "[limits][texture][badinput]") {

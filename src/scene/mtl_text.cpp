@@ -198,7 +198,7 @@ void check_mtl_text(const std::string& file, const std::string& text, std::vecto
     if (why.empty()) return;
     if (k == "illum") cur.illum_why = why;
     else warn.add(ln, why);
-  });
+  }, file);
   end_material(0);
   warn.flush(file, warnings);
 }

@@ -100,6 +100,7 @@ template <class F> class LineScanner {
  private:
   void physical(std::string_view v) {
     ++n_;
+    if (v.size() > kMaxLineBytes) too_long(n_);
     if (!v.empty() && v.back() == '\r') v.remove_suffix(1);
     if (!cont_) {
       first_ = n_;
@@ -143,9 +144,10 @@ template <class F> class LineScanner {
   Tokens toks_;
 };
 
-// Every logical line of a whole text.
-template <class F> void for_each_line(std::string_view text, F&& f) {
+// Every logical line of a whole text; `file` names it in the long-line message.
+template <class F> void for_each_line(std::string_view text, F&& f, const std::string& file = "") {
   LineScanner<F&> scan(f);
+  scan.file = file;
   scan.feed(text);
   scan.finish();
 }
