@@ -129,3 +129,10 @@ TEST_CASE("an instance beyond 1e16 is refused", "[limits][badinput][instances]")
   expect_scene_error(scene_with(kCamera, box + R"(, {"type": "instance", "of": "b", "transform": {"translate": [0,0,2e16]}})",
                                 kLight), "s.json", {"/shapes/1/transform: the copy's bounding-box corner coordinate", "1e16"});
 }
+
+TEST_CASE("an out-of-range coordinate is shown in short scientific notation", "[limits][badinput]") {
+  const std::string msg = expect_scene_error(
+      scene_with(R"({"type": "orthographic", "position": [0,1,4], "look_at": [0,0,0], "height": 1e19})", kQuad, kLight),
+      "s.json", {"/camera/height: the orthographic image's corner coordinate 7.07107e+18 is beyond the limit of 1e16"});
+  CHECK(msg.find("7071067798081452032") == std::string::npos);
+}

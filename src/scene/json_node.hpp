@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -112,7 +113,9 @@ struct Node {
     return p;
   }
   static std::string beyond_coordinates(const std::string& what, double v) {
-    return what + " coordinate " + number_text(v) + " is beyond the limit of 1e16 (rays must stay within "
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);  // 7.07107e+18, not 7071067798081452032
+    return what + " coordinate " + text + " is beyond the limit of 1e16 (rays must stay within "
            "Embree's valid range, about 1.8e18; keep the scene near the origin)";
   }
   // Every point of `ps` (a mesh's vertices after its transform) within kMaxCoordinate, else an error here.
