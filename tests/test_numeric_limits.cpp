@@ -120,6 +120,12 @@ TEST_CASE("an emitter of zero area is a warning", "[limits][warnings]") {
   for (const std::string& w : s->warnings) said = said || w == "s.json: /shapes/1: 1 of its emitting triangles have zero area and emit nothing";
   INFO(s->warnings.size() << " warnings");
   CHECK(said);
+  auto sphere = load_scene_from_string(scene_with(kCamera, kQuad + R"(, {"type": "sphere", "center": [0,1,0], "radius": 1e-30,
+      "emission": {"radiance": 5}})", kLight), "s.json", lo);
+  said = false;
+  for (const std::string& w : sphere->warnings)
+    said = said || w == "s.json: /shapes/1: the emitting sphere has zero area in single precision: it emits nothing";
+  CHECK(said);
 }
 
 TEST_CASE("an instance beyond 1e16 is refused", "[limits][badinput][instances]") {

@@ -251,6 +251,8 @@ struct Loader {
       l.p = Vec3(sp.center);
       l.radius = float(sp.radius);
       l.area = float(4.0 * M_PI * sp.radius * sp.radius);
+      if (!(l.area > 0.f))  // docs/robustness.md, "Warnings"
+        scene.warnings.push_back(file + ": " + s.ptr + ": the emitting sphere has zero area in single precision: it emits nothing");
       sp.light = std::int32_t(scene.lights.size());
       scene.lights.push_back(l);
     }
