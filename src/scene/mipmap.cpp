@@ -32,8 +32,10 @@ std::vector<AxisWeights> axis_weights(int n, int m) {
   return out;
 }
 
-// One level from the float texels of the previous one (row-major from the top-left).
-std::vector<Color> downsample(const std::vector<Color>& fine, int w, int h, int cw, int ch) {
+// One level from the texels of the previous one, fine(k) the k-th row-major from the top-left: the
+// float texels of a coarser level, or level 0 read in place (a float copy of an 8-bit level 0 took
+// 12 bytes per texel: 1.45 GB of the 2.1 GB an 11000^2 PNG needed).
+template <class Fine> std::vector<Color> downsample(const Fine& fine, int w, int h, int cw, int ch) {
   const std::vector<AxisWeights> wx = axis_weights(w, cw), wy = axis_weights(h, ch);
   std::vector<Color> out(std::size_t(cw) * std::size_t(ch));
   for (int y = 0; y < ch; ++y)
@@ -43,7 +45,7 @@ std::vector<Color> downsample(const std::vector<Color>& fine, int w, int h, int 
       for (std::size_t j = 0; j < ay.w.size(); ++j) {
         Color row(0.f);
         const std::size_t base = std::size_t(ay.first + int(j)) * std::size_t(w);
-        for (std::size_t i = 0; i < ax.w.size(); ++i) row += ax.w[i] * fine[base + std::size_t(ax.first) + i];
+        for (std::size_t i = 0; i < ax.w.size(); ++i) row += ax.w[i] * fine(base + std::size_t(ax.first) + i);
         sum += ay.w[j] * row;
       }
       out[std::size_t(y) * std::size_t(cw) + std::size_t(x)] = sum;
@@ -65,14 +67,14 @@ std::uint8_t nearest_code(const std::array<float, 256>& lut, float v) {
 void build_mip_levels(TextureImage& im) {
   im.mips.clear();
   if (im.width <= 0 || im.height <= 0) return;
-  std::vector<Color> cur(std::size_t(im.width) * std::size_t(im.height));
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x) cur[std::size_t(y) * std::size_t(im.width) + std::size_t(x)] = im.at(x, y);
+  std::vector<Color> cur;
+  const std::size_t W = std::size_t(im.width);
   int w = im.width, h = im.height;
   const bool codes = !im.codes.empty();
   while (w > 1 || h > 1) {
     const int cw = std::max(1, w / 2), ch = std::max(1, h / 2);
-    cur = downsample(cur, w, h, cw, ch);
+    if (im.mips.empty()) cur = downsample([&](std::size_t k) { return im.at(int(k % W), int(k / W)); }, w, h, cw, ch);
+    else cur = downsample([&](std::size_t k) { return cur[k]; }, w, h, cw, ch);
     TextureImage lv;
     lv.width = cw, lv.height = ch;
     if (codes) {
