@@ -9,6 +9,7 @@
 #include <assimp/scene.h>
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 #include <unordered_map>
 #include "assimp_io.hpp"
 #include "fail.hpp"
@@ -104,7 +105,8 @@ void add_ai_mesh(const std::string& file, const aiMesh& m, unsigned mi, const gl
     for (unsigned k = 0; k < face.mNumIndices; ++k) {
       const unsigned i = face.mIndices[k];
       if (i >= m.mNumVertices)
-        fail_plain(file, where + " face " + std::to_string(f) + ": vertex index " + std::to_string(i) +
+        fail_plain(file, where + " face " + std::to_string(f) + ": vertex index " +  // a signed index read as unsigned
+                             (i >= 0x80000000u ? std::to_string(std::int32_t(i)) : std::to_string(i)) +
                              " out of range (the mesh has " + std::to_string(m.mNumVertices) + " vertices)");
       if (ids[i] == 0xffffffffu) ids[i] = join.id(p[i], n[i], uv.empty() ? Vec2(0.f) : uv[i], out, at);
       // A polygon as the fan (v0, v_k-1, v_k), as quad shapes split (docs/scene-format.md, "shapes").
@@ -125,6 +127,10 @@ void add_node(const std::string& file, const aiScene& sc, const aiNode& node, co
   glm::dmat4 local;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) local[c][r] = a[r][c];
+  const double det = glm::determinant(glm::dmat3(local));  // a singular node matrix flattens its meshes
+  if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
+    fail_plain(file, "node '" + shown(node.mName.C_Str()) + "': its transform matrix is singular (determinant " +
+                         std::to_string(det) + ")");
   const glm::dmat4 m = parent * local;
   for (unsigned i = 0; i < node.mNumMeshes; ++i)
     add_ai_mesh(file, *sc.mMeshes[node.mMeshes[i]], node.mMeshes[i], m, tr, material, out, at);
@@ -153,6 +159,36 @@ class AssimpLog : public Assimp::LogStream {
   std::vector<std::string> messages;
 };
 
+// The declared sizes of a mesh file before Assimp reads it (docs/robustness.md, "Size limits"): the
+// file size against kMaxAssimpBytes; a .glb's header length and chunk lengths [glTF 2.0, sec. 4.4
+// "Binary glTF Layout": a 12-byte header magic, version, length; chunks of length, type, data]
+// against the file's size (a 588-byte .glb claiming a 4 GB JSON chunk ran 32 s at 4.2 GB).
+void check_declared_size(const std::string& file, const fs::path& p) {
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(p, ec);
+  if (ec) return;  // Assimp says why it cannot read it
+  if (size > kMaxAssimpBytes)
+    fail_plain(file, "it is " + std::to_string(size) + " bytes, more than the limit of 2 GiB for a PLY, STL or glTF file");
+  if (lower_ext(p) != ".glb") return;
+  std::ifstream in(file, std::ios::binary);
+  auto u32 = [&](std::uint64_t at) -> std::uint64_t {
+    unsigned char b[4] = {0, 0, 0, 0};
+    in.seekg(std::streamoff(at));
+    if (!in.read(reinterpret_cast<char*>(b), 4)) fail_plain(file, "truncated: the .glb header or a chunk header is cut off");
+    return std::uint64_t(b[0]) | std::uint64_t(b[1]) << 8 | std::uint64_t(b[2]) << 16 | std::uint64_t(b[3]) << 24;
+  };
+  if (u32(0) != 0x46546C67u) fail_plain(file, "not a binary glTF file (no 'glTF' magic)");
+  if (const std::uint64_t len = u32(8); len != size)
+    fail_plain(file, "its header declares " + std::to_string(len) + " bytes, the file has " + std::to_string(size));
+  for (std::uint64_t at = 12; at < size;) {
+    const std::uint64_t len = u32(at);
+    if (len > size - at - 8 || at + 8 > size)
+      fail_plain(file, "the chunk at byte " + std::to_string(at) + " declares " + std::to_string(len) +
+                           " bytes, more than the file's remaining " + std::to_string(size - std::min(size, at + 8)));
+    at += 8 + len;
+  }
+}
+
 }  // namespace
 
 bool assimp_extension(const fs::path& p) {
@@ -174,6 +210,7 @@ Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t mate
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) fail_plain(file, "cannot open the mesh file: it is missing or not a regular file");
   inputs.push_back(file);
+  check_declared_size(file, p);
   if (lower_ext(p) == ".ply") check_ply_body(file);  // src/scene/ply_check.cpp
   Assimp::Importer imp;
   auto* io = new CheckedIOSystem(file, roots, inputs);  // the importer owns and deletes it

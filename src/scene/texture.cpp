@@ -95,17 +95,79 @@ std::string stb_reason() {
   return r ? r : "unknown reason";
 }
 
-// PNG, JPEG, BMP, TGA, HDR ... by stb_image, 3 channels (grey is copied, alpha dropped).
+// A PNG's size from its IHDR chunk (PNG spec, sec. 11.2.2: the signature, then IHDR's length, type,
+// width and height as big-endian 32-bit numbers), or false: stb_image's info refuses a PNG over 2^30
+// bytes decoded without saying why ("unknown image type").
+bool png_size(const std::string& b, std::uint64_t& w, std::uint64_t& h) {
+  if (b.size() < 24 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || b.compare(12, 4, "IHDR") != 0) return false;
+  auto be32 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = v << 8 | std::uint8_t(b[at + i]);
+    return v;
+  };
+  w = be32(16), h = be32(20);
+  return true;
+}
+
+// A paletted PNG (IHDR colour type 3) with its PLTE padded to 256 entries of `fill`, or "" if it is
+// not one with fewer. PNG spec, sec. 11.2.3: PLTE has 1 to 256 entries and an index beyond them is an
+// error, which stb_image does not check (it reads its uninitialised palette: nondeterministic
+// texels); decoded with two fills, such an index shows as a texel that differs. stb_image skips the
+// chunks' CRCs (its header: "no CRC checking"), so the padded chunk keeps the old one.
+std::string png_padded_palette(const std::string& b, char fill, std::size_t& entries) {
+  if (b.size() < 33 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || b[25] != 3) return "";
+  for (std::size_t at = 8; at + 12 <= b.size();) {
+    std::uint64_t len = 0;
+    for (std::size_t i = 0; i < 4; ++i) len = len << 8 | std::uint8_t(b[at + i]);
+    if (len > b.size() - at - 12) return "";
+    if (b.compare(at + 4, 4, "PLTE") == 0) {
+      if (len >= 768 || len % 3 != 0) return "";
+      entries = std::size_t(len / 3);
+      return b.substr(0, at) + std::string("\0\0\x03\0PLTE", 8) + b.substr(at + 8, len) + std::string(768 - len, fill) +
+             b.substr(at + 8 + len);
+    }
+    at += 12 + len;
+  }
+  return "";
+}
+
+// Refuses a paletted PNG with an index beyond its palette (png_padded_palette), naming the first texel.
+void check_palette_indices(const std::string& bytes, int w, int h) {
+  std::size_t entries = 0;
+  const std::string zero = png_padded_palette(bytes, '\0', entries), full = png_padded_palette(bytes, '\xff', entries);
+  if (zero.empty()) return;
+  int x = 0, y = 0, c = 0;
+  auto decode = [&](const std::string& b) {
+    return std::unique_ptr<stbi_uc, StbFree>(
+        stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(b.data()), int(b.size()), &x, &y, &c, 3));
+  };
+  std::unique_ptr<stbi_uc, StbFree> a = decode(zero), b = decode(full);
+  if (!a || !b) return;  // the caller's decode reports it
+  const std::size_t n = std::size_t(w) * std::size_t(h);
+  for (std::size_t i = 0; i < 3 * n; ++i)
+    if (a.get()[i] != b.get()[i])
+      throw ImageInputError("texel (" + std::to_string(i / 3 % std::size_t(w)) + ", " + std::to_string(i / 3 / std::size_t(w)) +
+                            ") has a palette index beyond the PNG's palette of " +
+                            std::to_string(entries) + " entries");
+}
+
+std::string too_many_texels(std::uint64_t w, std::uint64_t h) {
+  return "has " + std::to_string(w) + "x" + std::to_string(h) + " texels, more than the limit of " +
+         std::to_string(kMaxImageTexels);
+}
+
+// PNG, JPEG, BMP, TGA, HDR ... by stb_image, 3 channels (grey is copied, alpha dropped). The size
+// from the header is checked before anything is decoded.
 TextureImage decode_stb(const std::string& bytes, bool srgb) {
   const auto* buf = reinterpret_cast<const stbi_uc*>(bytes.data());
   const int len = int(bytes.size());
   int w = 0, h = 0, comp = 0;
+  std::uint64_t pw = 0, ph = 0;
+  if (png_size(bytes, pw, ph) && pw * ph > kMaxImageTexels) throw ImageInputError(too_many_texels(pw, ph));
   if (!stbi_info_from_memory(buf, len, &w, &h, &comp))
     throw ImageInputError("is not an image rendeq can read (PNG, JPEG, BMP, TGA, HDR or EXR; stb_image: " + stb_reason() + ")");
   if (w <= 0 || h <= 0) throw ImageInputError("is " + std::to_string(w) + "x" + std::to_string(h) + " texels");
-  if (std::uint64_t(w) * std::uint64_t(h) > kMaxImageTexels)
-    throw ImageInputError("has " + std::to_string(w) + "x" + std::to_string(h) + " texels, more than the limit of " +
-                          std::to_string(kMaxImageTexels));
+  if (std::uint64_t(w) * std::uint64_t(h) > kMaxImageTexels) throw ImageInputError(too_many_texels(w, h));
   TextureImage im;
   im.width = w, im.height = h;
   const std::size_t n = std::size_t(w) * std::size_t(h);
@@ -126,6 +188,7 @@ TextureImage decode_stb(const std::string& bytes, bool srgb) {
   } else {
     std::unique_ptr<stbi_uc, StbFree> d(stbi_load_from_memory(buf, len, &w, &h, &comp, 3));
     if (!d) throw truncated();
+    check_palette_indices(bytes, w, h);
     for (int c = 0; c < 256; ++c) im.lut[std::size_t(c)] = srgb ? srgb_to_linear(float(c) / 255.f) : float(c) / 255.f;
     im.codes.assign(d.get(), d.get() + 3 * n);
     return im;  // codes: finite and non-negative by construction
