@@ -40,4 +40,28 @@ struct TempDir {
   }
 };
 
+#ifdef RENDEQ_BINARY
+// What `rendeq ARGS` did: its exit code and its standard output and error together.
+struct CliRun {
+  int rc;
+  std::string out;
+};
+// Runs the rendeq binary under test with ARGS through sh, under `timeout` so that a hang (a FIFO read,
+// say) fails the test instead of stalling the suite.
+inline CliRun rendeq_cli_timed(const std::string& args, int timeout_seconds = 20) {
+  std::string out;
+  const int rc = run_command("timeout " + std::to_string(timeout_seconds) + " " + std::string(RENDEQ_BINARY) + " " +
+                                 args + " 2>&1",
+                             &out);
+  return {rc, out};
+}
+// Runs `rendeq ARGS` (no timeout); its output in *out when asked for.
+inline int rendeq_cmd(const std::string& args, std::string* out = nullptr) {
+  std::string o;
+  const int rc = run_command(std::string(RENDEQ_BINARY) + " " + args, &o);
+  if (out) *out = o;
+  return rc;
+}
+#endif
+
 }  // namespace rendeq::testing

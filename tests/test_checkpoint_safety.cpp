@@ -23,12 +23,6 @@ namespace {
 const std::string kBin = RENDEQ_BINARY;
 const std::string kBox = std::string(RENDEQ_SOURCE_DIR) + "/scenes/cornell-box.json";
 
-int rendeq_cmd(const std::string& args, std::string* err = nullptr) {
-  std::string out;
-  const int rc = run_command(kBin + " " + args, &out);
-  if (err) *err = out;
-  return rc;
-}
 
 std::string attr(const std::string& exr, const std::string& key) {
   std::map<std::string, std::string> attrs;

@@ -152,16 +152,7 @@ TEST_CASE("input paths: every shipped scene reads only files under its directory
 }
 
 namespace {
-struct Run {
-  int rc;
-  std::string err;
-};
-// timeout: a hang (the FIFO bug) fails the test instead of stalling the suite.
-Run rendeq_cli(const std::string& args) {
-  std::string out;
-  int rc = rendeq::testing::run_command("timeout 20 " + std::string(RENDEQ_BINARY) + " " + args + " 2>&1", &out);
-  return {rc, out};
-}
+using rendeq::testing::rendeq_cli_timed;
 }  // namespace
 
 TEST_CASE("input paths CLI: --allow-path, and a FIFO as glTF buffer", "[input-paths]") {
@@ -171,21 +162,21 @@ TEST_CASE("input paths CLI: --allow-path, and a FIFO as glTF buffer", "[input-pa
     "lights": [{"type": "point", "position": [0, 0, 2], "intensity": 1}]})");
   t.write("scene/m.gltf", gltf("../outside/tri.bin"));
   const std::string out = " -o " + t.path("o.exr") + " -q --spp 1";
-  Run r = rendeq_cli("render " + s + out);
-  INFO(r.err);
+  rendeq::testing::CliRun r = rendeq_cli_timed("render " + s + out);
+  INFO(r.out);
   CHECK(r.rc == 2);
-  CHECK(r.err.find("m.gltf: cannot read '") != std::string::npos);
-  CHECK(r.err.find(kOutside) != std::string::npos);
+  CHECK(r.out.find("m.gltf: cannot read '") != std::string::npos);
+  CHECK(r.out.find(kOutside) != std::string::npos);
   CHECK(!fs::exists(t.path("o.exr")));
-  Run ok = rendeq_cli("render " + s + out + " --allow-path " + t.path("outside"));
-  INFO(ok.err);
+  rendeq::testing::CliRun ok = rendeq_cli_timed("render " + s + out + " --allow-path " + t.path("outside"));
+  INFO(ok.out);
   CHECK(ok.rc == 0);
   REQUIRE(::mkfifo(t.path("scene/fifo.bin").c_str(), 0600) == 0);
   t.write("scene/m.gltf", gltf("fifo.bin"));
-  Run f = rendeq_cli("render " + s + " -o " + t.path("f.exr") + " -q --spp 1");
-  INFO(f.err);
+  rendeq::testing::CliRun f = rendeq_cli_timed("render " + s + " -o " + t.path("f.exr") + " -q --spp 1");
+  INFO(f.out);
   CHECK(f.rc == 2);
-  CHECK(f.err.find("fifo.bin': it is not a regular file (a FIFO)") != std::string::npos);
+  CHECK(f.out.find("fifo.bin': it is not a regular file (a FIFO)") != std::string::npos);
 }
 
 TEST_CASE("input paths CLI: a glTF buffer changed between two parts is another scene", "[input-paths]") {
@@ -195,16 +186,16 @@ TEST_CASE("input paths CLI: a glTF buffer changed between two parts is another s
   t.write("scene/m.gltf", gltf("tri.bin"));
   t.write("scene/tri.bin", triangle_bin(1));
   const std::string base = "render " + s + " -q --spp 4 ";
-  REQUIRE(rendeq_cli(base + "--samples 0:2 -o " + t.path("a.exr")).rc == 0);
-  REQUIRE(rendeq_cli(base + "--checkpoint " + t.path("ck.exr") + " -o " + t.path("c.exr")).rc == 0);
+  REQUIRE(rendeq_cli_timed(base + "--samples 0:2 -o " + t.path("a.exr")).rc == 0);
+  REQUIRE(rendeq_cli_timed(base + "--checkpoint " + t.path("ck.exr") + " -o " + t.path("c.exr")).rc == 0);
   t.write("scene/tri.bin", triangle_bin(0.5f));  // the same glTF, other geometry
-  REQUIRE(rendeq_cli(base + "--samples 2:4 -o " + t.path("b.exr")).rc == 0);
-  Run m = rendeq_cli("merge " + t.path("a.exr") + " " + t.path("b.exr") + " -o " + t.path("m.exr"));
-  INFO(m.err);
+  REQUIRE(rendeq_cli_timed(base + "--samples 2:4 -o " + t.path("b.exr")).rc == 0);
+  rendeq::testing::CliRun m = rendeq_cli_timed("merge " + t.path("a.exr") + " " + t.path("b.exr") + " -o " + t.path("m.exr"));
+  INFO(m.out);
   CHECK(m.rc == 2);
-  CHECK(m.err.find("was rendered from a different scene or with different settings") != std::string::npos);
-  Run r = rendeq_cli("render " + s + " -q --spp 8 --resume " + t.path("ck.exr") + " -o " + t.path("r.exr"));
-  INFO(r.err);
+  CHECK(m.out.find("was rendered from a different scene or with different settings") != std::string::npos);
+  rendeq::testing::CliRun r = rendeq_cli_timed("render " + s + " -q --spp 8 --resume " + t.path("ck.exr") + " -o " + t.path("r.exr"));
+  INFO(r.out);
   CHECK(r.rc == 2);
-  CHECK(r.err.find("a checkpoint of another render") != std::string::npos);
+  CHECK(r.out.find("a checkpoint of another render") != std::string::npos);
 }

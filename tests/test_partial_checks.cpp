@@ -18,12 +18,6 @@ namespace {
 const std::string kBin = RENDEQ_BINARY;
 const std::string kBox = std::string(RENDEQ_SOURCE_DIR) + "/scenes/cornell-box.json";
 
-int rendeq_cmd(const std::string& args, std::string* err = nullptr) {
-  std::string out;
-  const int rc = run_command(kBin + " " + args, &out);
-  if (err) *err = out;
-  return rc;
-}
 
 void write_bytes(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;

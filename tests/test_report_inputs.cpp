@@ -12,15 +12,7 @@ namespace fs = std::filesystem;
 using rendeq::testing::read_text;
 
 namespace {
-struct Run {
-  int rc;
-  std::string out;
-};
-Run rendeq_cli(const std::string& args) {
-  std::string out;
-  int rc = rendeq::testing::run_command("timeout 60 " + std::string(RENDEQ_BINARY) + " " + args + " 2>&1", &out);
-  return {rc, out};
-}
+rendeq::testing::CliRun rendeq_cli(const std::string& args) { return rendeq::testing::rendeq_cli_timed(args, 60); }
 const std::string kSecret = "rendeq-secret-000000", kSecretBase64 = "cmVuZGVxLXNlY3JldC0wMDAwMDA=";
 }  // namespace
 
@@ -38,7 +30,7 @@ TEST_CASE("report: reads only verified images under DIR, skips bad compare JSON,
   t.write("out/absolute.json", pair + R"(, "heatmap": {"file": ")" + t.path("secret.txt") + R"(", "max": 1}})");
   t.write("out/fake.json", pair + R"(, "heatmap": {"file": "fake.png", "max": 1}})");
   t.write("out/typed.json", R"({"image": "a.exr", "reference": "a.exr", "overall": {"rmse": "small"}})");
-  Run r = rendeq_cli("report " + t.path("out") + " -o " + t.path("r.html"));
+  rendeq::testing::CliRun r = rendeq_cli("report " + t.path("out") + " -o " + t.path("r.html"));
   INFO(r.out);
   REQUIRE(r.rc == 0);
   const std::string html = read_text(t.path("r.html"));

@@ -46,13 +46,6 @@ bool same_pixels(const Image& a, const Image& b) {
   return std::memcmp(a.px.data(), b.px.data(), a.px.size() * sizeof(a.px[0])) == 0;
 }
 
-int rendeq_cmd(const std::string& args, std::string* err = nullptr) {
-  std::string out;
-  int rc = run_command(kBin + " " + args, &out);
-  if (err) *err = out;
-  return rc;
-}
-
 // A render of the Cornell box that takes seconds: 64x64 and many samples.
 // With a checkpoint after every pass beside `out` (NAME.ck.exr), to know when the first pass is done.
 std::vector<std::string> long_render(const std::string& out, int spp = 100000) {
