@@ -167,7 +167,12 @@ py::dict render_scene(SceneHandle& s, const RenderOptions& o, py::object progres
       done = pr.done;
       std::swap(spp, pr.pass_spp);
     }
-    if (!raised.is_none()) continue;  // stopping: wait for the worker
+    if (!raised.is_none()) {
+      // Stopping: wait for the worker. A further Ctrl-C is the same request as the first: consumed
+      // here, so that it cannot surface as a plain KeyboardInterrupt without the partial result.
+      if (PyErr_CheckSignals() != 0) PyErr_Clear();
+      continue;
+    }
     try {
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C: KeyboardInterrupt
       if (spp >= 0 && !progress.is_none())
@@ -181,6 +186,7 @@ py::dict render_scene(SceneHandle& s, const RenderOptions& o, py::object progres
     py::gil_scoped_release nogil;
     worker.join();
   }
+  if (!raised.is_none() && PyErr_CheckSignals() != 0) PyErr_Clear();  // the same: one more Ctrl-C
   if (failure) std::rethrow_exception(failure);
   py::dict out;
   out["raised"] = raised;

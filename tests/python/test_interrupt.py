@@ -48,6 +48,40 @@ def test_sigint_from_a_timer_thread(box_dict):
     assert e.value.result is None or e.value.result.stats["stop_reason"] == "interrupted"
 
 
+def test_three_sigints_50ms_apart_keep_the_partial_result(box_dict):
+    """Issue 29: Ctrl-C pressed three times (SIGINT 50 ms apart) is one request: the render stops with
+    Interrupted and its partial result, never a plain KeyboardInterrupt from a later SIGINT."""
+    box_dict["camera"]["resolution"] = [96, 96]  # passes of more than 0.1 s: the later SIGINTs land while stopping
+    scene = rendeq.load_dict(box_dict)
+    active = [True]
+    late = []
+
+    def handler(sig, frame):  # the default handler's KeyboardInterrupt, only while the render runs
+        if active[0]:
+            raise KeyboardInterrupt
+        late.append(sig)
+
+    def send():
+        for _ in range(3):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+
+    old = signal.signal(signal.SIGINT, handler)
+    try:
+        timer = threading.Timer(1.0, send)
+        timer.start()
+        with pytest.raises(KeyboardInterrupt) as e:
+            try:
+                rendeq.render(scene, spp=1 << 24, threads=2)
+            finally:
+                active[0] = False
+        timer.join()
+    finally:
+        signal.signal(signal.SIGINT, old)
+    assert type(e.value) is rendeq.Interrupted, f"a plain {type(e.value).__name__} lost the partial result"
+    assert e.value.result is not None and e.value.result.stats["stop_reason"] == "interrupted"
+
+
 def test_other_exception_from_progress(box_dict):
     def progress(spp, seconds):
         raise RuntimeError("stop here")

@@ -83,13 +83,22 @@ def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimato
     handle = scene.handle()
     load_warnings = list(handle.warnings)
     out = _rendeq.render(handle, opts, progress)
-    result = None
-    if out["spp"] > 0:
-        stats = json.loads(out["stats"])
-        for w in stats["warnings"][len(load_warnings):]:  # said at load already: the rest
-            warnings.warn(w, RenderWarning, stacklevel=2)
-        result = RenderResult(out["image"], out["variance"], stats, scene.name)
     raised = out["raised"]
+    while True:
+        try:
+            result = None
+            if out["spp"] > 0:
+                stats = json.loads(out["stats"])
+                result = RenderResult(out["image"], out["variance"], stats, scene.name)
+            break
+        except KeyboardInterrupt:
+            # A further Ctrl-C while the partial result is assembled is the same request as the one
+            # that stopped the render: assemble it again (a plain KeyboardInterrupt would lose it).
+            if not isinstance(raised, KeyboardInterrupt):
+                raise
+    if result is not None:
+        for w in result.stats["warnings"][len(load_warnings):]:  # said at load already: the rest
+            warnings.warn(w, RenderWarning, stacklevel=2)
     if isinstance(raised, KeyboardInterrupt):
         raise Interrupted(result) from raised
     if raised is not None:
