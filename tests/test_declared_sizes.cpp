@@ -161,3 +161,22 @@ TEST_CASE("a PNG palette index beyond the palette is refused", "[limits][texture
   CHECK(msg.find("bad.png") != std::string::npos);
   CHECK(msg.find("texel (1, 0) has a palette index beyond the PNG's palette of 1 entries") != std::string::npos);
 }
+
+TEST_CASE("an allocation that fails ends with one clear line and exit 1 at once", "[limits][badinput]") {
+  // The film of 4096 x 4096 pixels (2.4 GB of sums) under a 1.5 GB address-space limit (ulimit -v, this
+  // process alone): std::bad_alloc, caught in main. Without the catch: std::terminate, exit 134.
+  rendeq::testing::TempDir t("bad-alloc");
+  const std::string box = std::string(RENDEQ_SOURCE_DIR) + "/scenes/cornell-box.json";
+  const std::string cmd = std::string(RENDEQ_BINARY) + " render " + box + " -q --spp 1 -o " + t.path("o.exr");
+  std::string out;
+  REQUIRE(rendeq::testing::run_command("ulimit -v 1500000; " + cmd + " --resolution 16x16 2>&1", &out) == 0);
+  fs::remove(t.path("o.exr"));
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rc = rendeq::testing::run_command("ulimit -v 1500000; " + cmd + " --resolution 4096x4096 2>&1", &out);
+  INFO(out);
+  CHECK(rc == 1);
+  CHECK(out == "rendeq: out of memory: an allocation failed (the input or the render needs more memory than is "
+               "available)\n");
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 20.0);
+  CHECK_FALSE(fs::exists(t.path("o.exr")));
+}
