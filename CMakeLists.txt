@@ -97,6 +97,10 @@ target_link_libraries(mipmap_study PRIVATE rendeq_lib)
 # never installed, not a test.
 add_executable(ray_probe EXCLUDE_FROM_ALL bench/ray_probe.cpp)
 target_link_libraries(ray_probe PRIVATE rendeq_lib)
+# Camera rays as rtcIntersect8 packets against single rays (docs/speed.md, "Camera-ray packets"), built on
+# request (cmake --build B --target packet_probe), never installed, not a test.
+add_executable(packet_probe EXCLUDE_FROM_ALL bench/packet_probe.cpp)
+target_link_libraries(packet_probe PRIVATE rendeq_lib)
 
 include(CTest)
 # The Python module `rendeq` (pybind11, for Debian's /usr/bin/python3; docs/python.md). Not in the
