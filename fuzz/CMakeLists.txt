@@ -1,9 +1,14 @@
-# libFuzzer targets (RENDEQ_FUZZ=ON, clang only): the scene parser, the OBJ/MTL loader and the
-# header of partial renders and checkpoints.
+# libFuzzer targets (RENDEQ_FUZZ=ON, clang only): the scene parser, the OBJ/MTL loader, the header of
+# partial renders and checkpoints, the PLY/STL/glTF loader and the inputs of `rendeq report`.
 add_executable(fuzz_scene fuzz_scene.cpp)
 add_executable(fuzz_obj fuzz_obj.cpp)
 add_executable(fuzz_partial fuzz_partial.cpp)
-foreach(t fuzz_scene fuzz_obj fuzz_partial)
+add_executable(fuzz_mesh fuzz_mesh.cpp)
+# cmd_report.cpp, report_page.cpp and report_script.cpp are CLI sources (not in rendeq_lib): compiled in.
+add_executable(fuzz_report fuzz_report.cpp ${PROJECT_SOURCE_DIR}/src/cli/cmd_report.cpp
+  ${PROJECT_SOURCE_DIR}/src/cli/report_page.cpp ${PROJECT_SOURCE_DIR}/src/cli/report_script.cpp)
+target_include_directories(fuzz_report PRIVATE ${PROJECT_SOURCE_DIR}/src)
+foreach(t fuzz_scene fuzz_obj fuzz_partial fuzz_mesh fuzz_report)
   target_link_libraries(${t} PRIVATE rendeq_lib)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
