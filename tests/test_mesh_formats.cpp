@@ -278,6 +278,10 @@ TEST_CASE("bad PLY and glTF files are errors naming the file and the element", "
   expect("cutv.ply", le.substr(0, le.find("end_header\n") + 11 + 10), {"truncated: element 'vertex' item"});
   expect("bad.ply", "ply\nformat ascii 1.0\nelement vertex x\nend_header\n", {"bad.ply:3: 'element' needs a name and a count"});
   expect("open.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", {"no 'end_header'"});
+  // Issue 29 (fuzz_mesh): Assimp 5.2 misreads an element declared twice (a bad free under ASan).
+  expect("twice.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 1\nend_header\n",
+         {"twice.ply:5: element 'vertex' is declared twice"});
+  expect("junk.ply", "ply\nformat ascii 1.0\nelement face 1blender\nend_header\n", {"junk.ply:3: 'element' needs a name and a count"});
   expect("fmt.ply", "ply\nformat binary 1.0\nend_header\n", {"fmt.ply:2: unknown PLY format"});
   CHECK(error("nofaces.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                              "property float z\nend_header\n0 0 0\n").find("/shapes/0/file: mesh file") != std::string::npos);
@@ -291,6 +295,29 @@ TEST_CASE("bad PLY and glTF files are errors naming the file and the element", "
     FAIL("a missing PLY loaded");
   } catch (const SceneError& e) {
     CHECK(std::string(e.what()).find(t.path("absent.ply") + ": cannot open the mesh file") == 0);
+  }
+}
+
+// Issue 29 (fuzz/fuzz_mesh.cpp): a file is read only by Assimp's reader of its extension. A ".gltf" or
+// ".stl" holding a PLY was handed to Assimp's PLY reader, past check_ply_body, which read past the end
+// of a PLY with a broken header (fuzz/regressions/mesh/gltf-holding-ply-header: a crash under ASan).
+TEST_CASE("a mesh file whose content is another format than its extension says is an error", "[mesh][formats][badinput]") {
+  rendeq::testing::TempDir t("mesh-formats-other");
+  const std::string ply = ply_text(ball(6, 4), "ascii");
+  const std::string broken("ply\nformat binary_big_endi\0\0\0\0\0\0?\0\0\0\x80\0\xff\xff`\x10\0\xc5\xac\0\0\x02", 48);
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"ply.gltf", ply}, {"ply.glb", ply}, {"ply.stl", ply},
+                                   {"broken.gltf", broken}, {"broken.stl", broken}}) {
+    INFO(name);
+    t.write(name, text);
+    try {
+      load_scene(t.write("other.json", scene_json(name)));
+      FAIL("loaded");
+    } catch (const SceneError& e) {
+      const std::string msg = e.what();
+      INFO(msg);
+      CHECK(msg.rfind(t.path(name), 0) == 0);
+      CHECK(msg.find("cannot read the mesh") != std::string::npos);
+    }
   }
 }
 

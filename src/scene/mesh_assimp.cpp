@@ -3,6 +3,7 @@
 // triangles are the file's, in its order, with their normals and first texture-coordinate set;
 // rendeq's own checks then name the file and the element.
 #include "mesh_assimp.hpp"
+#include <assimp/BaseImporter.h>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/LogStream.hpp>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <unordered_map>
 #include "assimp_io.hpp"
 #include "fail.hpp"
@@ -189,6 +191,22 @@ void check_declared_size(const std::string& file, const fs::path& p) {
   }
 }
 
+// Leaves `imp` only the readers of the file's extension (PLY, STL, glTF): a file Assimp's own reader of
+// its extension refuses is otherwise handed to whichever reader recognizes its content, e.g. a ".gltf"
+// that holds a PLY header, which bypasses check_ply_body (and Assimp 5.2's PLY reader reads past the
+// end of such a file: found by fuzz/fuzz_mesh.cpp, kept in fuzz/regressions/mesh/).
+void keep_readers_of(Assimp::Importer& imp, const std::string& ext) {
+  std::vector<Assimp::BaseImporter*> other;
+  for (std::size_t i = 0; i < imp.GetImporterCount(); ++i) {
+    std::istringstream exts(imp.GetImporterInfo(i)->mFileExtensions);
+    bool mine = false;
+    for (std::string e; exts >> e;) mine |= "." + e == ext;
+    if (!mine) other.push_back(imp.GetImporter(i));
+  }
+  for (Assimp::BaseImporter* r : other)
+    if (imp.UnregisterLoader(r) == AI_SUCCESS) delete r;  // unregistered, the reader is ours to delete
+}
+
 }  // namespace
 
 bool assimp_extension(const fs::path& p) {
@@ -215,6 +233,7 @@ Mesh read_assimp_mesh(const fs::path& p, const Transform& tr, std::uint32_t mate
   Assimp::Importer imp;
   auto* io = new CheckedIOSystem(file, roots, inputs);  // the importer owns and deletes it
   imp.SetIOHandler(io);
+  keep_readers_of(imp, lower_ext(p));
   AssimpLog log;
   // No post-processing flags: Assimp's steps join, split, reorder or triangulate (docs/meshes.md).
   const aiScene* sc = imp.ReadFile(file, 0);

@@ -113,7 +113,12 @@ void check_ply_body(const std::string& file) {
         fail_plain(at, "unknown PLY format '" + shown(format) + "' (ascii, binary_little_endian, binary_big_endian)");
     } else if (w == "element") {
       Element e;
-      if (!(ls >> e.name >> e.count)) fail_plain(at, "'element' needs a name and a count");
+      std::string rest;
+      if (!(ls >> e.name >> e.count) || (ls >> rest, !rest.empty()))
+        fail_plain(at, "'element' needs a name and a count (and nothing after them)");
+      // Assimp 5.2 misreads a header that declares an element twice (a bad free: fuzz/regressions/mesh/).
+      for (const Element& o : els)
+        if (o.name == e.name) fail_plain(at, "element '" + shown(e.name) + "' is declared twice");
       els.push_back(e);
     } else if (w == "property") {
       std::string t, ct, it;
