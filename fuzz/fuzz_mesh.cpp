@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -17,6 +18,8 @@ const std::filesystem::path& dir() {
   static const std::filesystem::path d = [] {
     char tmpl[] = "/tmp/rendeq-fuzz-mesh-XXXXXX";
     if (!mkdtemp(tmpl)) std::perror("mkdtemp"), std::abort();
+    static const std::string made = tmpl;  // removed at exit
+    std::atexit([] { std::error_code ec; std::filesystem::remove_all(made, ec); });
     return std::filesystem::path(tmpl);
   }();
   return d;

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -22,6 +23,8 @@ const fs::path& dir() {
   static const fs::path d = [] {
     char tmpl[] = "/tmp/rendeq-fuzz-report-XXXXXX";
     if (!mkdtemp(tmpl)) std::perror("mkdtemp"), std::abort();
+    static const std::string made = tmpl;  // removed at exit
+    std::atexit([] { std::error_code ec; std::filesystem::remove_all(made, ec); });
     const fs::path p = fs::path(tmpl) / "in";
     fs::create_directories(p);
     rendeq::Image a(4, 4), b(4, 4);
