@@ -316,7 +316,7 @@ TEST_CASE("a mesh file whose content is another format than its extension says i
       const std::string msg = e.what();
       INFO(msg);
       CHECK(msg.rfind(t.path(name), 0) == 0);
-      CHECK(msg.find("cannot read the mesh") != std::string::npos);
+      CHECK(msg.find(name == "ply.glb" ? "not a binary glTF file" : "cannot read the mesh") != std::string::npos);
     }
   }
 }
