@@ -282,6 +282,9 @@ TEST_CASE("bad PLY and glTF files are errors naming the file and the element", "
   expect("twice.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 1\nend_header\n",
          {"twice.ply:5: element 'vertex' is declared twice"});
   expect("junk.ply", "ply\nformat ascii 1.0\nelement face 1blender\nend_header\n", {"junk.ply:3: 'element' needs a name and a count"});
+  // ... and reads past the end of a file whose "end_header" follows a '\r' (an ASan SEGV).
+  expect("cr.ply", "ply\nformat binary_big_endian 1.0\nelement vertex 8\nproperty char x\n\rend_header\n" + std::string(39, '\0'),
+         {"cr.ply:5: a PLY header line starts with white space"});
   expect("fmt.ply", "ply\nformat binary 1.0\nend_header\n", {"fmt.ply:2: unknown PLY format"});
   CHECK(error("nofaces.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                              "property float z\nend_header\n0 0 0\n").find("/shapes/0/file: mesh file") != std::string::npos);

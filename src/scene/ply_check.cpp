@@ -3,6 +3,7 @@
 // ASCII one, so rendeq walks the body first [PLY format, Turk 1994: one line per element item in
 // ASCII, the properties' bytes in order in binary, a list as its count then its items].
 #include "mesh_assimp.hpp"
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -101,12 +102,15 @@ void check_ply_body(const std::string& file) {
     std::istringstream ls(line);
     std::string w;
     ls >> w;
+    // Assimp 5.2 hangs on some malformed headers ("element vertex x"): they are refused here.
+    const std::string at = file + ":" + std::to_string(line_no);
+    // ... and reads past the end of the file when "end_header" follows a '\r' (fuzz/regressions/mesh/).
+    if (!line.empty() && std::isspace((unsigned char)line[0]))
+      fail_plain(at, "a PLY header line starts with white space");
     if (w == "end_header") {
       ended = true;
       break;
     }
-    // Assimp 5.2 hangs on some malformed headers ("element vertex x"): they are refused here.
-    const std::string at = file + ":" + std::to_string(line_no);
     if (w == "format") {
       ls >> format;
       if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
