@@ -2,7 +2,8 @@
 # CI extras, run by scripts/test.sh after ctest (docs/robustness.md):
 #  1. the labelled test subset ([sanitize]: loaders, BRDFs, tiny renders) under AddressSanitizer and
 #     UndefinedBehaviorSanitizer, built into build-asan/ with -DRENDEQ_SANITIZE=ON;
-#  2. brief libFuzzer runs of the scene parser, the OBJ/MTL loader and the partial/checkpoint header (clang, build-fuzz/), with a
+#  2. brief libFuzzer runs of the scene parser, the OBJ/MTL loader, the partial/checkpoint header, the
+#     PLY/STL/glTF loader and the inputs of `rendeq report` (clang, build-fuzz/), with a
 #     fixed -seed and -runs, on a copy of the corpora, plus every kept regression input.
 # About 6 minutes on 2 cores, most of it the two builds.
 set -euo pipefail
@@ -20,10 +21,10 @@ ctest --test-dir build-asan -L sanitize --output-on-failure -j"$JOBS"
 
 echo "== fuzzing (build-fuzz/)"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DRENDEQ_FUZZ=ON -DBUILD_TESTING=OFF >/dev/null
-cmake --build build-fuzz -j"$JOBS" --target fuzz_scene fuzz_obj fuzz_partial
+cmake --build build-fuzz -j"$JOBS" --target fuzz_scene fuzz_obj fuzz_partial fuzz_mesh fuzz_report
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for t in scene obj partial; do
+for t in scene obj partial mesh report; do
   bin="build-fuzz/fuzz/fuzz_$t"
   # Regression inputs (crashes found earlier, now fixed): each must run clean.
   if compgen -G "fuzz/regressions/$t/*" >/dev/null; then
@@ -34,6 +35,8 @@ for t in scene obj partial; do
   runs=20000
   [ "$t" = obj ] && runs=4000  # every OBJ input builds a scene object: slower per execution
   [ "$t" = partial ] && runs=3000  # every input writes and reads an EXR file
+  [ "$t" = mesh ] && runs=3000  # every input writes a mesh file and loads it through Assimp
+  [ "$t" = report ] && runs=2000  # every input writes three files and a whole HTML page
   (cd "$work" && "$OLDPWD/$bin" -seed=1 -runs=$runs -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
       -artifact_prefix="$work/crash-$t-" "corpus-$t" 2>"$work/$t.log") || {
     tail -50 "$work/$t.log"
