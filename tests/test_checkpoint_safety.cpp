@@ -70,7 +70,11 @@ TEST_CASE("a checkpoint that cannot be written is a warning, the render goes on 
           d.path("ckdir/ck.exr"), "--checkpoint-every", "0", "--stats", d.path("st.json"), "-o", d.path("out.exr")},
          d.path("err.txt"));
   wait_for(d.path("ckdir/ck.exr"));
-  fs::remove_all(d.dir / "ckdir");  // the checkpoint's directory vanishes (as a disk that fills up)
+  // The checkpoint's directory vanishes (as a disk that fills up). rendeq may be writing the next
+  // checkpoint's temporary into it meanwhile ("Directory not empty"): retry until it is gone.
+  std::error_code ec;
+  for (int i = 0; i < 1000 && fs::exists(d.dir / "ckdir"); ++i) fs::remove_all(d.dir / "ckdir", ec);
+  REQUIRE_FALSE(fs::exists(d.dir / "ckdir"));
   const int rc = p.wait(120);
   const std::string err = p.err();
   INFO("stderr: " << err);
