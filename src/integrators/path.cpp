@@ -93,11 +93,14 @@ class PathTracer {
   PathTracer(const Scene& scene, const KernelParams& kp, PathCounters& counters)
       : scene_(scene), kp_(kp), counters_(counters), cont_{kp.continue_lobes | kReflection | kTransmission} {}
 
-  Color trace(std::uint64_t pixel, std::uint64_t sample, const Ray& camera_ray) {
+  // `traced`: the camera ray's first hit was traced beforehand, `first` (null: it missed).
+  Color trace(std::uint64_t pixel, std::uint64_t sample, const Ray& camera_ray, bool traced = false,
+              const SurfaceHit* first = nullptr) {
     ray_ = camera_ray;
     for (int depth = 0;; ++depth) {
       SurfaceHit hit;
-      if (!intersect(scene_, ray_, hit)) {
+      const bool found = depth == 0 && traced ? first && (hit = *first, true) : intersect(scene_, ray_, hit);
+      if (!found) {
         add_environment(depth);
         break;
       }
@@ -240,7 +243,21 @@ Color trace(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std
   return PathTracer<kNee, kMis, kShadows>(scene, kp, counters).trace(pixel, sample, camera_ray);
 }
 
+template <bool kNee, bool kMis, bool kShadows>
+Color trace_from(const Scene& scene, const KernelParams& kp, std::uint64_t pixel, std::uint64_t sample,
+                 const Ray& camera_ray, const SurfaceHit* first, PathCounters& counters) {
+  return PathTracer<kNee, kMis, kShadows>(scene, kp, counters).trace(pixel, sample, camera_ray, true, first);
+}
+
 }  // namespace
+
+FirstHitKernel select_first_hit_kernel(bool nee, bool mis, bool shadows) {
+  static constexpr FirstHitKernel table[8] = {
+      trace_from<false, false, false>, trace_from<false, false, true>, trace_from<false, true, false>,
+      trace_from<false, true, true>,   trace_from<true, false, false>,  trace_from<true, false, true>,
+      trace_from<true, true, false>,   trace_from<true, true, true>};
+  return table[(nee ? 4 : 0) | (mis && nee ? 2 : 0) | (shadows ? 1 : 0)];
+}
 
 PathKernel select_path_kernel(bool nee, bool mis, bool shadows) {
   static constexpr PathKernel table[8] = {

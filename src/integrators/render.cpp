@@ -155,9 +155,11 @@ Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel*
     // Everything on that the estimator defines; only the user's restrictions apply.
     const bool nee = st.estimator != Estimator::kBsdf;
     su.kernel = select_path_kernel(nee, st.estimator == Estimator::kMis, limits.shadows);
+    su.kp.first_hit = select_first_hit_kernel(nee, st.estimator == Estimator::kMis, limits.shadows);
     su.kp.max_depth = depth_limit(st);
   } else {
     su.kernel = select_path_kernel(su.plan.nee, su.plan.mis, su.plan.shadows);
+    su.kp.first_hit = select_first_hit_kernel(su.plan.nee, su.plan.mis, su.plan.shadows);
     su.kp.max_depth = su.plan.max_depth;
   }
   return su;

@@ -224,6 +224,39 @@ void mesh_hit(const Mesh& m, std::uint32_t prim, const Vec2& uv, const Vec3& d, 
   hit.light = m.light[prim];
 }
 
+namespace {
+// The hit that Embree reported for ray r (its geometry, primitive, instance, barycentrics and t) made
+// into a SurfaceHit: point and error bound, normals, tangent, material and light.
+void finish_hit(const Scene& s, const Ray& r, unsigned geom_id, unsigned prim_id, unsigned inst_id, float u, float v,
+                float t, SurfaceHit& hit) {
+  hit.t = t;
+  hit.geom = geom_id;
+  hit.prim = prim_id;
+  hit.uv = Vec2(u, v);
+  if (inst_id != RTC_INVALID_GEOMETRY_ID) {
+    // An instance: hit.geom is the instance's top-level geometry (geom_id is 0, the mesh in its own scene).
+    hit.geom = inst_id;
+    instance_hit(s.meshes, s.instances[s.geoms()[hit.geom].index], hit.prim, hit.uv, r.d, hit);
+    return;
+  }
+  const GeomRef& g = s.geoms()[geom_id];
+  if (g.kind == GeomRef::Kind::kMesh) {
+    mesh_hit(s.meshes[g.index], prim_id, hit.uv, r.d, hit);
+  } else {
+    const Sphere& sp = s.spheres[prim_id];
+    DVec3 ph = DVec3(r.o) + double(hit.t) * DVec3(r.d);
+    DVec3 n = glm::normalize(ph - sp.center);
+    // Reprojection onto the sphere and its error bound [pbrt-v4, sec. 6.8.5, eq. 6.25].
+    hit.p = Vec3(sp.center + sp.radius * n);
+    hit.p_err = interpolation_error(glm::abs(hit.p), Vec3(0.f), Vec3(0.f));
+    hit.ng = hit.ns = Vec3(n);
+    hit.dpdu = Vec3(float(-n.y), float(n.x), 0.f);  // dp/dphi around the z axis [pbrt-v4, sec. 6.2.2], 0 at the poles
+    hit.material = sp.material;
+    hit.light = sp.light;
+  }
+}
+}  // namespace
+
 bool intersect(const Scene& s, const Ray& r, SurfaceHit& hit) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -240,32 +273,36 @@ bool intersect(const Scene& s, const Ray& r, SurfaceHit& hit) {
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(s.rtc(), &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  hit.t = rh.ray.tfar;
-  hit.geom = rh.hit.geomID;
-  hit.prim = rh.hit.primID;
-  hit.uv = Vec2(rh.hit.u, rh.hit.v);
-  if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
-    // An instance: hit.geom is the instance's top-level geometry (rh.hit.geomID is 0, the mesh in its own scene).
-    hit.geom = rh.hit.instID[0];
-    instance_hit(s.meshes, s.instances[s.geoms()[hit.geom].index], hit.prim, hit.uv, r.d, hit);
-    return true;
-  }
-  const GeomRef& g = s.geoms()[rh.hit.geomID];
-  if (g.kind == GeomRef::Kind::kMesh) {
-    mesh_hit(s.meshes[g.index], rh.hit.primID, hit.uv, r.d, hit);
-  } else {
-    const Sphere& sp = s.spheres[rh.hit.primID];
-    DVec3 ph = DVec3(r.o) + double(hit.t) * DVec3(r.d);
-    DVec3 n = glm::normalize(ph - sp.center);
-    // Reprojection onto the sphere and its error bound [pbrt-v4, sec. 6.8.5, eq. 6.25].
-    hit.p = Vec3(sp.center + sp.radius * n);
-    hit.p_err = interpolation_error(glm::abs(hit.p), Vec3(0.f), Vec3(0.f));
-    hit.ng = hit.ns = Vec3(n);
-    hit.dpdu = Vec3(float(-n.y), float(n.x), 0.f);  // dp/dphi around the z axis [pbrt-v4, sec. 6.2.2], 0 at the poles
-    hit.material = sp.material;
-    hit.light = sp.light;
-  }
+  finish_hit(s, r, rh.hit.geomID, rh.hit.primID, rh.hit.instID[0], rh.hit.u, rh.hit.v, rh.ray.tfar, hit);
   return true;
+}
+
+void intersect8(const Scene& s, const Ray (&r)[8], const bool (&active)[8], SurfaceHit (&hit)[8], bool (&found)[8]) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCRayHit8 rh;  // RTC_ALIGN(32) in Embree's header
+  alignas(32) int valid[8];
+  for (int k = 0; k < 8; ++k) {
+    valid[k] = active[k] ? -1 : 0;
+    rh.ray.org_x[k] = r[k].o.x, rh.ray.org_y[k] = r[k].o.y, rh.ray.org_z[k] = r[k].o.z;
+    rh.ray.dir_x[k] = r[k].d.x, rh.ray.dir_y[k] = r[k].d.y, rh.ray.dir_z[k] = r[k].d.z;
+    rh.ray.tnear[k] = 0.f;
+    rh.ray.tfar[k] = r[k].tmax;
+    rh.ray.time[k] = 0.f;
+    rh.ray.mask[k] = ~0u;
+    rh.ray.id[k] = 0;
+    rh.ray.flags[k] = 0;
+    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect8(valid, s.rtc(), &ctx, &rh);
+  for (int k = 0; k < 8; ++k) {
+    found[k] = active[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+    if (found[k])
+      finish_hit(s, r[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.instID[0][k], rh.hit.u[k], rh.hit.v[k],
+                 rh.ray.tfar[k], hit[k]);
+  }
 }
 
 bool occluded(const Scene& s, const Vec3& o, const Vec3& d, float tmax) {

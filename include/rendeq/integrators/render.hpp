@@ -138,6 +138,14 @@ Image error_variance(const Film& film, const std::vector<std::uint32_t>& n, Samp
 
 class LocalModel;
 // What one path kernel needs per render; decided once from the plan.
+struct KernelParams;
+struct PathCounters;
+struct SurfaceHit;  // scene/intersect.hpp
+// A path kernel that starts from its camera ray's first hit, traced beforehand: render_pass traces
+// camera rays as packets (docs/speed.md, "Camera-ray packets"); `first` is null where the ray missed.
+using FirstHitKernel = Color (*)(const Scene&, const KernelParams&, std::uint64_t pixel, std::uint64_t sample,
+                                 const Ray& camera_ray, const SurfaceHit* first, PathCounters& counters);
+
 struct KernelParams {
   std::uint64_t seed = 0;
   SamplerKind sampler = SamplerKind::kSobol;
@@ -151,6 +159,7 @@ struct KernelParams {
   BdptStrategy bdpt_strategy;
   bool light_only = false;  // IntegratorKind::kLightTrace: light subpaths and their t = 1 splats only
   const std::uint8_t* split_mask = nullptr;  // bdpt: the pixels where its splits run (null: all; bdpt_split_mask)
+  FirstHitKernel first_hit = nullptr;  // the path kernels: the same kernel from a packet-traced first hit
 };
 struct PathCounters {
   std::uint64_t extension_rays = 0, shadow_rays = 0;
@@ -161,5 +170,7 @@ using PathKernel = Color (*)(const Scene&, const KernelParams&, std::uint64_t pi
                              const Ray& camera_ray, PathCounters& counters);
 // The path kernel specialised for a plan: template instances over (NEE, MIS, shadow rays).
 PathKernel select_path_kernel(bool nee, bool mis, bool shadows);
+// The same kernels, starting from a first hit traced beforehand (the same image bit for bit).
+FirstHitKernel select_first_hit_kernel(bool nee, bool mis, bool shadows);
 
 }  // namespace rendeq

@@ -32,6 +32,9 @@ struct SurfaceHit {
 };
 
 bool intersect(const Scene& s, const Ray& r, SurfaceHit& hit);
+// The first hits of the active rays of 8, traced as one Embree packet (rtcIntersect8, coherent
+// context): for each active lane k, found[k] and hit[k] as intersect(s, r[k], hit[k]) gives them.
+void intersect8(const Scene& s, const Ray (&r)[8], const bool (&active)[8], SurfaceHit (&hit)[8], bool (&found)[8]);
 
 // The interpolated vertex normal of triangle `tri` at barycentrics (b0, b1, b2), on the side of ng;
 // ng itself when the mesh has no normals or they cancel (zero, NaN) [pbrt-v4, sec. 6.5.3].
