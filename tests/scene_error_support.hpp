@@ -21,6 +21,18 @@ inline std::string scene_load_error(const std::string& json, const std::string& 
   return "";
 }
 
+// The same for the scene file at `path`.
+inline std::string scene_file_error(const std::string& path) {
+  LoadOptions lo;
+  lo.commit = false;
+  try {
+    load_scene(path, lo);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // Loading fails with a one-line message that contains every one of `parts`; returns the message.
 inline std::string expect_scene_error(const std::string& json, const std::string& path,
                                       std::initializer_list<std::string> parts) {

@@ -22,16 +22,7 @@ namespace {
 const std::string kPlain = R"("camera": {"position": [0,1,4], "look_at": [0,0,0], "resolution": [4,4]},
   "lights": [{"type": "point", "position": [0,2,0], "intensity": 1}])";
 
-std::string load_error_of(const std::string& path) {
-  LoadOptions lo;
-  lo.commit = false;
-  try {
-    load_scene(path, lo);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string load_error_of(const std::string& path) { return scene_file_error(path); }
 
 std::string le32(std::uint32_t v) {
   std::string s(4, '\0');

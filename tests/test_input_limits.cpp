@@ -47,16 +47,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // The message of the SceneError that loading `path` (or the text, named `name`) raises; "" if none.
-std::string load_file_error(const std::string& path) {
-  LoadOptions lo;
-  lo.commit = false;
-  try {
-    load_scene(path, lo);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string load_file_error(const std::string& path) { return rendeq::test::scene_file_error(path); }
 std::string load_text_error(const std::string& text, const std::string& name) {
   return rendeq::test::scene_load_error(text, name);
 }

@@ -156,6 +156,17 @@ std::string scene_json(const std::string& file, const std::string& kd = "[0.3, 0
                {"type": "environment", "radiance": [0.2, 0.2, 0.3]}]})";
 }
 
+// The SceneError message of a scene (written into t) whose mesh shape is the file `name` holding
+// `text`; "" if it loads.
+std::string mesh_file_error(const rendeq::testing::TempDir& t, const std::string& name, const std::string& text) {
+  t.write(name, text);
+  try {
+    load_scene(t.write("bad.json", scene_json(name)));
+  } catch (const SceneError& e) {
+    return std::string(e.what());
+  }
+  return std::string();
+}
 }  // namespace
 
 TEST_CASE("PLY (ascii, binary little and big endian) and glTF load to the OBJ's triangles and render bit-identically",
@@ -248,15 +259,7 @@ TEST_CASE("textured PLY and glTF meshes read their texture coordinates and rende
 TEST_CASE("bad PLY and glTF files are errors naming the file and the element", "[mesh][formats][badinput]") {
   rendeq::testing::TempDir t("mesh-formats-bad");
   const Ball b = ball(6, 4);
-  auto error = [&](const std::string& name, const std::string& text) {
-    t.write(name, text);
-    try {
-      load_scene(t.write("bad.json", scene_json(name)));
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error = [&](const std::string& name, const std::string& text) { return mesh_file_error(t, name, text); };
   auto expect = [&](const std::string& name, const std::string& text, std::initializer_list<std::string> parts) {
     const std::string msg = error(name, text);
     INFO(name << ": " << msg);
@@ -328,15 +331,7 @@ TEST_CASE("a mesh file whose content is another format than its extension says i
 TEST_CASE("PLY extra numbers and negative indices, and singular glTF node matrices, are errors", "[mesh][formats][badinput]") {
   rendeq::testing::TempDir t("mesh-formats-29");
   const Ball b = ball(6, 4);
-  auto error = [&](const std::string& name, const std::string& text) {
-    t.write(name, text);
-    try {
-      load_scene(t.write("bad.json", scene_json(name)));
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error = [&](const std::string& name, const std::string& text) { return mesh_file_error(t, name, text); };
   const std::string ascii = ply_text(b, "ascii");
   REQUIRE(error("good.ply", ascii).empty());
   std::string extra = ascii;
