@@ -246,9 +246,8 @@ float approx_solid_angle(const Light& l, const Vec3& p_ref) {
 bool solid_angle_pays(const Light& l, const Vec3& p_ref) {
   float r2;
   const Vec3 d = planar_centroid(l, r2) - p_ref;
-  const float d2 = glm::dot(d, d);
-  if (!(d2 >= kNearRadii * kNearRadii * r2)) return true;  // near: parts of the light are close
-  return !(l.area * std::fabs(glm::dot(l.n, d)) < kSolidAngleRule * d2 * std::sqrt(d2));
+  if (!(glm::dot(d, d) >= kNearRadii * kNearRadii * r2)) return true;  // near: parts of the light are close
+  return !(approx_solid_angle(l, p_ref) < kSolidAngleRule);
 }
 
 double sampled_solid_angle(const Light& l, const Vec3& p_ref) {
