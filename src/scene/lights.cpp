@@ -220,33 +220,16 @@ Color environment_radiance(const Scene& s, const Vec3& w) {
   return s.environment_map ? s.environment_map->radiance(w) : s.lights[s.environment].value;
 }
 
-namespace {
-// The centroid c of a triangle or quad light and the square of its radius about c (the largest
-// distance to a corner).
-Vec3 planar_centroid(const Light& l, float& r2) {
-  if (l.type == Light::Type::kQuad) {
-    const Vec3 diag = l.p2 - l.p;
-    r2 = 0.25f * glm::dot(diag, diag);
-    return l.p + 0.5f * diag;
-  }
-  const Vec3 c = (l.p + l.p1 + l.p2) * (1.f / 3.f);
-  const Vec3 a = l.p - c, b = l.p1 - c, e = l.p2 - c;
-  r2 = std::max(glm::dot(a, a), std::max(glm::dot(b, b), glm::dot(e, e)));
-  return c;
-}
-}  // namespace
 
 float approx_solid_angle(const Light& l, const Vec3& p_ref) {
-  float r2;
-  const Vec3 d = planar_centroid(l, r2) - p_ref;
+  const Vec3 d = l.centroid - p_ref;
   const float d2 = glm::dot(d, d);
   return l.area * std::fabs(glm::dot(l.n, d)) / (d2 * std::sqrt(d2));
 }
 
 bool solid_angle_pays(const Light& l, const Vec3& p_ref) {
-  float r2;
-  const Vec3 d = planar_centroid(l, r2) - p_ref;
-  if (!(glm::dot(d, d) >= kNearRadii * kNearRadii * r2)) return true;  // near: parts of the light are close
+  const Vec3 d = l.centroid - p_ref;
+  if (!(glm::dot(d, d) >= kNearRadii * kNearRadii * l.radius2)) return true;  // near: parts of the light are close
   return !(approx_solid_angle(l, p_ref) < kSolidAngleRule);
 }
 
@@ -267,6 +250,22 @@ DVec3 light_centroid(const Light& l) {
   return (DVec3(l.p) + DVec3(l.p1) + DVec3(l.p2)) / 3.0;
 }
 
+namespace {
+// The centroid c of a triangle or quad light and the square of its radius about c (the largest
+// distance to a corner).
+Vec3 planar_centroid(const Light& l, float& r2) {
+  if (l.type == Light::Type::kQuad) {
+    const Vec3 diag = l.p2 - l.p;
+    r2 = 0.25f * glm::dot(diag, diag);
+    return l.p + 0.5f * diag;
+  }
+  const Vec3 c = (l.p + l.p1 + l.p2) * (1.f / 3.f);
+  const Vec3 a = l.p - c, b = l.p1 - c, e = l.p2 - c;
+  r2 = std::max(glm::dot(a, a), std::max(glm::dot(b, b), glm::dot(e, e)));
+  return c;
+}
+}  // namespace
+
 bool make_triangle_light(const Vec3& a, const Vec3& b, const Vec3& c, const Emission& em, Light& l) {
   DVec3 n = glm::cross(DVec3(b) - DVec3(a), DVec3(c) - DVec3(a));
   double len = glm::length(n);
@@ -278,6 +277,7 @@ bool make_triangle_light(const Vec3& a, const Vec3& b, const Vec3& c, const Emis
   l.p = a, l.p1 = b, l.p2 = c;
   l.n = std::isfinite(len) ? Vec3(n / len) : Vec3(0.f);
   l.area = float(0.5 * len);
+  l.centroid = planar_centroid(l, l.radius2);
   return true;
 }
 
@@ -300,6 +300,7 @@ bool make_quad_light(const Vec3 (&v)[4], const Emission& em, Light& l) {
   l.ex = e0 / l0;
   l.ey = glm::cross(n / len, l.ex);
   l.lx = l0, l.ly = glm::dot(e1, l.ey);
+  l.centroid = planar_centroid(l, l.radius2);
   return true;
 }
 

@@ -72,6 +72,8 @@ struct Light {
   DVec3 ex{0.0}, ey{0.0};  // quad: orthonormal frame of its edges, ex along p1 - p, ey in the plane
   double lx = 0.0, ly = 0.0;  // quad: the edge lengths along ex and ey (make_quad_light sets these)
   float area = 0.f;       // triangle/quad/sphere area
+  Vec3 centroid{0.f};     // triangle, quad: the centroid and the square of the radius about it (the
+  float radius2 = 0.f;    // farthest corner), for the light-sampling rule (solid_angle_pays)
   float radius = 0.f;     // sphere radius
   bool two_sided = false;
   bool is_delta() const { return type == Type::kPoint || type == Type::kDirectional; }
