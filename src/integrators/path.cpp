@@ -97,6 +97,7 @@ class PathTracer {
   Color trace(std::uint64_t pixel, std::uint64_t sample, const Ray& camera_ray, bool traced = false,
               const SurfaceHit* first = nullptr) {
     ray_ = camera_ray;
+    const SampleKey key(kp_.sampler, kp_.seed, pixel, sample);
     for (int depth = 0;; ++depth) {
       SurfaceHit hit;
       const bool found = depth == 0 && traced ? first && (hit = *first, true) : intersect(scene_, ray_, hit);
@@ -117,7 +118,7 @@ class PathTracer {
       const bool transmits = std::visit([](const auto& b) { return (b.flags() & kTransmission) != 0u; }, bsdf);
       ShadingPoint sp;
       if (!make_shading_point(hit, wo, transmits, sp)) break;
-      BounceSampler rng(kp_.sampler, kp_.seed, pixel, sample, std::uint32_t(depth));
+      BounceSampler rng(key, std::uint32_t(depth));
       const bool goes_on = std::visit([&](const auto& b) { return scatter(b, hit, sp, rng); }, bsdf);
       if (kp_.debug_nan && counters_.nan_vertex < 0 && (!is_finite(L_) || !is_finite(beta_) || !is_finite(beta_le_)))
         counters_.nan_vertex = depth;

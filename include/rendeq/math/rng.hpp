@@ -52,24 +52,42 @@ enum Dim : int {
   kDims
 };
 
+// What a sample's random numbers share over all its bounces, hashed once per camera path: the
+// bounces' samplers derive from it with one more hash (BounceSampler), not three.
+class SampleKey {
+ public:
+  SampleKey(SamplerKind kind, std::uint64_t seed, std::uint64_t pixel, std::uint64_t sample) : kind_(kind) {
+    if (kind == SamplerKind::kIndependent) {
+      key_ = mix64(seed ^ mix64(pixel * 0x9E3779B97F4A7C15ULL ^ mix64(sample + 0x632BE59BD9B4E019ULL)));
+    } else {
+      // Replica r = sample mod 2 has its own scrambles; its points are indexed by sample / 2.
+      rev_index_ = sobol::reverse_bits(std::uint32_t(sample / kReplicas));
+      replica_ = std::uint32_t(sample % kReplicas);
+      key_ = mix64(seed ^ (pixel * 0x9E3779B97F4A7C15ULL));
+    }
+  }
+
+ private:
+  friend class BounceSampler;
+  SamplerKind kind_;
+  std::uint32_t rev_index_ = 0, replica_ = 0;
+  std::uint64_t key_ = 0;
+};
+
 class BounceSampler {
  public:
   BounceSampler(SamplerKind kind, std::uint64_t seed, std::uint64_t pixel, std::uint64_t sample,
                 std::uint32_t bounce)
-      : kind_(kind) {
-    if (kind == SamplerKind::kIndependent) {
-      std::uint64_t key = mix64(seed ^ mix64(pixel * 0x9E3779B97F4A7C15ULL ^ mix64(sample + 0x632BE59BD9B4E019ULL)));
+      : BounceSampler(SampleKey(kind, seed, pixel, sample), bounce) {}
+  BounceSampler(const SampleKey& k, std::uint32_t bounce) : kind_(k.kind_) {
+    if (kind_ == SamplerKind::kIndependent) {
       // The bounce goes into the hashed state, not the PCG stream selector: PCG streams that share a
       // state are correlated [O'Neill 2014, sec. 4.3.2; Vigna 2018], which biased long paths.
-      key = mix64(key ^ (0xD1B54A32D192ED03ULL * (std::uint64_t(bounce) + 1)));
-      pcg32 rng(key);
+      pcg32 rng(mix64(k.key_ ^ (0xD1B54A32D192ED03ULL * (std::uint64_t(bounce) + 1))));
       for (auto& v : u_) v = to_unit_float(rng());
     } else {
-      // Replica r = sample mod 2 has its own scrambles; its points are indexed by sample / 2.
-      rev_index_ = sobol::reverse_bits(std::uint32_t(sample / kReplicas));
-      const std::uint64_t replica = sample % kReplicas;
-      key_ = mix64(mix64(seed ^ (pixel * 0x9E3779B97F4A7C15ULL)) ^
-                   ((std::uint64_t(bounce) * kReplicas + replica + 1) * 0x632BE59BD9B4E019ULL));
+      rev_index_ = k.rev_index_;
+      key_ = mix64(k.key_ ^ ((std::uint64_t(bounce) * kReplicas + k.replica_ + 1) * 0x632BE59BD9B4E019ULL));
     }
   }
   float get(Dim d) const {
