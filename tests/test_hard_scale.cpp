@@ -6,6 +6,11 @@
 #include <nlohmann/json.hpp>
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/scene/loader.hpp"
+#include "rendeq/scene/intersect.hpp"
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
 
 #include "hard_support.hpp"
 
@@ -119,4 +124,28 @@ TEST_CASE("Cornell box scale long", "[.][scale-long]") {
       CHECK(zr < 5.0);
     }
   }
+}
+
+// The ray offset's one-float step (intersect.hpp, next_float_towards) is IEEE nextafter towards
+// +-infinity [IEEE 754-2008, 5.3.1 nextUp/nextDown], checked on signed zeros, subnormals, the largest
+// finites, infinities and 200,000 random bit patterns; its select-based form must not drift from it.
+TEST_CASE("the ray offset's float step is nextafter towards +-infinity", "[hard][scale]") {
+  std::vector<float> v = {0.f, -0.f, 0x1p-149f, -0x1p-149f, 0x1p-126f, -0x1p-126f, 1.f, -1.f,
+                          std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(),
+                          std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+  std::uint32_t x = 12345u;
+  for (int i = 0; i < 200000; ++i) {
+    x = x * 1664525u + 1013904223u;  // Numerical Recipes' LCG [Press et al., 2nd ed., sec. 7.1]
+    float f;
+    std::memcpy(&f, &x, 4);
+    if (!std::isnan(f)) v.push_back(f);
+  }
+  int bad = 0;
+  for (float f : v)
+    for (bool up : {false, true}) {
+      const float got = next_float_towards(f, up);
+      const float want = std::nextafter(f, up ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity());
+      if (std::memcmp(&got, &want, 4) != 0) ++bad;
+    }
+  CHECK(bad == 0);
 }
