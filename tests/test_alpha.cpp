@@ -2,8 +2,8 @@
 // passes the open fraction of the light under path, direct, bdpt and lighttrace; camera and shadow rays
 // see the same cut-outs; the stochastic test is deterministic. Statistical comparisons: Welch's t per
 // block and channel on replica means (bdpt_support.hpp), family-wise level 1 %, Bonferroni over every
-// block and channel of the test case; the broken variant (shadow rays ignore masks,
-// Scene::alpha_broken_shadows) must be caught at the same level.
+// block and channel of the test case; the broken variant (shadow rays ignore masks: the meshes'
+// Embree geometry without its occlusion filter, break_shadow_masks below) must be caught at the same level.
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <regex>
@@ -33,6 +33,18 @@ std::string mask_scene(const std::string& mask, double L) {
 // Checker cells of 3/150 = 0.02 (open where alpha b = 1): the cosine-weighted open fraction seen from
 // the floor is 1/2 up to O(cell^2) (a linear weight cancels over each 2 x 2 period), ~1e-4.
 const char* kChecker = R"({"checker": {"a": 0, "b": 1}, "scale": [150, 150]})";
+
+// The broken variant, built here: the committed scene's triangle geometries lose their occlusion
+// filter (scene/alpha.hpp, set_alpha_filters), so shadow rays stop at every masked triangle.
+void break_shadow_masks(Scene& s) {
+  for (unsigned id = 0; id < s.geoms().size(); ++id) {
+    if (s.geoms()[id].kind != GeomRef::Kind::kMesh) continue;
+    RTCGeometry g = rtcGetGeometry(s.rtc(), id);
+    rtcSetGeometryOccludedFilterFunction(g, nullptr);
+    rtcCommitGeometry(g);
+  }
+  rtcCommitScene(s.rtc());
+}
 
 RenderSettings settings(IntegratorKind k, int spp, std::uint64_t seed) {
   RenderSettings st;
@@ -67,8 +79,7 @@ TEST_CASE("an alpha mask in front of a light passes its open fraction under path
     }
     if (c.open != 0.5) continue;
     // The broken case: shadow rays ignore the mask (NEE sees the whole light, BSDF rays the mask).
-    masked->alpha_broken_shadows = true;
-    masked->commit();
+    break_shadow_masks(*masked);
     const WelchResult w = welch_blocks(ref, replica_blocks(*masked, settings(IntegratorKind::kPath, 16, ++seed), 4, 4));
     INFO("shadow rays without the mask: p " << w.p_min << " (t " << w.t << "), level " << level);
     CHECK(w.p_min < level);
@@ -115,8 +126,7 @@ TEST_CASE("camera and shadow rays see the same cut-outs (exact), a shadow ray ig
     CHECK(nl == 128);
   }
   // The broken case: shadow rays from the floor meet the quad as if it were opaque: the floor is dark.
-  s->alpha_broken_shadows = true;
-  s->commit();
+  break_shadow_masks(*s);
   RenderSettings st = settings(IntegratorKind::kPath, 4, 3);
   st.max_depth = 1;
   int bad = 0;

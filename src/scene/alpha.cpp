@@ -7,7 +7,7 @@
 #include <limits>
 #include "rendeq/io/exr_read.hpp"
 #include "rendeq/math/rng.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/scene.hpp"
 #include "rendeq/scene/texcoord.hpp"
 
@@ -76,10 +76,10 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
 
 }  // namespace
 
-void set_alpha_filters(RTCGeometry g, const Scene* s, bool occlusion) {
+void set_alpha_filters(RTCGeometry g, const Scene* s) {
   rtcSetGeometryUserData(g, const_cast<Scene*>(s));
   rtcSetGeometryIntersectFilterFunction(g, alpha_filter);
-  if (occlusion) rtcSetGeometryOccludedFilterFunction(g, alpha_filter);
+  rtcSetGeometryOccludedFilterFunction(g, alpha_filter);
 }
 
 bool sphere_alpha_keeps(const Sphere& sp, const DVec3& o, const DVec3& d, double t, std::uint32_t prim, int root) {

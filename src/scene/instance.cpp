@@ -54,7 +54,7 @@ RTCGeometry shared_triangle_geometry(RTCDevice device, Mesh& mesh, const Scene* 
                              mesh.p.size());
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.idx.data(), 0,
                              3 * sizeof(std::uint32_t), mesh.idx.size() / 3);
-  if (alpha) set_alpha_filters(g, alpha, !alpha->alpha_broken_shadows);
+  if (alpha) set_alpha_filters(g, alpha);
   rtcCommitGeometry(g);
   return g;
 }

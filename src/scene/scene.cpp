@@ -162,7 +162,7 @@ void Scene::commit() {
     bool alpha = false;
     for (Sphere& sp : spheres) alpha |= (sp.alpha = materials[sp.material].alpha.get()) != nullptr;
     rtcSetGeometryIntersectFunction(g, alpha ? sphere_intersect<true> : sphere_intersect<false>);
-    rtcSetGeometryOccludedFunction(g, alpha && !alpha_broken_shadows ? sphere_occluded<true> : sphere_occluded<false>);
+    rtcSetGeometryOccludedFunction(g, alpha ? sphere_occluded<true> : sphere_occluded<false>);
     rtcCommitGeometry(g);
     unsigned id = rtcAttachGeometry(rtc_scene_, g);
     rtcReleaseGeometry(g);

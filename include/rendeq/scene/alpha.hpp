@@ -33,9 +33,8 @@ bool alpha_keeps(float alpha, const float o[3], const float d[3], std::uint32_t 
 // Whether mesh `m` needs the filters: a triangle's material or an instance's override has a mask.
 bool mesh_needs_alpha(const Scene& s, std::uint32_t m);
 // Installs the intersection and occlusion filters on triangle geometry g (not yet committed) of a mesh
-// of scene s (its user data: the scene). `occlusion` false: the intersection filter only (the broken
-// variant Scene::alpha_broken_shadows, for the test that must catch shadow rays ignoring masks).
-void set_alpha_filters(RTCGeometry g, const Scene* s, bool occlusion = true);
+// of scene s (its user data: the scene).
+void set_alpha_filters(RTCGeometry g, const Scene* s);
 
 // The alpha test of a ray o + t d on sphere `sp` (its mask sp.alpha) at root `root` (0 near, 1 far).
 bool sphere_alpha_keeps(const Sphere& sp, const DVec3& o, const DVec3& d, double t, std::uint32_t prim, int root);

@@ -139,9 +139,6 @@ class Scene {
   float bsphere_radius = 0.f;
   BvhOptions bvh;
   SceneCost cost;
-  // Tests only: shadow rays ignore alpha masks (no occlusion filter), the broken variant that
-  // tests/test_alpha.cpp must catch; read by commit().
-  bool alpha_broken_shadows = false;
 
   // Builds the Embree scene and the light distribution; call after the arrays are filled. Embree reads
   // the meshes' positions and indices in place (shared buffers): they must not change afterwards.
