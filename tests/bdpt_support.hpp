@@ -43,7 +43,8 @@ struct ReplicaBlocks {
   double dof = 0;
   std::vector<double> mean, se;  // index (by * nbx + bx) * 3 + c
 };
-inline ReplicaBlocks replica_blocks(const Scene& scene, RenderSettings st, int R, int block) {
+// `bdpt`: the kernel of bdpt and lighttrace (null: the product's; bdpt_variants.hpp).
+inline ReplicaBlocks replica_blocks(const Scene& scene, RenderSettings st, int R, int block, PathKernel bdpt = nullptr) {
   const int W = scene.camera.width, H = scene.camera.height;
   ReplicaBlocks rb;
   rb.block = block, rb.nbx = (W + block - 1) / block, rb.nby = (H + block - 1) / block;
@@ -52,7 +53,7 @@ inline ReplicaBlocks replica_blocks(const Scene& scene, RenderSettings st, int R
   const std::uint64_t seed = st.seed;
   for (int r = 0; r < R; ++r) {
     st.seed = seed + 0x9E3779B97F4A7C15ULL * std::uint64_t(r);
-    const RenderResult one = render(scene, st);
+    const RenderResult one = render(scene, st, bdpt);
     const int n = st.spp;
     std::vector<double> a(nb, 0.0), b(nb, 0.0), k(nb, 0.0);
     for (int y = 0; y < H; ++y)

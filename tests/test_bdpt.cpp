@@ -6,29 +6,17 @@
 #include <fstream>
 #include <sstream>
 #include "../src/integrators/bdpt_walk.hpp"
+#include "bdpt_scenes.hpp"
 #include "bdpt_support.hpp"
+#include "bdpt_variants.hpp"
 #include "rendeq/integrators/bdpt.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 #include "rendeq/scene/lights.hpp"
 
 using namespace rendeq;
 using namespace rendeq::test;
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::unique_ptr<Scene> load_small(const std::string& json, int w, int h) {
-  auto scene = load_scene_from_string(json, "test-scene.json");
-  scene->camera.width = w, scene->camera.height = h;
-  scene->camera.finalize();
-  return scene;
-}
 
 RenderSettings settings(IntegratorKind k, int spp, std::uint64_t seed) {
   RenderSettings st;
@@ -41,31 +29,12 @@ RenderSettings settings(IntegratorKind k, int spp, std::uint64_t seed) {
 
 // The smallest Welch p-value between bdpt and path over the blocks, and the Bonferroni level.
 std::pair<WelchResult, double> compare(const Scene& scene, int spp_bdpt, int spp_path, int R, int block,
-                                       BdptBroken broken = BdptBroken::kNone,
-                                       IntegratorKind kind = IntegratorKind::kBdpt) {
-  RenderSettings b = settings(kind, spp_bdpt, 101);
-  b.bdpt_broken = broken;
-  const ReplicaBlocks rb = replica_blocks(scene, b, R, block);
+                                       PathKernel bdpt = nullptr, IntegratorKind kind = IntegratorKind::kBdpt) {
+  const ReplicaBlocks rb = replica_blocks(scene, settings(kind, spp_bdpt, 101), R, block, bdpt);
   const ReplicaBlocks rp = replica_blocks(scene, settings(IntegratorKind::kPath, spp_path, 202), R, block);
   const WelchResult w = welch_blocks(rb, rp);
   return {w, 0.01 / double(w.tests)};
 }
-
-const char* kFurnace = R"({
-    "camera": {"position": [0,0,4], "look_at": [0,0,0], "fov": 40, "resolution": [16,16]},
-    "materials": {"m": {"type": "lambert", "albedo": [0.8, 0.5, 0.2]}},
-    "shapes": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "m"}],
-    "lights": [{"type": "environment", "radiance": [1, 2, 0.5]}]})";
-const char* kClosedSphere = R"({
-    "camera": {"position": [0,0,0.2], "look_at": [0,0,-1], "fov": 60, "resolution": [8,8]},
-    "materials": {"m": {"type": "lambert", "albedo": 0.5}},
-    "shapes": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "m",
-                "emission": {"radiance": [1, 0.5, 2], "two_sided": true}}]})";
-const char* kPointInSphere = R"({
-    "camera": {"position": [0,0,0.3], "look_at": [0,0,-1], "fov": 60, "resolution": [8,8]},
-    "materials": {"m": {"type": "lambert", "albedo": 0.5}},
-    "shapes": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "m"}],
-    "lights": [{"type": "point", "position": [0,0,0], "intensity": 3.14159265358979}]})";
 
 // One region (the whole image) against a known value: its t statistic's p-value.
 double oracle_p(const Scene& scene, const RenderSettings& st, int R, const Color& expect, int c) {
@@ -103,7 +72,7 @@ TEST_CASE("bdpt matches the analytic oracles: furnace, closed emitting sphere, p
 
 TEST_CASE("bdpt and path agree on the Cornell box and the box with spheres", "[bdpt][estimators]") {
   for (const char* name : {"scenes/cornell-box.json", "scenes/cornell-box-spheres.json"}) {
-    auto scene = load_small(read_text(source_path(name)), 32, 32);
+    auto scene = load_small(scene_text(source_path(name)), 32, 32);
     const auto [w, level] = compare(*scene, 32, 64, 8, 8);
     INFO(name << ": smallest p " << w.p_min << " (t " << w.t << ", block*3+c " << w.where << ") of " << w.tests
               << " tests, level " << level);
@@ -134,11 +103,15 @@ TEST_CASE("bdpt and path agree with an orthographic camera, GGX, Phong, a mirror
 }
 
 TEST_CASE("broken bdpt variants are caught by the agreement test", "[bdpt][broken]") {
-  auto scene = load_small(read_text(source_path("scenes/cornell-box.json")), 32, 32);
+  auto scene = load_small(scene_text(source_path("scenes/cornell-box.json")), 32, 32);
   // kSplitMean: the emission seen directly (the light) 4/3 too bright (docs/bdpt.md, "The estimator").
-  for (BdptBroken broken : {BdptBroken::kNoConnectionCosine, BdptBroken::kNoCameraJacobian, BdptBroken::kSplitMean}) {
+  // The variants: bdpt_variants.hpp.
+  const std::pair<const char*, PathKernel> variants[] = {{"no connection cosine", bdpt_variant<NoConnectionCosine>()},
+                                                         {"no camera Jacobian", bdpt_variant<NoCameraJacobian>()},
+                                                         {"split mean", bdpt_variant<SplitMean>()}};
+  for (const auto& [name, broken] : variants) {
     const auto [w, level] = compare(*scene, 32, 64, 8, 8, broken);
-    INFO("variant " << int(broken) << ": smallest p " << w.p_min << " level " << level);
+    INFO("variant " << name << ": smallest p " << w.p_min << " level " << level);
     CHECK(w.p_min < level);
   }
 }
@@ -151,7 +124,7 @@ namespace {
 // E = I h / (h^2 + r^2)^(3/2) + R I h' / (h'^2 + r^2)^(3/2) [the inverse-square law with the cosine,
 // pbrt-v4, sec. 12.1; the virtual source of a planar mirror], L = rho / pi E.
 // The shipped scene scenes/point-light-mirror.json (128 x 128; the tests render it smaller).
-const std::string kMirrorImage = read_text(source_path("scenes/point-light-mirror.json"));
+const std::string kMirrorImage = scene_text(source_path("scenes/point-light-mirror.json"));
 
 // The image's mean radiance by the formula above, averaged over each pixel (the box filter) with a
 // 32 x 32 midpoint rule; `mirror` false: the direct term alone.
@@ -195,8 +168,8 @@ TEST_CASE("point light over a mirror: bdpt renders the floor lit by the mirror i
 }
 
 TEST_CASE("lighttrace: agrees with path on the Cornell box and renders the mirror image", "[bdpt][lighttrace]") {
-  auto box = load_small(read_text(source_path("scenes/cornell-box.json")), 32, 32);
-  const auto [w, level] = compare(*box, 64, 64, 8, 8, BdptBroken::kNone, IntegratorKind::kLightTrace);
+  auto box = load_small(scene_text(source_path("scenes/cornell-box.json")), 32, 32);
+  const auto [w, level] = compare(*box, 64, 64, 8, 8, nullptr, IntegratorKind::kLightTrace);
   INFO("Cornell box: smallest p " << w.p_min << " of " << w.tests << " tests, level " << level);
   CHECK(w.p_min > level);
   auto scene = load_small(kMirrorImage, 16, 16);
@@ -316,7 +289,7 @@ TEST_CASE("MIS: the weights of all strategies that can sample a path sum to 1", 
     CHECK(paths > 100);
     CHECK(worst < 1e-4);
   }
-  auto box = load_small(read_text(source_path("scenes/cornell-box-spheres.json")), 32, 32);
+  auto box = load_small(scene_text(source_path("scenes/cornell-box-spheres.json")), 32, 32);
   int paths = 0;
   double worst = 0, skewed = 0, swapped = 0;
   for (std::uint64_t k = 0; k < 400; ++k) {
@@ -339,7 +312,7 @@ TEST_CASE("MIS: the weights of all strategies that can sample a path sum to 1", 
 }
 
 TEST_CASE("bdpt and lighttrace images are bit-identical for any thread count and sample split", "[bdpt][determinism]") {
-  auto scene = load_small(read_text(source_path("scenes/cornell-box-spheres.json")), 24, 24);
+  auto scene = load_small(scene_text(source_path("scenes/cornell-box-spheres.json")), 24, 24);
   for (int run = 0; run < 3; ++run) {
     // bdpt with both samplers, then lighttrace (every contribution a splat) with sobol.
     const SamplerKind sampler = run == 1 ? SamplerKind::kIndependent : SamplerKind::kSobol;
@@ -370,44 +343,4 @@ TEST_CASE("bdpt and lighttrace images are bit-identical for any thread count and
     CHECK(one.stats.path_vertex_bytes > 0);
     CHECK(stats_json(one.stats, st, *scene).value("path_vertex_bytes", 0) == one.stats.path_vertex_bytes);
   }
-}
-
-// A point light (or a directional light, `light`) over a floor, with a sphere of material `sphere`.
-std::string light_and_sphere(const std::string& light, const std::string& sphere) {
-  return R"({"camera": {"position": [0,1,4], "look_at": [0,0.5,0], "fov": 40, "resolution": [8,8]},
-    "materials": {"floor": {"type": "lambert", "albedo": 0.5}, "s": )" + sphere + R"(},
-    "shapes": [{"type": "quad", "vertices": [[-2,0,-2],[-2,0,2],[2,0,2],[2,0,-2]], "material": "floor"},
-               {"type": "sphere", "center": [0,0.6,0], "radius": 0.5, "material": "s"}],
-    "lights": [)" + light + "]}";
-}
-
-// The rule matches what was measured on the shipped scenes (docs/accuracy.md, "References": MSE x time
-// at 64 spp): bdpt on the box with spheres (1.8x lower), path on the box with glass (1.6x) and on the
-// shininess sweep (4.8x); the Cornell box path (docs/bdpt.md, "Measured: path against bdpt").
-TEST_CASE("integrator auto picks bdpt where light subpaths bring light through delta surfaces", "[bdpt][auto]") {
-  auto pick = [](const std::string& json) { return choose_integrator(*load_small(json, 8, 8)).kind; };
-  auto shipped = [&](const char* name) { return pick(read_text(source_path(std::string("scenes/") + name + ".json"))); };
-  CHECK(shipped("cornell-box") == IntegratorKind::kPath);           // diffuse only
-  CHECK(shipped("cornell-box-spheres") == IntegratorKind::kBdpt);   // small light, mirror
-  CHECK(shipped("cornell-box-glass") == IntegratorKind::kPath);     // small light, smooth glass, no mirror
-  CHECK(shipped("shininess-sweep") == IntegratorKind::kPath);       // point light, sharp glossy lobes only
-  CHECK(shipped("point-light-mirror") == IntegratorKind::kBdpt);    // point light, mirror
-  CHECK(shipped("effects/mirrors") == IntegratorKind::kPath);       // mirrors alone: nothing to connect to
-  CHECK(pick(kPointInSphere) == IntegratorKind::kPath);  // point light, Lambert only
-  CHECK(pick(kFurnace) == IntegratorKind::kPath);        // the environment
-  const std::string point = R"({"type": "point", "position": [1,2,1], "intensity": 10})";
-  const std::string sun = R"({"type": "directional", "direction": [-1,-2,-1], "irradiance": 1})";
-  // A point light through smooth glass: the caustic that path cannot render at all.
-  CHECK(pick(light_and_sphere(point, R"({"type": "dielectric", "ior": 1.5})")) == IntegratorKind::kBdpt);
-  // A directional light starts no light subpaths: bdpt does not reach it through the mirror either.
-  CHECK(pick(light_and_sphere(sun, R"({"type": "mirror"})")) == IntegratorKind::kPath);
-  CHECK(pick(light_and_sphere(point, R"({"type": "blinn_phong", "kd": 0.1, "ks": 0.8, "shininess": 1000})")) ==
-        IntegratorKind::kPath);
-  // render() resolves auto itself: the same film as the integrator it picks.
-  auto scene = load_small(kMirrorImage, 8, 8);
-  RenderSettings st = settings(IntegratorKind::kAuto, 4, 1);
-  const RenderResult a = render(*scene, st);
-  st.integrator = IntegratorKind::kBdpt;
-  const RenderResult b = render(*scene, st);
-  CHECK(a.image.px == b.image.px);
 }

@@ -4,12 +4,13 @@
 // the floor vertex (split_caustic, src/integrators/bdpt.cpp). Statistical comparisons: Welch's t per
 // block and channel on replica means (bdpt_support.hpp), family-wise level 1 %, Bonferroni over every
 // block and channel of the test case; the broken variant (the mean without the sample's own estimate,
-// BdptBroken::kSplitMean, 9/8 too bright) must be caught at the same level. The split mask
+// SplitMean in bdpt_variants.hpp, 9/8 too bright) must be caught at the same level. The split mask
 // (bdpt_split_mask): the pixels left out are those where the splits find nothing, so the images are
 // bit-identical with and without it.
 #include <catch2/catch.hpp>
 #include <cstring>
 #include "bdpt_support.hpp"
+#include "bdpt_variants.hpp"
 #include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/scene/intersect.hpp"
 
@@ -45,8 +46,8 @@ TEST_CASE("bdpt's caustic split: a caustic seen in a mirror agrees with path, th
   const ReplicaBlocks path = replica_blocks(*s, st, 4, 8);
   st.integrator = IntegratorKind::kBdpt, st.spp = 64, st.seed = 62;
   const ReplicaBlocks bdpt = replica_blocks(*s, st, 4, 8);
-  st.bdpt_broken = BdptBroken::kSplitMean, st.seed = 63;
-  const ReplicaBlocks broken = replica_blocks(*s, st, 4, 8);
+  st.seed = 63;
+  const ReplicaBlocks broken = replica_blocks(*s, st, 4, 8, bdpt_variant<SplitMean>());
   const WelchResult wb = welch_blocks(path, bdpt), wx = welch_blocks(path, broken);
   const double level = 0.01 / double(wb.tests + wx.tests);
   double se_path = 0, se_bdpt = 0;
@@ -121,8 +122,7 @@ TEST_CASE("bdpt's split mask leaves the images bit-identical", "[bdpt][caustic][
     RenderSettings st;
     st.integrator = IntegratorKind::kBdpt, st.spp = 8, st.seed = 71, st.threads = 2;
     const RenderResult a = render(*s, st);
-    st.bdpt_split_mask = false;
-    const RenderResult b = render(*s, st);
+    const RenderResult b = render(*s, st, bdpt_variant<NoSplitMask>());
     INFO(name);
     CHECK(std::memcmp(a.image.px.data(), b.image.px.data(), a.image.px.size() * sizeof(Color)) == 0);
   }

@@ -2,7 +2,8 @@
 // their path vertices carry the BRDF at the hit (bsdf_at, the path tracer's function). Statistical
 // comparisons: Welch's t per block and channel on replica means (bdpt_support.hpp), family-wise level
 // 1 %, Bonferroni over every block and channel of the test case; the broken variant (bdpt's vertices
-// with the untextured BRDF, BdptBroken::kUntextured) must be caught at the same level.
+// with the untextured BRDF: bdpt on a copy of the scene whose materials lose their textures) must be caught
+// at the same level.
 #include <catch2/catch.hpp>
 #include <cstring>
 #include "bdpt_support.hpp"
@@ -30,9 +31,11 @@ TEST_CASE("bdpt and lighttrace agree with path on the textured Cornell box, bdpt
   const ReplicaBlocks path = replica_blocks(*s, st, 4, 4);
   st.integrator = IntegratorKind::kBdpt, st.spp = 16, st.seed = 52;
   const ReplicaBlocks bdpt = replica_blocks(*s, st, 4, 4);
-  st.bdpt_broken = BdptBroken::kUntextured, st.seed = 53;
-  const ReplicaBlocks broken = replica_blocks(*s, st, 4, 4);
-  st.bdpt_broken = BdptBroken::kNone;
+  // The broken variant: every bdpt vertex with its material's untextured BRDF (Material::bsdf).
+  auto untextured = textured_box(24);
+  for (Material& m : untextured->materials) m.textures = nullptr;
+  st.seed = 53;
+  const ReplicaBlocks broken = replica_blocks(*untextured, st, 4, 4);
   st.integrator = IntegratorKind::kLightTrace, st.spp = 32, st.seed = 54;
   const ReplicaBlocks lt = replica_blocks(*s, st, 4, 4);
   const WelchResult wb = welch_blocks(path, bdpt), wl = welch_blocks(path, lt), wx = welch_blocks(path, broken);

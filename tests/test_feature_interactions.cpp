@@ -381,7 +381,7 @@ TEST_CASE("rendeq render on a scene with textures, an environment map and instan
   }
 }
 
-// integrator_warnings (src/integrators/bdpt.cpp) warned of every delta material for lighttrace, used or
+// integrator_warnings (light_trace_warnings, src/integrators/bdpt.cpp) warned of every delta material for lighttrace, used or
 // not: a mirror material that no shape uses gave the warning "renders it black where the camera sees
 // it" for a scene with no mirror at all; now only the materials shapes use.
 TEST_CASE("lighttrace says nothing of a mirror material that no shape uses", "[interactions][bdpt]") {

@@ -19,15 +19,14 @@ constexpr int kRouletteStartBounce = 1;
 
 // The surface vertex of a hit reached along `ray`; false if the ray meets it edge-on.
 // A BSDF with transmission keeps the front face's frame (bsdf/dielectric.hpp: wo.z < 0 is inside).
-// Its BRDF: the one at the hit (bsdf_at, as the path tracer); the broken variant kUntextured keeps the
-// material's untextured BRDF (every texture at its largest), for the test that must catch it.
+// Its BRDF: the one at the hit (bsdf_at, as the path tracer).
 bool make_surface_vertex(const WalkContext& c, const SurfaceHit& hit, const Ray& ray, const Color& beta, Vertex& v) {
   const Vec3 wo = -ray.d;
   const float side = glm::dot(hit.ng, wo);
   if (!(side != 0.f)) return false;
   v = Vertex{};
   v.kind = Vertex::Kind::kSurface;
-  v.bsdf = c.kp.bdpt_broken == BdptBroken::kUntextured ? c.scene.materials[hit.material].bsdf : bsdf_at(c.scene, hit);
+  v.bsdf = bsdf_at(c.scene, hit);
   const bool transmits = std::visit([](const auto& b) { return (b.flags() & kTransmission) != 0u; }, v.bsdf);
   const float sign = transmits || side > 0.f ? 1.f : -1.f;
   v.p = hit.p, v.p_err = hit.p_err;

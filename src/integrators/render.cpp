@@ -65,6 +65,12 @@ int depth_limit(const RenderSettings& st) {
   return st.integrator == IntegratorKind::kDirect ? min_depth(1, st.max_depth) : st.max_depth;
 }
 
+std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k) {
+  if (k == IntegratorKind::kLocal) return local_warnings(scene);
+  if (k == IntegratorKind::kLightTrace) return light_trace_warnings(scene);
+  return {};
+}
+
 EffectPlan render_plan(const Scene& scene, const RenderSettings& st) {
   return plan_effects(scene, st.estimator, depth_limit(st), st.effects);
 }
@@ -106,22 +112,20 @@ void image_of(const Film& film, int done, const Setup& su, SamplerKind sampler, 
 
 // Bidirectional path tracing: its kernel over the whole depth (no effect restrictions: it refuses
 // them), with a splat film for its connections to the camera.
-Setup make_bdpt_setup(const Scene& scene, const RenderSettings& st, Setup su) {
+Setup make_bdpt_setup(const Scene& scene, const RenderSettings& st, PathKernel bdpt, Setup su) {
   check_bdpt_settings(scene, st);
   if (st.texture_filter == TextureFilter::kTrilinear)
     throw std::invalid_argument("render(): bdpt and lighttrace have no camera-ray footprint: the trilinear texture filter "
                                 "is for the path tracer and the local models (docs/textures.md, \"Mip-mapping\")");
   su.kp.light_only = st.integrator == IntegratorKind::kLightTrace;
-  su.kernel = bdpt_kernel;
+  su.kernel = bdpt ? bdpt : bdpt_kernel;
   su.kp.seed = st.seed;
   su.kp.sampler = st.sampler;
   su.kp.debug_nan = st.debug_nan;
   su.kp.max_depth = depth_limit(st);
   su.splats = std::make_unique<SplatFilm>(scene.camera.width, scene.camera.height);
   su.kp.splats = su.splats.get();
-  su.kp.bdpt_broken = st.bdpt_broken;
-  su.kp.bdpt_strategy = st.bdpt_strategy;
-  if (!su.kp.light_only && st.bdpt_split_mask) {
+  if (!su.kp.light_only) {
     su.split_mask = std::make_unique<std::vector<std::uint8_t>>(bdpt_split_mask(scene));
     su.kp.split_mask = su.split_mask->data();
   }
@@ -131,7 +135,7 @@ Setup make_bdpt_setup(const Scene& scene, const RenderSettings& st, Setup su) {
 
 // The plan and the kernel it selects, decided once per render. `local`: the local model of a kLocal
 // render (its kernel shades camera rays; no plan).
-Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel* local) {
+Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel* local, PathKernel bdpt) {
   if (local) {
     Setup su;
     su.kernel = local_kernel();
@@ -145,7 +149,7 @@ Setup make_setup(const Scene& scene, const RenderSettings& st, const LocalModel*
   Setup su;
   su.plan = render_plan(scene, st);
   if (st.integrator == IntegratorKind::kBdpt || st.integrator == IntegratorKind::kLightTrace)
-    return make_bdpt_setup(scene, st, std::move(su));
+    return make_bdpt_setup(scene, st, bdpt, std::move(su));
   su.kp.seed = st.seed;
   su.kp.sampler = st.sampler;
   su.kp.texture_footprint = texture_filter(st) == TextureFilter::kTrilinear;
@@ -274,11 +278,13 @@ LoopResult run_passes(const Scene& scene, const RenderSettings& st, const Setup&
 
 }  // namespace
 
-RenderResult render(const Scene& scene, const RenderSettings& st) {
+RenderResult render(const Scene& scene, const RenderSettings& st) { return render(scene, st, nullptr); }
+
+RenderResult render(const Scene& scene, const RenderSettings& st, PathKernel bdpt) {
   if (st.integrator == IntegratorKind::kAuto) {  // the choice (bdpt.hpp, choose_integrator), then that render
     RenderSettings chosen = st;
     chosen.integrator = choose_integrator(scene).kind;
-    return render(scene, chosen);
+    return render(scene, chosen, bdpt);
   }
   const Camera& cam = scene.camera;
   const int W = cam.width, H = cam.height;
@@ -292,7 +298,7 @@ RenderResult render(const Scene& scene, const RenderSettings& st) {
 
   std::unique_ptr<LocalModel> local;
   if (st.integrator == IntegratorKind::kLocal) local = std::make_unique<LocalModel>(scene, st.local);
-  Setup su = make_setup(scene, st, local.get());
+  Setup su = make_setup(scene, st, local.get(), bdpt);
   Totals totals;
   SoloShare solo;
   SampleShare& share = st.share ? *st.share : solo;

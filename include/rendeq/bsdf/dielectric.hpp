@@ -128,7 +128,7 @@ struct Dielectric {
   // The local model (docs/local-models.md, "The lighting models") has no transmission: a dielectric
   // is its Fresnel reflection at normal incidence ((eta - 1) / (eta + 1))^2 [pbrt-v4, eq. 9.4 at
   // theta = 0] as a specular term with the mirror's exponent (smooth) or GGX's Blinn-Phong exponent
-  // 2 / alpha^2 - 2 (rough, as Ggx::local), with a warning (integrator_warnings, integrators/bdpt.hpp).
+  // 2 / alpha^2 - 2 (rough, as Ggx::local), with a warning (local_warnings, integrators/local.hpp).
   LocalCoefficients local() const {
     const double r = (double(eta) - 1.0) / (double(eta) + 1.0), a = alpha;
     const float n = smooth() ? Mirror::kLocalShininess : float(std::max(0.0, 2.0 / (a * a) - 2.0));

@@ -20,9 +20,9 @@ void check_bdpt_settings(const Scene& scene, const RenderSettings& st);
 std::vector<std::uint8_t> bdpt_split_mask(const Scene& scene);
 // The subpath vertex storage of one thread (the stats' path-vertex memory).
 std::size_t bdpt_bytes_per_thread();
-// What the integrator cannot render in the scene, as warnings "SCENE: ..." (docs/robustness.md,
-// "Warnings"): lighttrace and surfaces with a delta BSDF, which no light path connects to the camera.
-std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k);
+// What lighttrace cannot render in the scene, as warnings "SCENE: ..." (docs/robustness.md, "Warnings"):
+// surfaces with a delta BSDF, which no light path connects to the camera.
+std::vector<std::string> light_trace_warnings(const Scene& scene);
 
 // --integrator auto: bdpt when the scene has light that unidirectional sampling reaches poorly and
 // light subpaths bring (a point light and a delta surface, or a small area light and a mirror), path

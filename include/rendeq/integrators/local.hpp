@@ -103,5 +103,8 @@ class LocalModel {
 RenderResult render_local(const Scene& scene, RenderSettings st, const LocalSettings& ls);
 // The kernel of the render loop that shades camera rays with KernelParams::local.
 PathKernel local_kernel();
+// What the local models cannot render as the scene says, as warnings "SCENE: ..." (docs/robustness.md,
+// "Warnings"): transmission, GGX's multiscattering, alpha masks on spheres (src/integrators/local_warnings.cpp).
+std::vector<std::string> local_warnings(const Scene& scene);
 
 }  // namespace rendeq

@@ -29,19 +29,6 @@ class SampleShare {
   virtual std::vector<double> gather(double v) = 0;      // on rank 0: every rank's value
 };
 
-// Deliberately broken variants of bdpt, for the tests that must catch them (tests/test_bdpt.cpp):
-// the connection's geometry term without the light-side cosine, or the connection to the camera
-// without the area-to-solid-angle Jacobian cos/d^2, or the vertices' BRDF without the textures, or the
-// split directly seen emission averaged without the sample's own estimate (sum / 3, not / 4).
-enum class BdptBroken { kNone, kNoConnectionCosine, kNoCameraJacobian, kUntextured, kSplitMean };
-// One bidirectional strategy alone, unweighted (tests only: each strategy must be unbiased on its
-// own, docs/bdpt.md, "Tests"): only the connection (s, t) is evaluated, with weight 1 instead of its
-// MIS weight. s < 0: every strategy, weighted (the normal bdpt).
-struct BdptStrategy {
-  int s = -1, t = -1;
-  bool all() const { return s < 0; }
-};
-
 struct RenderSettings {
   IntegratorKind integrator = IntegratorKind::kPath;
   Estimator estimator = Estimator::kMis;
@@ -71,9 +58,6 @@ struct RenderSettings {
   double checkpoint_every = 0;
   SampleShare* share = nullptr;  // several processes render disjoint parts of every pass (MPI)
   bool debug_nan = false;     // record where the first NaN/Inf sample arose
-  BdptBroken bdpt_broken = BdptBroken::kNone;  // tests only
-  BdptStrategy bdpt_strategy;                  // tests only
-  bool bdpt_split_mask = true;                 // tests only: false runs bdpt's splits in every pixel
   int threads = 0;            // 0: all cores
   bool progress = false;      // progress bar with ETA on stderr
 };
@@ -119,6 +103,15 @@ struct RenderResult {
 
 RenderResult render(const Scene& scene, const RenderSettings& settings);
 
+struct KernelParams;
+struct PathCounters;
+using PathKernel = Color (*)(const Scene&, const KernelParams&, std::uint64_t pixel, std::uint64_t sample,
+                             const Ray& camera_ray, PathCounters& counters);
+// The same with `bdpt` in place of bdpt_kernel for --integrator bdpt and lighttrace (null: bdpt_kernel):
+// another instance of bdpt's kernel template (src/integrators/bdpt_kernel.hpp), e.g. the tests'
+// variants (tests/bdpt_variants.hpp).
+RenderResult render(const Scene& scene, const RenderSettings& settings, PathKernel bdpt);
+
 // The depth limit of the settings ("direct" means depth 1) and the effect plan render() uses for
 // them (the CLI's --explain prints this same plan).
 int depth_limit(const RenderSettings& st);
@@ -128,6 +121,10 @@ inline TextureFilter texture_filter(const RenderSettings& st) {
   return st.integrator == IntegratorKind::kLocal ? TextureFilter::kTrilinear : TextureFilter::kBilinear;
 }
 EffectPlan render_plan(const Scene& scene, const RenderSettings& st);
+// What integrator k cannot render in the scene, as warnings "SCENE: ..." (docs/robustness.md,
+// "Warnings"): the local models' (local.hpp, local_warnings) and lighttrace's (bdpt.hpp,
+// light_trace_warnings); none for the others.
+std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind k);
 
 // The per-pixel variance of the mean that measures the error of a film of n samples (indices
 // [0, n)) made with `sampler`: the per-sample variance for independent samples, the replica
@@ -155,10 +152,8 @@ struct KernelParams {
   const LocalModel* local = nullptr;  // IntegratorKind::kLocal: the model the kernel shades with
   bool texture_footprint = false;     // trilinear texture lookups at camera hits (docs/textures.md, "Mip-mapping")
   SplatFilm* splats = nullptr;        // IntegratorKind::kBdpt: where connections to the camera land
-  BdptBroken bdpt_broken = BdptBroken::kNone;
-  BdptStrategy bdpt_strategy;
   bool light_only = false;  // IntegratorKind::kLightTrace: light subpaths and their t = 1 splats only
-  const std::uint8_t* split_mask = nullptr;  // bdpt: the pixels where its splits run (null: all; bdpt_split_mask)
+  const std::uint8_t* split_mask = nullptr;  // bdpt: the pixels where its splits run (null: all; bdpt.hpp, bdpt_split_mask)
   FirstHitKernel first_hit = nullptr;  // the path kernels: the same kernel from a packet-traced first hit
 };
 struct PathCounters {
@@ -166,8 +161,6 @@ struct PathCounters {
   std::uint64_t dropped_splats = 0, clamped_splats = 0;  // bdpt: NaN/Inf/negative splats; clamped ones
   int nan_vertex = -1;
 };
-using PathKernel = Color (*)(const Scene&, const KernelParams&, std::uint64_t pixel, std::uint64_t sample,
-                             const Ray& camera_ray, PathCounters& counters);
 // The path kernel specialised for a plan: template instances over (NEE, MIS, shadow rays).
 PathKernel select_path_kernel(bool nee, bool mis, bool shadows);
 // The same kernels, starting from a first hit traced beforehand (the same image bit for bit).

@@ -1,0 +1,38 @@
+// What the local models cannot render as the scene says (local.hpp, local_warnings): the rules of
+// their lighting (local.cpp, docs/local-models.md, "The lighting models").
+#include <string>
+#include <variant>
+#include <vector>
+#include "rendeq/integrators/local.hpp"
+#include "rendeq/scene/alpha.hpp"
+
+namespace rendeq {
+
+std::vector<std::string> local_warnings(const Scene& scene) {
+  std::vector<std::string> w;
+  const std::vector<bool> used = used_materials(scene);
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    if (!used[i]) continue;
+    const unsigned flags = std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf);
+    if (flags & kTransmission)
+      w.push_back(scene.path + ": material '" + m.name + "' (" + std::string(bsdf_name(m.bsdf)) + ") transmits: " +
+                  "the local models have no transmission and light it as its Fresnel reflection at normal " +
+                  "incidence only (docs/local-models.md, \"The lighting models\")");
+    if (const Ggx* g = std::get_if<Ggx>(&m.bsdf); g && g->multiscatter > 0.f)
+      w.push_back(scene.path + ": material '" + m.name + "' (ggx) has multiscatter " + std::to_string(g->multiscatter) +
+                  ": the local models light its single-scattering lobe only, without the energy compensation " +
+                  "(docs/local-models.md, \"The lighting models\")");
+  }
+  // Texture coordinates on spheres exist only for Phong shading of the analytic sphere (local.cpp).
+  for (const Sphere& sp : scene.spheres)
+    if (const Material& m = scene.materials[sp.material]; m.alpha && m.alpha->needs_uv()) {
+      w.push_back(scene.path + ": material '" + m.name + "' has an alpha texture on a sphere: the local models " +
+                  "read it only with --shading phong and no --tessellation (a tessellated sphere has no texture " +
+                  "coordinates: its mask is read at (0, 0); docs/textures.md, \"Alpha masks\")");
+      break;
+    }
+  return w;
+}
+
+}  // namespace rendeq
