@@ -12,7 +12,7 @@
 #include <fstream>
 #include <random>
 #include "rendeq/bsdf/common.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/loader.hpp"
 
 #include "cli_support.hpp"

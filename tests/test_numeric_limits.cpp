@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 #include "rendeq/bsdf/list.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 #include "rendeq/scene/loader.hpp"
 #include "scene_error_support.hpp"
 

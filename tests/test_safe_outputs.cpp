@@ -16,7 +16,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "rendeq/io/output.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 
 #include "cli_support.hpp"
 

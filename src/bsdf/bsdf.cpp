@@ -3,7 +3,7 @@
 #include <optional>
 #include <sstream>
 #include "rendeq/bsdf/list.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq {
 

@@ -13,7 +13,7 @@
 #include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/output.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::cli {

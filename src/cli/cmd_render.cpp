@@ -13,7 +13,7 @@
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/partial.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 #include "rendeq/scene/loader.hpp"
 #include "rendeq/scene/warnings.hpp"
 

@@ -6,7 +6,7 @@
 #include <iostream>
 #include "cli/commands.hpp"
 #include "rendeq/io/output.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq::cli {
 

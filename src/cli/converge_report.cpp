@@ -2,7 +2,7 @@
 #include <algorithm>
 #include <iomanip>
 #include <sstream>
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 
 namespace rendeq::cli {
 

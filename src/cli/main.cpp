@@ -8,7 +8,7 @@
 #include "cli/usage.hpp"
 #include "rendeq/dist/mpi.hpp"
 #include "rendeq/io/output.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::cli {

@@ -6,7 +6,7 @@
 #include "cli/render_id.hpp"
 #include "cli/values.hpp"
 #include "rendeq/io/output.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 
 namespace rendeq::cli {
 

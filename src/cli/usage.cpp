@@ -1,6 +1,6 @@
 #include "cli/usage.hpp"
 #include <algorithm>
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq::cli {
 

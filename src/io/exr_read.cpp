@@ -9,7 +9,7 @@
 #include <ImfVersion.h>
 #include <cmath>
 #include <cstring>
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq {
 

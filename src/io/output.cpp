@@ -16,7 +16,7 @@
 #include "exr_stream.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/io/exr_read.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq {
 

@@ -11,7 +11,7 @@
 #include "rendeq/io/output.hpp"
 #include "exr_stream.hpp"
 #include "partial_check.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq {
 

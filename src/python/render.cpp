@@ -11,7 +11,7 @@
 #include "python/render.hpp"
 #include "python/convert.hpp"
 #include "rendeq/integrators/bdpt.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 #include "rendeq/scene/warnings.hpp"
 
 namespace rendeq::python {

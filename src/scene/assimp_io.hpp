@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 #include <vector>
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq::detail {
 

@@ -2,7 +2,7 @@
 // Scene-loader errors (internal to src/scene/): "FILE: PLACE: PROBLEM" on one line, with every
 // control byte and invalid UTF-8 escaped (docs/robustness.md, "Errors and exit codes").
 #include <string>
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::detail {

@@ -12,7 +12,7 @@
 #include <vector>
 #include "fail.hpp"
 #include "rendeq/math/frame.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::detail {

@@ -9,7 +9,7 @@
 #include <optional>
 #include "fail.hpp"
 #include "json_node.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/loader.hpp"
 #include "rendeq/scene/warnings.hpp"
 #include "scene_builder.hpp"

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 #include "json_node.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/scene.hpp"
 
 namespace rendeq::detail {

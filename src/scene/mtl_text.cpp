@@ -5,7 +5,7 @@
 #include <set>
 #include <sstream>
 #include "fail.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/loader.hpp"
 #include "text_lines.hpp"
 

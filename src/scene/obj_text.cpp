@@ -12,7 +12,7 @@
 #include "fail.hpp"
 #include "mtl_text.hpp"
 #include "obj_check.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/loader.hpp"
 #include "text_lines.hpp"
 

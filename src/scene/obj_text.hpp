@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 #include "mtl_text.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq::detail {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include "json_node.hpp"
 #include "mtl_text.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/lights.hpp"
 #include "rendeq/scene/scene.hpp"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <memory>
 #include "rendeq/io/exr_read.hpp"
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 #include "rendeq/scene/mipmap.hpp"
 
 namespace rendeq {

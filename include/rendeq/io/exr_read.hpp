@@ -1,6 +1,6 @@
 #pragma once
 // Reading an EXR image that is an input of a scene (an environment map, an image texture): the file
-// read whole with the loader's input checks (scene/input.hpp: no FIFO, device or directory, a size
+// read whole with the loader's input checks (input/input.hpp: no FIFO, device or directory, a size
 // limit), decoded by OpenEXR from memory (scanline or tiled, half/float/uint channels, any
 // compression), and every texel checked. docs/lights.md, "Environment maps".
 #include <cstdint>

@@ -1,6 +1,6 @@
 // Input safety for the scene loader: safe reading of input files, printable echoes, bounded
-// suggestions (include/rendeq/scene/input.hpp).
-#include "rendeq/scene/input.hpp"
+// suggestions (include/rendeq/input/input.hpp).
+#include "rendeq/input/input.hpp"
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>

@@ -1,7 +1,8 @@
 #pragma once
-// Input safety for the scene loader (docs/robustness.md, "Errors and exit codes"): reading an input file
-// without hanging on a FIFO or reading a device forever, echoing input text in messages without control
-// bytes, and a bounded "did you mean" suggester.
+// Input safety for the scene loader and the image readers (docs/robustness.md, "Errors and exit codes"),
+// the layer below io and scene (docs/layout.md): reading an input file without hanging on a FIFO or
+// reading a device forever, echoing input text in messages without control bytes, and a bounded
+// "did you mean" suggester.
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>

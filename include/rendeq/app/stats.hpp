@@ -1,5 +1,6 @@
 #pragma once
-// The stats JSON of a render (docs/rendering.md, "Stats JSON").
+// The stats JSON of a render (docs/rendering.md, "Stats JSON"): the application layer, above the
+// integrators and the scene (docs/layout.md), used by the CLI and the Python module.
 #include <nlohmann/json.hpp>
 #include <string>
 #include "rendeq/integrators/render.hpp"

@@ -1,4 +1,4 @@
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 #include <cstdio>
 #include <set>
 #include "rendeq/film/film.hpp"

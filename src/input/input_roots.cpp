@@ -1,7 +1,7 @@
-// The directories a scene may read files from (include/rendeq/scene/input.hpp, InputRoots;
+// The directories a scene may read files from (include/rendeq/input/input.hpp, InputRoots;
 // docs/scene-format.md, "Files a scene reads").
 #include <cstring>
-#include "rendeq/scene/input.hpp"
+#include "rendeq/input/input.hpp"
 
 namespace rendeq {
 
