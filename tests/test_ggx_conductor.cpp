@@ -81,8 +81,9 @@ TEST_CASE("conductor GGX: Schlick with F0 = R0 at normal incidence, the exact te
   // The local models: c_s is R0; Cook-Torrance is the BRDF's own eval.
   const LocalCoefficients lc = metal.local();
   for (int c = 0; c < 3; ++c) CHECK(lc.ks[c] == Approx(f0[c]).epsilon(1e-6));
-  CHECK(lc.eta == kGoldEta);
-  CHECK(lc.k == kGoldK);
+  const CookTorranceCoefficients ct = metal.local_cook_torrance();
+  CHECK(ct.eta == kGoldEta);
+  CHECK(ct.k == kGoldK);
   // params() round-trips, with eta and k instead of reflectance.
   CHECK(Ggx::from_params(metal.params()).params().to_string() == metal.params().to_string());
   CHECK(!metal.params().has("reflectance"));

@@ -124,3 +124,46 @@ std::string_view bsdf_name(const Bsdf& b) {
 }
 
 }  // namespace rendeq
+
+namespace rendeq {
+
+std::string mtl_bsdf_name(const MtlValues& m) {
+  std::string name;
+  MtlClaim best = MtlClaim::kNone;
+  for_each_bsdf_type([&]<class T>() {
+    if constexpr (HasMtlClaim<T>)
+      if (const MtlClaim c = T::mtl_claim(m); c > best) best = c, name = T::kName;
+  });
+  if (name.empty()) throw std::logic_error("no BRDF claims an MTL material");  // not reached: one claims any
+  return name;
+}
+
+bool mtl_reads_roughness(std::string_view name) {
+  MtlValues smooth, rough;
+  rough.Pr = 0.5f;
+  const std::optional<Params> a = bsdf_params_from_mtl(name, smooth), b = bsdf_params_from_mtl(name, rough);
+  return a && b && a->to_string() != b->to_string();
+}
+
+std::vector<std::string> mtl_rough_bsdf_names() {
+  std::vector<std::string> out;
+  for (const std::string& n : mtl_bsdf_names())
+    if (mtl_reads_roughness(n)) out.push_back(n);
+  return out;
+}
+
+bool bsdf_transmits(std::string_view name) {
+  bool yes = false;
+  for_each_bsdf_type([&]<class T>() { yes |= transmits<T>() && name == T::kName; });
+  return yes;
+}
+
+bool bsdf_anisotropic(const Bsdf& b) {
+  return std::visit([](const auto& x) { return anisotropic_lobe(x); }, b);
+}
+
+std::string bsdf_local_model_loss(const Bsdf& b) {
+  return std::visit([](const auto& x) { return local_model_loss(x); }, b);
+}
+
+}  // namespace rendeq

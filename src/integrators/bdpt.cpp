@@ -218,10 +218,9 @@ std::vector<std::string> integrator_warnings(const Scene& scene, IntegratorKind 
         w.push_back(scene.path + ": material '" + m.name + "' (" + std::string(bsdf_name(m.bsdf)) + ") transmits: " +
                     "the local models have no transmission and light it as its Fresnel reflection at normal " +
                     "incidence only (docs/local-models.md, \"The lighting models\")");
-      if (const Ggx* g = std::get_if<Ggx>(&m.bsdf); g && g->multiscatter > 0.f)
-        w.push_back(scene.path + ": material '" + m.name + "' (ggx) has multiscatter " + std::to_string(g->multiscatter) +
-                    ": the local models light its single-scattering lobe only, without the energy compensation " +
-                    "(docs/local-models.md, \"The lighting models\")");
+      if (const std::string loss = bsdf_local_model_loss(m.bsdf); !loss.empty())
+        w.push_back(scene.path + ": material '" + m.name + "' (" + std::string(bsdf_name(m.bsdf)) + ") " + loss +
+                    " (docs/local-models.md, \"The lighting models\")");
     }
   if (k == IntegratorKind::kLocal)
     for (const Sphere& sp : scene.spheres)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include "rendeq/math/frame.hpp"
 #include "rendeq/math/rng.hpp"
@@ -92,10 +93,8 @@ std::vector<LocalLight> make_local_lights(const Scene& scene) {
 }
 
 // The normalized specular of the two lighting models is their BRDF's lobe factor: Phong's
-// (n+2)/(2pi), Blinn-Phong's Giesen c(n) (bsdf/phong.hpp, bsdf/blinn_phong.hpp own the formulas).
-float lobe_norm(float sigma, bool blinn) {
-  return float(blinn ? BlinnPhong::normalization(sigma) : Phong::normalization(sigma));
-}
+// (n+2)/(2pi), Blinn-Phong's Giesen c(n) (the BRDFs own the formulas: local_lobe_normalization).
+float lobe_norm(float sigma, bool blinn) { return float(local_lobe_normalization(blinn, sigma)); }
 
 // GGX's alpha for a Phong or Blinn-Phong exponent: Phong's n is about the half-vector exponent 4n
 // (the angle to the mirror direction is twice the half vector's angle to the normal near the peak)
@@ -108,20 +107,29 @@ float alpha_of_shininess(float sigma, bool blinn) {
 
 LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {
   LocalCoefficients c = std::visit([](const auto& b) { return b.local(); }, bsdf);
+  const std::optional<CookTorranceCoefficients> own = std::visit(
+      []<class B>(const B& b) -> std::optional<CookTorranceCoefficients> {
+        if constexpr (HasLocalCookTorrance<B>) return b.local_cook_torrance();
+        else return std::nullopt;
+      },
+      bsdf);
   LocalMaterial m;
   m.shininess = c.shininess;
   m.cd = c.kd * kInvPi;  // Lambert's f = kd/pi [pbrt-v4, sec. 9.2]: the diffuse term is the BRDF
   m.ca = c.kd;           // a uniform radiance l_a reflects kd l_a off a Lambertian surface
-  // Cook-Torrance: chosen for every BRDF, or a GGX material's own model (unless the lecture's classic
-  // unnormalized specular is asked for: then its Blinn-Phong counterpart).
+  // Cook-Torrance: chosen for every BRDF, or a material's own model (local_cook_torrance; unless the
+  // lecture's classic unnormalized specular is asked for: then its Blinn-Phong counterpart). Its own
+  // lobe keeps its alphas and a conductor's Fresnel term; any other takes alpha from its exponent.
   if (set.lighting == LocalLighting::kCookTorrance ||
-      (set.lighting == LocalLighting::kMaterial && c.cook_torrance && set.normalized_specular)) {
+      (set.lighting == LocalLighting::kMaterial && own && set.normalized_specular)) {
+    CookTorranceCoefficients ct;
+    if (own) ct = *own;
+    else ct.alpha_x = ct.alpha_y = alpha_of_shininess(c.shininess, c.blinn);
+    ct.f0 = glm::clamp(c.ks, Color(0.f), Color(1.f));
     m.cook_torrance = true;
-    m.ct.alpha_x = m.ct.alpha_y = c.cook_torrance ? c.alpha : alpha_of_shininess(c.shininess, c.blinn);
-    if (c.cook_torrance && c.alpha_y > 0.f) m.ct.alpha_y = c.alpha_y;  // anisotropic GGX
-    if (c.cook_torrance) m.ct.eta = c.eta, m.ct.k = c.k;                 // a conductor's own Fresnel term
-    m.ct.f0 = glm::clamp(c.ks, Color(0.f), Color(1.f));
-    m.cs = m.ct.f0;
+    m.ct_anisotropic = !ct.isotropic();
+    m.ct = CookTorranceBsdf::from_cook_torrance(ct);
+    m.cs = ct.f0;
     return m;
   }
   m.blinn = set.lighting == LocalLighting::kMaterial ? c.blinn : set.lighting == LocalLighting::kBlinnPhong;
@@ -277,7 +285,7 @@ Color LocalModel::lighting(const Vec3& p, const Vec3& n, const Vec3& v, const Ve
   const bool spec = !is_black(m.cs);
   // Cook-Torrance evaluates GGX in the normal's frame: built once per point, not per light; an
   // anisotropic lobe in the tangent frame of the path tracer (Frame::from_z_tangent, path.cpp).
-  const Frame fr = !m.cook_torrance ? Frame{} : m.ct.isotropic() ? Frame::from_z(n) : Frame::from_z_tangent(n, t);
+  const Frame fr = !m.cook_torrance ? Frame{} : !m.ct_anisotropic ? Frame::from_z(n) : Frame::from_z_tangent(n, t);
   const Vec3 v_local = fr.to_local(v);
   for (const LocalLight& L : lights_) {
     Vec3 l;

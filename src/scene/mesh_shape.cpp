@@ -12,12 +12,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The values of an MTL material that BRDFs map from (MtlValues, bsdf/common.hpp).
+MtlValues mtl_values(const tinyobj::material_t& m) {
+  MtlValues v{Color(m.diffuse[0], m.diffuse[1], m.diffuse[2]), Color(m.specular[0], m.specular[1], m.specular[2]),
+              m.shininess, m.roughness, m.metallic, m.ior};
+  v.d = m.dissolve;  // d, else 1 - Tr
+  v.illum = m.illum;
+  return v;
+}
+
 // The BRDF of an MTL material: the `rendeq_brdf` line if there is one (checked by mtl_text against
-// mtl_bsdf_names()), else a metal of the PBR extension (Pm > 0) -> ggx, else glass -> dielectric when
-// it is transparent (d < 1, or Tr > 0: tinyobjloader's dissolve) or its illum is 4, 6 or 7 (transparency,
-// refraction), else the MTL format's own meaning: illum 3 or 5 (ray-traced reflection) -> mirror, Ks = 0
-// -> lambert, else phong [Wavefront MTL specification, "illum"]. mtl_text.cpp's MtlMaterial::glass is
-// the same rule, for its warnings.
+// mtl_bsdf_names()), else the BRDF that claims its values the most strongly (mtl_bsdf_name: each BRDF's
+// mtl_claim; docs/scene-format.md, "OBJ and MTL"). mtl_text.cpp's MtlMaterial::glass asks the same.
 std::string mtl_brdf(const tinyobj::material_t& m) {
   auto it = m.unknown_parameter.find("rendeq_brdf");
   if (it != m.unknown_parameter.end()) {
@@ -26,19 +32,13 @@ std::string mtl_brdf(const tinyobj::material_t& m) {
     is >> name;
     return name;
   }
-  if (m.metallic > 0.f) return "ggx";
-  if (m.dissolve < 1.f || m.illum == 4 || m.illum == 6 || m.illum == 7) return "dielectric";
-  if (m.illum == 3 || m.illum == 5) return "mirror";
-  const bool no_ks = m.specular[0] == 0.f && m.specular[1] == 0.f && m.specular[2] == 0.f;
-  return no_ks ? "lambert" : "phong";
+  return mtl_bsdf_name(mtl_values(m));
 }
 
 // The parameters of an MTL material's BRDF `type`: the BRDF's own MTL mapping (its from_mtl, e.g.
 // Kd->kd, Ks->ks, Ns->shininess; docs/scene-format.md, "OBJ and MTL"), renormalized on request.
 Params mtl_params(const tinyobj::material_t& m, const std::string& type, bool renormalize) {
-  MtlValues v{Color(m.diffuse[0], m.diffuse[1], m.diffuse[2]), Color(m.specular[0], m.specular[1], m.specular[2]),
-              m.shininess, m.roughness, m.metallic, m.ior};
-  std::optional<Params> prm = bsdf_params_from_mtl(type, v);
+  std::optional<Params> prm = bsdf_params_from_mtl(type, mtl_values(m));
   if (!prm) throw ParamError("BRDF '" + type + "' has no MTL mapping");  // not reached: obj_text checks the name
   if (renormalize) renormalize_bsdf_params(type, *prm);
   return *prm;
@@ -57,12 +57,14 @@ MtlMaterials add_mtl_materials(Loader& ld, const std::string& obj, const std::ve
   for (const auto& m : mtls) {
     Color ke(m.emission[0], m.emission[1], m.emission[2]);
     const std::string type = mtl_brdf(m);
-    if (m.roughness != 0.f && type != "ggx" && type != "dielectric")
+    if (m.roughness != 0.f && !mtl_reads_roughness(type)) {
+      std::string rough;
+      for (const std::string& n : mtl_rough_bsdf_names()) rough += (rough.empty() ? "" : ", ") + n;
       out.warnings.push_back(printable(obj + ": material '" + shown(m.name) + "': 'Pr' is ignored: only a metal " +
-                                       "(Pm > 0) or glass maps to a rough BRDF (ggx, dielectric); this one is " + type));
+                                       "(Pm > 0) or glass maps to a rough BRDF (" + rough + "); this one is " + type));
+    }
     try {
-      const MtlValues v{Color(m.diffuse[0], m.diffuse[1], m.diffuse[2]), Color(m.specular[0], m.specular[1], m.specular[2]),
-                        m.shininess, m.roughness, m.metallic, m.ior};
+      const MtlValues v = mtl_values(m);
       const Params p = mtl_params(m, type, renormalize);
       out.ids.push_back(ld.add_material(m.name, textures ? ld.mtl_material(type, p, v, obj, m.name, *textures)
                                                          : Material{"", make_bsdf(type, p), nullptr, nullptr}));

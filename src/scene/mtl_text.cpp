@@ -72,9 +72,9 @@ struct MtlWarnings {
   }
 };
 
-// What one material's lines say about glass (docs/scene-format.md, "OBJ and MTL"): it is a dielectric when
-// its rendeq_brdf says so, or without rendeq_brdf and Pm > 0 when d < 1 (else Tr > 0: d wins, as in
-// tinyobjloader) or illum is 4, 6 or 7, the same rule as mesh_shape.cpp's mtl_brdf. Lines whose
+// What one material's lines say about glass (docs/scene-format.md, "OBJ and MTL"): it is glass when its
+// BRDF transmits (bsdf_transmits), the BRDF its rendeq_brdf names or else the one its values choose
+// (mtl_bsdf_name, as mesh_shape.cpp's mtl_brdf; d wins over Tr, as in tinyobjloader). Lines whose
 // meaning depends on that warn at the end of the material.
 struct MtlMaterial {
   int newmtl_line = 0;
@@ -87,8 +87,10 @@ struct MtlMaterial {
   double opacity() const { return d.first ? d.second : tr.first ? 1.0 - tr.second : 1.0; }
   bool transparent() const { return opacity() < 1.0; }
   bool glass() const {
-    if (!brdf.empty()) return brdf == "dielectric";
-    return !metal && (transparent() || illum.second == 4 || illum.second == 6 || illum.second == 7);
+    if (!brdf.empty()) return bsdf_transmits(brdf);
+    MtlValues v;
+    v.Pm = metal ? 1.f : 0.f, v.d = opacity(), v.illum = illum.second;
+    return bsdf_transmits(mtl_bsdf_name(v));
   }
   static std::string num(double x) { return (std::ostringstream() << x).str(); }
   template <class W> void warn(W& w) const {

@@ -112,7 +112,7 @@ struct Loader {
 
   std::optional<std::uint32_t> default_id;
   std::uint32_t default_material() {
-    if (!default_id) default_id = add_material("default", Bsdf(Lambert{Color(0.5f)}));
+    if (!default_id) default_id = add_material("default", default_bsdf());
     return *default_id;
   }
 

@@ -178,8 +178,7 @@ void Loader::check_shape_uvs(const Node& s, std::size_t first_mesh) {
     bool warned = false;
     for (std::uint32_t id : m.material) {
       const Material& mat = scene.materials[id];
-      const Ggx* g = std::get_if<Ggx>(&mat.bsdf);
-      if (g && g->alpha_x != g->alpha_y && !warned) {  // docs/scene-format.md, "Tangents"
+      if (bsdf_anisotropic(mat.bsdf) && !warned) {  // docs/scene-format.md, "Tangents"
         warned = true;
         scene.warnings.push_back(file + ": " + shown_pointer(s.ptr) + ": material '" + shown(mat.name) +
                                  "' is anisotropic but this shape has no texture coordinates: its tangent, and so the "

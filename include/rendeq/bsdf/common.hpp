@@ -5,6 +5,7 @@
 // pointing away from the surface; eval(wo, wi) is f_r without the cosine; a sample's weight is
 // f_r * cos(theta_i) / pdf; pdf is per unit solid angle. A sample with pdf == 0 is "no sample".
 #include <array>
+#include <concepts>
 #include <initializer_list>
 #include <map>
 #include <optional>
@@ -69,19 +70,48 @@ struct BsdfSample {
 };
 
 // The coefficients of the classic local lighting model a BRDF maps to (docs/local-models.md,
-// "Mapping the physical scene to the local model").
+// "Mapping the physical scene to the local model"): every BRDF's `local()`.
 struct LocalCoefficients {
   Color kd{0.f};          // c_d: diffuse colour (times 1/pi gives the BRDF)
   Color ks{0.f};          // c_s: specular colour
   float shininess = 1.f;  // sigma
   bool blinn = false;     // its own model is Blinn-Phong (half vector) rather than Phong
-  // Its own model is Cook-Torrance with GGX roughness alpha and F0 = ks (local.hpp); shininess and
-  // blinn are then its Blinn-Phong counterpart, used under --lighting phong / blinn-phong.
-  bool cook_torrance = false;
-  float alpha = 1.f;
-  float alpha_y = 0.f;  // Cook-Torrance: anisotropic GGX's alpha along the bitangent (alpha: along the tangent); 0: alpha
-  Color eta{0.f}, k{0.f};  // Cook-Torrance: a conductor's complex index (eta > 0) for its exact Fresnel term; else Schlick's F0 = ks
 };
+// The exponent a delta lobe (a mirror, smooth glass) becomes in the classic local model.
+inline constexpr float kDeltaLocalShininess = 1000.f;
+
+// A Cook-Torrance lobe of the local models [Cook & Torrance 1982, "A Reflectance Model for Computer
+// Graphics", ACM TOG 1(1)] (docs/local-models.md, "The lighting models"): microfacet roughness along
+// the shading tangent and bitangent, F0, and a conductor's complex index (eta > 0: its exact Fresnel
+// term instead of Schlick's F0). A BRDF whose own local model is Cook-Torrance returns its lobe from the
+// optional hook `local_cook_torrance()` (then shininess and blinn of its local() are its Blinn-Phong
+// counterpart, used under --lighting phong / blinn-phong); one BRDF of the list evaluates the lobe:
+// `static T from_cook_torrance(const CookTorranceCoefficients&)` (CookTorranceBsdf, bsdf/list.hpp).
+struct CookTorranceCoefficients {
+  float alpha_x = 1.f, alpha_y = 1.f;
+  Color f0{0.f};
+  Color eta{0.f}, k{0.f};
+  bool isotropic() const { return alpha_x == alpha_y; }
+};
+
+// Optional hooks with their defaults (the integrators and the loader ask these of any BRDF b):
+// whether its lobe depends on the direction of the shading tangent (`bool anisotropic() const`), and
+// what the local models leave out of it (`std::string local_model_loss() const`: "" for nothing, else
+// the clause of a warning after "material 'NAME' (TYPE) ").
+template <class B> bool anisotropic_lobe(const B& b) {
+  if constexpr (requires { { b.anisotropic() } -> std::convertible_to<bool>; }) return b.anisotropic();
+  else return false;
+}
+template <class B> std::string local_model_loss(const B& b) {
+  if constexpr (requires { { b.local_model_loss() } -> std::convertible_to<std::string>; }) return b.local_model_loss();
+  else return {};
+}
+// Whether a BRDF type can transmit: `static constexpr bool kTransmits = true;` for one whose flags()
+// may hold kTransmission (default false); an MTL file's rules for glass apply to it (mtl_text.cpp).
+template <class B> constexpr bool transmits() {
+  if constexpr (requires { B::kTransmits; }) return B::kTransmits;
+  else return false;
+}
 
 enum class ParamKind { kColor, kScalar };
 struct ParamSpec {
@@ -108,7 +138,15 @@ struct MtlValues {
   float Ns = 0.f;
   float Pr = 0.f, Pm = 0.f;  // the PBR extension's roughness and metallic (0 when absent)
   float Ni = 1.f;            // the index of refraction (1 when absent, as tinyobjloader reads it)
+  double d = 1.0;            // the opacity: d, else 1 - Tr (tinyobjloader's dissolve), 1 without either
+  int illum = 0;             // the illumination model (0 when absent)
 };
+// Which BRDF an MTL material without `rendeq_brdf` gets: the one whose optional hook
+// `static MtlClaim mtl_claim(const MtlValues&)` claims it the most strongly (ties: the first of the
+// list). The claims are what the MTL values say [Wavefront MTL specification, "illum"; the PBR
+// extension's Pm], weakest first: any material, no specular colour (Ks = 0), ray-traced reflection
+// (illum 3 or 5), transparency or refraction (d < 1, illum 4, 6 or 7), a metal (Pm > 0).
+enum class MtlClaim { kNone, kAny, kNoSpecular, kReflection, kTransparency, kMetal };
 
 // Named parameter values of one BRDF instance, from a scene file or the command line. A colour
 // given as one number is grey. Reading a value marks it used, so unknown keys can be reported.

@@ -16,7 +16,7 @@
 // reflection) [eq. 16], as pbrt-v4's DielectricBxDF (sec. 9.7):
 //   reflection  f = D F G2 / (4 |cos_o cos_i|),
 //   refraction  f = D (1 - F) G2 |wi.h| |wo.h| / ((wi.h + wo.h / eta_p)^2 |cos_o cos_i|) [eq. 21], / eta_p^2 for radiance;
-// sampled by the visible normals of wo's side [Heitz 2018] (GgxMicrofacets::sample_visible_normal, bsdf/ggx_microfacet.hpp), then
+// sampled by the visible normals of wo's side [Heitz 2018] (TrowbridgeReitz::sample_visible_normal, bsdf/microfacet.hpp), then
 // reflection or refraction about h with probabilities F and 1 - F; the pdf is D_wo(h) times the
 // Jacobian 1 / (4 |wo.h|) [eq. 14] or |wi.h| / (wi.h + wo.h / eta_p)^2 [eq. 17].
 // Sample records of the delta lobes: pdf = the discrete probability of the lobe chosen (R or T,
@@ -27,8 +27,7 @@
 #include <optional>
 #include <string>
 #include "rendeq/bsdf/common.hpp"
-#include "rendeq/bsdf/ggx.hpp"
-#include "rendeq/bsdf/mirror.hpp"
+#include "rendeq/bsdf/microfacet.hpp"
 
 namespace rendeq {
 
@@ -69,6 +68,7 @@ inline bool refract_dir(const DVec3& w, DVec3 n, double eta, DVec3& wt) {
 
 struct Dielectric {
   static constexpr std::string_view kName = "dielectric";
+  static constexpr bool kTransmits = true;  // flags() may hold kTransmission (bsdf/common.hpp, transmits)
   static constexpr std::array<ParamSpec, 2> kParams{{
       {"ior", ParamKind::kScalar, 1.5f, "relative index of refraction inside / outside (outside: the front face's side), > 0"},
       {"roughness", ParamKind::kScalar, 0.f, "GGX alpha in [0, 1]; 0: smooth (delta reflection and refraction)"}}};
@@ -85,11 +85,16 @@ struct Dielectric {
     return d;
   }
   Params params() const { return make_params({{"ior", {eta}}, {"roughness", {alpha}}}); }
-  // MTL glass (docs/scene-format.md, "OBJ and MTL"; which materials are glass: mesh_shape.cpp): ior =
+  // MTL glass (docs/scene-format.md, "OBJ and MTL"; which materials are glass: mtl_claim): ior =
   // Ni, roughness alpha = Pr^2 of the perceptual roughness Pr [Burley 2012, sec. 5.4], as ggx's (Pr 0:
   // smooth glass).
   static Params from_mtl(const MtlValues& m) {
     return make_params({{"ior", {m.Ni}}, {"roughness", {std::min(1.0, double(m.Pr) * double(m.Pr))}}});
+  }
+  // Glass: a transparent material (d < 1, or Tr > 0) or illum 4, 6 or 7 (transparency, refraction)
+  // [Wavefront MTL specification, "illum"].
+  static MtlClaim mtl_claim(const MtlValues& m) {
+    return m.d < 1.0 || m.illum == 4 || m.illum == 6 || m.illum == 7 ? MtlClaim::kTransparency : MtlClaim::kNone;
   }
   // The parameter grid of the statistical tests (docs/brdf-tests.md). Smooth: index-matched (1) and
   // nearly (1.0001), glass (1.5), diamond (2.4), and a bubble in glass (1/1.5). Rough: alpha from
@@ -128,10 +133,10 @@ struct Dielectric {
   // The local model (docs/local-models.md, "The lighting models") has no transmission: a dielectric
   // is its Fresnel reflection at normal incidence ((eta - 1) / (eta + 1))^2 [pbrt-v4, eq. 9.4 at
   // theta = 0] as a specular term with the mirror's exponent (smooth) or GGX's Blinn-Phong exponent
-  // 2 / alpha^2 - 2 (rough, as Ggx::local), with a warning (integrator_warnings, integrators/bdpt.hpp).
+  // 2 / alpha^2 - 2 (rough, as ggx.hpp's local), with a warning (integrator_warnings, integrators/bdpt.hpp).
   LocalCoefficients local() const {
     const double r = (double(eta) - 1.0) / (double(eta) + 1.0), a = alpha;
-    const float n = smooth() ? Mirror::kLocalShininess : float(std::max(0.0, 2.0 / (a * a) - 2.0));
+    const float n = smooth() ? kDeltaLocalShininess : float(std::max(0.0, 2.0 / (a * a) - 2.0));
     return {Color(0.f), Color(float(r * r)), n, !smooth()};
   }
   // Tester hooks (bsdf/testing.hpp): the relative index, from which the tester computes Snell's
@@ -146,7 +151,7 @@ struct Dielectric {
     pr = (lobes & kind) && (lobes & kReflection) ? F : 0.0;
     pt = (lobes & kind) && (lobes & kTransmission) ? 1.0 - F : 0.0;
   }
-  GgxMicrofacets microfacets() const { return {double(alpha), double(alpha)}; }
+  TrowbridgeReitz microfacets() const { return {double(alpha), double(alpha)}; }
   // f and pdf of the rough interface (the formulas above), in double.
   BsdfEval rough_eval(const DVec3& wo_in, const DVec3& wi_in, const BsdfContext& ctx) const {
     const DVec3 wo = glm::normalize(wo_in), wi = glm::normalize(wi_in);
@@ -171,7 +176,7 @@ struct Dielectric {
     double pr, pt;
     lobe_probabilities(ctx.lobes, kGlossy, F, pr, pt);
     if (!((reflect ? pr : pt) > 0.0)) return {};
-    const GgxMicrofacets g = microfacets();
+    const TrowbridgeReitz g = microfacets();
     const double D = g.distribution(h), lo = g.lambda(wo), G2 = 1.0 / (1.0 + lo + g.lambda(wi));
     const double vndf = D * std::fabs(dwo) / ((1.0 + lo) * std::fabs(co));  // G1(wo) |wo.h| D / |cos_o| [Heitz 2018, eq. 3]
     BsdfEval e;

@@ -122,6 +122,8 @@ struct Ggx {
   static Params from_mtl(const MtlValues& m) {
     return make_params({{"roughness", {std::clamp(double(m.Pr) * double(m.Pr), 1e-3, 1.0)}}, {"reflectance", rgb(m.Kd)}});
   }
+  // An MTL material without rendeq_brdf is a GGX metal when Pm > 0 (the strongest claim).
+  static MtlClaim mtl_claim(const MtlValues& m) { return m.Pm > 0.f ? MtlClaim::kMetal : MtlClaim::kNone; }
   // The parameter grid of the statistical tests (docs/brdf-tests.md): roughness from nearly a mirror
   // (1e-3) to the widest lobe (1), white (F = 1: only G2 loses energy) and copper-like F0; anisotropic
   // (alpha_x x alpha_y): a narrow lobe stretched 10x along y, a wide one 10x narrower along y, and
@@ -192,11 +194,28 @@ struct Ggx {
   // lobe takes alpha^2 = alpha_x alpha_y there (those models are isotropic).
   LocalCoefficients local() const {
     const double a2 = isotropic() ? double(alpha_x) * double(alpha_x) : double(alpha_x) * double(alpha_y);
-    LocalCoefficients c{Color(0.f), conductor() ? fresnel(1.0) : f0, float(std::max(0.0, 2.0 / a2 - 2.0)), true, true,
-                        alpha_x, alpha_y};
-    c.eta = eta, c.k = k;  // a conductor's c_s is its normal-incidence reflectance, Cook-Torrance its own F
-    return c;
+    return {Color(0.f), local_cook_torrance().f0, float(std::max(0.0, 2.0 / a2 - 2.0)), true};
   }
+  // Its own local model is Cook-Torrance (CookTorranceCoefficients, bsdf/common.hpp): these alphas, and a
+  // conductor's c_s its normal-incidence reflectance with its own F (eta, k).
+  CookTorranceCoefficients local_cook_torrance() const {
+    return {alpha_x, alpha_y, conductor() ? fresnel(1.0) : f0, eta, k};
+  }
+  // GGX evaluates the local models' Cook-Torrance lobe, for every BRDF under --lighting cook-torrance
+  // (single scattering: the same D, G and F as eval).
+  static Ggx from_cook_torrance(const CookTorranceCoefficients& c) {
+    Ggx g;
+    g.alpha_x = c.alpha_x, g.alpha_y = c.alpha_y, g.f0 = c.f0, g.eta = c.eta, g.k = c.k;
+    return g;
+  }
+  // The local models light the single-scattering lobe only (docs/local-models.md, "The lighting models").
+  std::string local_model_loss() const {
+    if (!(multiscatter > 0.f)) return {};
+    return "has multiscatter " + std::to_string(multiscatter) +
+           ": the local models light its single-scattering lobe only, without the energy compensation";
+  }
+  // An anisotropic lobe depends on the tangent's direction (the loader warns of a shape without uvs).
+  bool anisotropic() const { return !isotropic(); }
   // Tester hook (bsdf/testing.hpp): the lobe is sampled through the half vector; histogram h around
   // the normal (where D peaks), with d(omega_i) = 4 |wo.h| d(omega_h).
   static constexpr bool kHalfVectorLobe = true;

@@ -22,6 +22,10 @@ struct Lambert {
   Params params() const { return make_params({{"albedo", rgb(albedo)}}); }
   // The MTL mapping (docs/scene-format.md, "OBJ and MTL"): Kd -> albedo.
   static Params from_mtl(const MtlValues& m) { return make_params({{"albedo", rgb(m.Kd)}}); }
+  // Chosen by a material without specular colour (Ks = 0).
+  static MtlClaim mtl_claim(const MtlValues& m) {
+    return m.Ks.x == 0.f && m.Ks.y == 0.f && m.Ks.z == 0.f ? MtlClaim::kNoSpecular : MtlClaim::kNone;
+  }
   // The parameter grid of the statistical tests (docs/brdf-tests.md).
   static std::vector<Params> test_grid() {
     return {make_params({{"albedo", {0.5}}}), make_params({{"albedo", {1.0}}}),

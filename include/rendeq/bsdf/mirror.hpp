@@ -12,7 +12,7 @@ struct Mirror {
   static constexpr std::array<ParamSpec, 1> kParams{{
       {"reflectance", ParamKind::kColor, 1.f, "mirror reflectance in [0,1] per channel"}}};
   // Exponent a mirror becomes in the classic local model (docs/local-models.md).
-  static constexpr float kLocalShininess = 1000.f;
+  static constexpr float kLocalShininess = kDeltaLocalShininess;
 
   Color reflectance{param_spec(kParams, "reflectance").default_value};
 
@@ -24,6 +24,10 @@ struct Mirror {
   Params params() const { return make_params({{"reflectance", rgb(reflectance)}}); }
   // The MTL mapping (docs/scene-format.md, "OBJ and MTL"): Ks -> reflectance.
   static Params from_mtl(const MtlValues& m) { return make_params({{"reflectance", rgb(m.Ks)}}); }
+  // Chosen by illum 3 or 5 (ray-traced reflection) [Wavefront MTL specification, "illum"].
+  static MtlClaim mtl_claim(const MtlValues& m) {
+    return m.illum == 3 || m.illum == 5 ? MtlClaim::kReflection : MtlClaim::kNone;
+  }
   // The parameter grid of the statistical tests (docs/brdf-tests.md).
   static std::vector<Params> test_grid() {
     return {make_params({{"reflectance", {1.0}}}), make_params({{"reflectance", {0.9, 0.5, 0.1}}})};

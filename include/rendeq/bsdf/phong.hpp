@@ -12,6 +12,8 @@ namespace rendeq {
 struct Phong : KdKsMixture<Phong> {
   static constexpr std::string_view kName = "phong";
   static constexpr bool kBlinn = false;  // its local model is Phong's (reflection vector)
+  // An MTL material that nothing else claims (illum 2, Kd and Ks) [Wavefront MTL specification, "illum"].
+  static MtlClaim mtl_claim(const MtlValues&) { return MtlClaim::kAny; }
 
   // (n+2)/(2pi) [Lafortune & Willems 1994, sec. 3]; also the local model's normalized specular.
   static double normalization(double e) { return (e + 2.0) * (0.5 / M_PI); }

@@ -4,15 +4,14 @@
 // for Computer Synthesized Pictures", SIGGRAPH '77] lighting, with flat, Gouraud [Gouraud 1971,
 // "Continuous Shading of Curved Surfaces", IEEE Trans. Computers C-20(6)] or Phong shading, and
 // Cook-Torrance [Cook & Torrance 1982, "A Reflectance Model for Computer Graphics", ACM TOG 1(1)]
-// with the GGX BRDF's terms (bsdf/ggx.hpp).
+// with the terms of the BRDF that evaluates its lobe (CookTorranceBsdf, bsdf/list.hpp).
 // Visibility from Embree primary rays with the path tracer's camera and pixel samples; no shadows,
 // no interreflection. Every light of a scene maps to a point or directional light, every BRDF to
 // (c_d, c_s, sigma) through its LocalCoefficients.
 #include <memory>
 #include <string>
 #include <vector>
-#include "rendeq/bsdf/common.hpp"
-#include "rendeq/bsdf/ggx.hpp"
+#include "rendeq/bsdf/list.hpp"
 #include "rendeq/integrators/local_settings.hpp"
 #include "rendeq/integrators/render.hpp"
 
@@ -48,9 +47,11 @@ struct LocalMaterial {
   Color ca{0.f};  // c_a = kd
   float shininess = 1.f;
   bool blinn = false;  // the lighting model used for it
-  // Cook-Torrance instead: the specular term is the GGX BRDF `ct` (alpha, F0) itself (cs is then F0).
+  // Cook-Torrance instead: the specular term is the BRDF `ct` (alpha, F0) itself (cs is then F0),
+  // in the tangent frame when anisotropic.
   bool cook_torrance = false;
-  Ggx ct;
+  bool ct_anisotropic = false;
+  CookTorranceBsdf ct;
 };
 
 class LocalModel {
