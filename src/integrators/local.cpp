@@ -92,10 +92,6 @@ std::vector<LocalLight> make_local_lights(const Scene& scene) {
   return res;
 }
 
-// The normalized specular of the two lighting models is their BRDF's lobe factor: Phong's
-// (n+2)/(2pi), Blinn-Phong's Giesen c(n) (the BRDFs own the formulas: local_lobe_normalization).
-float lobe_norm(float sigma, bool blinn) { return float(local_lobe_normalization(blinn, sigma)); }
-
 // GGX's alpha for a Phong or Blinn-Phong exponent: Phong's n is about the half-vector exponent 4n
 // (the angle to the mirror direction is twice the half vector's angle to the normal near the peak)
 // [Fisher & Woo 1994, "R.E versus N.H Specular Highlights", Graphics Gems IV], then the inverse of
@@ -107,19 +103,16 @@ float alpha_of_shininess(float sigma, bool blinn) {
 
 LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {
   LocalCoefficients c = std::visit([](const auto& b) { return b.local(); }, bsdf);
-  const std::optional<CookTorranceCoefficients> own = std::visit(
-      []<class B>(const B& b) -> std::optional<CookTorranceCoefficients> {
-        if constexpr (HasLocalCookTorrance<B>) return b.local_cook_torrance();
-        else return std::nullopt;
-      },
-      bsdf);
+  const auto own = std::visit([]<class B>(const B& b) -> std::optional<CookTorranceCoefficients> {
+    if constexpr (HasLocalCookTorrance<B>) return b.local_cook_torrance();
+    else return std::nullopt;
+  }, bsdf);
   LocalMaterial m;
   m.shininess = c.shininess;
   m.cd = c.kd * kInvPi;  // Lambert's f = kd/pi [pbrt-v4, sec. 9.2]: the diffuse term is the BRDF
   m.ca = c.kd;           // a uniform radiance l_a reflects kd l_a off a Lambertian surface
-  // Cook-Torrance: chosen for every BRDF, or a material's own model (local_cook_torrance; unless the
-  // lecture's classic unnormalized specular is asked for: then its Blinn-Phong counterpart). Its own
-  // lobe keeps its alphas and a conductor's Fresnel term; any other takes alpha from its exponent.
+  // Cook-Torrance: chosen for every BRDF (alpha from the exponent), or a material's own lobe (unless the
+  // lecture's classic unnormalized specular is asked for: then its Blinn-Phong counterpart).
   if (set.lighting == LocalLighting::kCookTorrance ||
       (set.lighting == LocalLighting::kMaterial && own && set.normalized_specular)) {
     CookTorranceCoefficients ct;
@@ -133,7 +126,9 @@ LocalMaterial map_material(const Bsdf& bsdf, const LocalSettings& set) {
     return m;
   }
   m.blinn = set.lighting == LocalLighting::kMaterial ? c.blinn : set.lighting == LocalLighting::kBlinnPhong;
-  m.cs = set.normalized_specular ? c.ks * lobe_norm(c.shininess, m.blinn) : c.ks;
+  // The normalized specular is the lobe factor of the BRDF whose lobe the model is: Phong's (n+2)/(2pi),
+  // Blinn-Phong's Giesen c(n) (the BRDFs own the formulas: local_lobe_normalization, bsdf/list.hpp).
+  m.cs = set.normalized_specular ? c.ks * float(local_lobe_normalization(m.blinn, c.shininess)) : c.ks;
   return m;
 }
 
