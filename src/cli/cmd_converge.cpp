@@ -10,6 +10,7 @@
 #include "cli/converge_report.hpp"
 #include "cli/values.hpp"
 #include "rendeq/analysis/convergence.hpp"
+#include "rendeq/app/exr_header.hpp"
 #include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/output.hpp"
@@ -117,9 +118,9 @@ void find_reference(const ConvergeArgs& a, const Scene& scene, Image& ref, Image
       st.seed = 0x5eed0000ull + a.seed;
       st.threads = a.threads;
       RenderResult r = render(scene, st);
-      write_exr(exr.string(), {{"", &r.image}, {"variance.", &r.variance}},
-                {{"rendeq:spp", std::to_string(r.stats.spp)}, {"rendeq:seed", std::to_string(st.seed)},
-                 {"rendeq:sampler", sampler_name(st.sampler)}});
+      ExrRecord rec;
+      rec.spp = std::uint64_t(r.stats.spp), rec.seed = st.seed, rec.sampler = sampler_name(st.sampler);
+      write_exr(exr.string(), {{"", &r.image}, {"variance.", &r.variance}}, exr_attributes(rec));
       std::ostringstream target;
       target << a.ref_error;
       std::string command = "rendeq render " + a.scene + " --spp " + std::to_string(st.spp) + " --seed " +

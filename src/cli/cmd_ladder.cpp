@@ -9,6 +9,7 @@
 #include <sstream>
 #include "cli/commands.hpp"
 #include "cli/values.hpp"
+#include "rendeq/app/exr_header.hpp"
 #include "rendeq/film/metrics.hpp"
 #include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/integrators/ladder.hpp"
@@ -90,9 +91,9 @@ Reference ladder_reference(const LadderArgs& a, const Scene& scene, const fs::pa
     std::fprintf(stderr, "ladder: rendering the reference at %d spp with %s%s\n", st.spp, name.c_str(), why.c_str());
     RenderResult r = render(scene, st);
     ref.image = r.image;
-    write_exr((dir / "reference.exr").string(), {{"", &r.image}, {"variance.", &r.variance}},
-              {{"rendeq:spp", std::to_string(st.spp)}, {"rendeq:seed", std::to_string(st.seed)},
-               {"rendeq:integrator", name}});
+    ExrRecord rec;
+    rec.spp = std::uint64_t(st.spp), rec.seed = st.seed, rec.integrator = name;
+    write_exr((dir / "reference.exr").string(), {{"", &r.image}, {"variance.", &r.variance}}, exr_attributes(rec));
     write_png((dir / "reference.png").string(), r.image, a.exposure);
     ref.origin = "a " + name + " reference at " + std::to_string(st.spp) + " spp" + why + " (reference.exr)";
   }

@@ -3,6 +3,7 @@
 #include <memory>
 #include "cli/commands.hpp"
 #include "cli/values.hpp"
+#include "rendeq/app/exr_header.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/io/partial.hpp"
@@ -28,11 +29,10 @@ int run(const MergeArgs& a) {
   Image mean = film.mean(info.end), var = error_variance(film, info.end, sampler);
   std::vector<ExrLayer> layers{{"", &mean}};
   if (a.variance) layers.push_back({"variance.", &var});
-  write_exr(a.out, layers,
-            {{"rendeq:spp", std::to_string(info.end)}, {"rendeq:seed", std::to_string(info.seed)},
-             {"rendeq:sampler", info.sampler},
-             {"rendeq:scene", info.scene}, {"rendeq:merged_parts", std::to_string(a.parts.size())},
-             {"rendeq:version", RENDEQ_VERSION}, {"rendeq:command_line", command_line()}});
+  ExrRecord rec;
+  rec.spp = info.end, rec.seed = info.seed, rec.sampler = info.sampler, rec.scene = info.scene;
+  rec.merged_parts = a.parts.size(), rec.version = true, rec.command_line = command_line();
+  write_exr(a.out, layers, exr_attributes(rec));
   if (!a.png.empty()) write_png(a.png, mean, a.exposure);
   std::fprintf(stderr, "%s: merged %zu parts, %llu spp\n", a.out.c_str(), a.parts.size(),
                (unsigned long long)info.end);

@@ -8,6 +8,8 @@
 #include "cli/render_args.hpp"
 #include "cli/signals.hpp"
 #include "cli/values.hpp"
+#include "rendeq/app/exr_header.hpp"
+#include "rendeq/app/render_options.hpp"
 #include "rendeq/integrators/bdpt.hpp"
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/integrators/render.hpp"
@@ -59,45 +61,24 @@ void check_memory(const Camera& cam, const RenderArgs& a) {
   }
 }
 
-LocalSettings make_local_settings(const RenderArgs& a) {
-  LocalSettings ls;
-  ls.lighting = enum_option<LocalLighting>("--lighting", a.lighting);
-  ls.shading = enum_option<LocalShading>("--shading", a.shading);
-  ls.ambient = enum_option<LocalAmbient>("--ambient", a.ambient);
-  ls.tessellation = a.tessellation;
-  ls.normalized_specular = !a.classic_specular;
-  return ls;
+// The options as given, for the front ends' one check (app/render_options.hpp); CLI11 has refused
+// the values out of range already, with the same ranges.
+RenderOptions render_options(const RenderArgs& a) {
+  RenderOptions o;
+  o.integrator = a.integrator, o.estimator = a.estimator, o.sampler = a.sampler, o.effects = a.effects;
+  o.kernel = a.kernel, o.texture_filter = a.texture_filter;
+  if (a.spp_given) o.spp = a.spp;
+  o.seed = a.seed, o.time = a.time, o.target_error = a.target_error;
+  o.max_depth = a.max_depth, o.threads = a.threads;
+  o.adaptive = a.adaptive, o.debug_nan = a.debug_nan, o.progress = !a.quiet;
+  auto given = [&](std::size_t i) { return a.local_opts.size() > i && a.local_opts[i]->count() > 0; };
+  if (given(0)) o.lighting = a.lighting;  // the order of a.local_opts (add_render_command)
+  if (given(1)) o.shading = a.shading;
+  if (given(2)) o.tessellation = a.tessellation;
+  if (given(3)) o.ambient = a.ambient;
+  if (given(4)) o.classic_specular = a.classic_specular;
+  return o;
 }
-
-RenderSettings make_settings(const RenderArgs& a) {
-  RenderSettings st;
-  st.integrator = enum_option<IntegratorKind>("--integrator", a.integrator);
-  st.estimator = enum_option<Estimator>("--estimator", a.estimator);
-  st.spp = a.spp;
-  st.seed = a.seed;
-  st.sampler = enum_option<SamplerKind>("--sampler", a.sampler);
-  st.threads = a.threads;
-  st.progress = !a.quiet;
-  st.time_budget = a.time;
-  st.target_error = a.target_error;
-  st.debug_nan = a.debug_nan;
-  st.general_kernel = a.kernel == "general";
-  ParsedEffects effects;
-  try {
-    effects = parse_effects(a.effects);
-  } catch (const std::invalid_argument& e) {
-    throw CLI::ValidationError("--effects", e.what());
-  }
-  st.effects = effects.limits;
-  // The one depth setting: --max-depth and --effects max-depth=D, the tighter when both are given.
-  st.max_depth = min_depth(a.max_depth, effects.max_depth.value_or(-1));
-  if ((a.time > 0 || a.target_error > 0) && !a.spp_given) st.spp = 0;  // open-ended
-  st.adaptive = a.adaptive;
-  st.texture_filter = enum_option<TextureFilter>("--texture-filter", a.texture_filter);
-  if (st.integrator == IntegratorKind::kLocal) st.local = make_local_settings(a);
-  return st;
-}
-
 
 void report(const RenderArgs& a, const RenderResult& res, const nlohmann::json& js) {
   if (!a.quiet)
@@ -112,21 +93,7 @@ void report(const RenderArgs& a, const RenderResult& res, const nlohmann::json& 
 // The EXR, PNG and stats of a whole (not partial) render.
 void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& scene, const RenderResult& res,
                  bool local, SampleShare* share) {
-  std::map<std::string, std::string> attrs{
-      {"rendeq:spp", std::to_string(res.stats.spp)},
-      {"rendeq:stop_reason", res.stats.stop_reason},
-      {"rendeq:estimated_relative_rmse", std::to_string(res.stats.estimated_rel_error)},
-      {"rendeq:seed", std::to_string(st.seed)},
-      {"rendeq:sampler", sampler_name(st.sampler)},
-      {"rendeq:render_seconds", std::to_string(res.stats.seconds)},
-      {"rendeq:scene", a.scene},
-      {"rendeq:integrator", enum_name(st.integrator)},
-      {"rendeq:max_depth", std::to_string(depth_limit(st))},
-      {"rendeq:version", RENDEQ_VERSION},
-      {"rendeq:command_line", command_line()}};
-  if (res.stats.resumed_spp > 0) attrs["rendeq:resumed_spp"] = std::to_string(res.stats.resumed_spp);
-  if (st.adaptive) attrs["rendeq:adaptive"] = "pilot_spp=" + std::to_string(res.stats.pilot_spp);
-  if (local) attrs["rendeq:local"] = local_description(st);
+  const auto attrs = exr_attributes(render_record(res.stats, st, a.scene, command_line()));
   std::vector<ExrLayer> layers{{"", &res.image}};
   if (a.variance) layers.push_back({"variance.", &res.variance});
   write_exr(a.out, layers, attrs);
@@ -160,7 +127,7 @@ void write_image(const RenderArgs& a, const RenderSettings& st, const Scene& sce
 }
 
 // Checks what can be checked before the render: options, outputs against inputs, the scene.
-std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
+std::unique_ptr<Scene> prepare(const RenderArgs& a) {
   LoadOptions lo;
   if (!a.resolution.empty()) lo.resolution = parse_resolution(a.resolution);
   lo.allow_paths = a.allow_paths;
@@ -169,10 +136,6 @@ std::unique_ptr<Scene> prepare(const RenderArgs& a, bool local) {
   if (a.adaptive && (!a.samples.empty() || !a.checkpoint.empty() || !a.resume.empty()))
     throw CLI::ValidationError("--adaptive", "allocates the samples of a whole render: not with --samples, "
                                              "--checkpoint or --resume");
-  for (const CLI::Option* o : a.local_opts)
-    if (!local && o->count() > 0) throw CLI::ValidationError(o->get_name(), "only applies to --integrator local");
-  if (a.tessellation == 1)
-    throw CLI::ValidationError("--tessellation", "a sphere needs at least 2 latitude bands (0: the default)");
   if (mpi_share() && (!a.checkpoint.empty() || !a.resume.empty()))
     throw CLI::ValidationError("mpirun", "checkpoints and resume are not supported under MPI yet");
   // The checkpoint may be the file resumed from (it is then replaced atomically by a longer one).
@@ -214,12 +177,11 @@ void warn_after_render(const RenderArgs& a, Scene& scene, const RenderResult& re
 }
 
 int run(const RenderArgs& a) {
-  const bool local = enum_from_name<IntegratorKind>(a.integrator) == IntegratorKind::kLocal;
-  auto scene = prepare(a, local);
-  for (std::string& w : integrator_warnings(*scene, enum_from_name<IntegratorKind>(a.integrator).value_or(IntegratorKind::kPath)))
-    scene->warnings.push_back(std::move(w));
+  RenderSettings st = make_render_settings(render_options(a), OptionSpelling::kCli);
+  const bool local = st.integrator == IntegratorKind::kLocal;
+  auto scene = prepare(a);
+  for (std::string& w : integrator_warnings(*scene, st.integrator)) scene->warnings.push_back(std::move(w));
   print_warnings(scene->warnings);  // docs/robustness.md, "Warnings": also in the stats JSON
-  RenderSettings st = make_settings(a);
   if (st.integrator == IntegratorKind::kAuto) {  // docs/bdpt.md, "Choosing the integrator"
     const IntegratorChoice c = choose_integrator(*scene);
     st.integrator = c.kind;
@@ -277,14 +239,14 @@ Command add_render_command(CLI::App& app) {
   add_allow_path_option(c, a->allow_paths);
   c->add_option("-o,--output", a->out, "output EXR (linear float RGB)");
   c->add_option("--spp", a->spp, "samples per pixel (with --time/--target-error: the most)")
-      ->check(CLI::Range(1, 1 << 24))
+      ->check(CLI::Range(kSppRange.lo, kSppRange.hi))
       ->each([a](const std::string&) { a->spp_given = true; });
   c->add_option("--time", a->time, "progressive: stop after the pass that reaches this many seconds")
       ->check(finite_number())
       ->check(CLI::PositiveNumber);
   c->add_option("--target-error", a->target_error, "progressive: stop when the estimated relative RMSE is below E")
       ->check(finite_number())
-      ->check(CLI::Range(1e-9, 10.0));
+      ->check(CLI::Range(kTargetErrorMin, kTargetErrorMax));
   c->add_option_function<std::string>(
       "--seed", [a](const std::string& s) { a->seed = parse_u64("--seed", s); }, "random seed, 0 to 2^64 - 1")
       ->default_str(std::to_string(a->seed));
@@ -299,7 +261,7 @@ Command add_render_command(CLI::App& app) {
   c->add_flag("--adaptive", a->adaptive,
               "adaptive sampling: a pilot allocates more samples to the pixels that need them (--spp: the mean)");
   c->add_option("--samples", a->samples, "partial render of sample indices A:B of every pixel, for rendeq merge");
-  c->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(CLI::Range(0, 4096));
+  c->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(CLI::Range(kThreadsRange.lo, kThreadsRange.hi));
   c->add_option("--resolution", a->resolution, "override the camera resolution, WxH");
   c->add_option("--estimator", a->estimator, "mis (default), nee (light sampling only) or bsdf (BSDF sampling only)")
       ->check(CLI::IsMember(enum_names<Estimator>()));
@@ -312,7 +274,7 @@ Command add_render_command(CLI::App& app) {
           ->check(CLI::IsMember(enum_names<LocalShading>())),
       c->add_option("--tessellation", a->tessellation,
                     "local: sphere latitude bands (0: 32 for flat/gouraud, exact spheres for phong)")
-          ->check(CLI::Range(0, 1024)),
+          ->check(CLI::Range(kTessellationRange.lo, kTessellationRange.hi)),
       c->add_option("--ambient", a->ambient, "local: l_a from the scene's \"local\" block (scene) or the environment")
           ->check(CLI::IsMember(enum_names<LocalAmbient>())),
       c->add_flag("--classic-specular", a->classic_specular, "local: c_s = ks (unnormalized) instead of ks N(sigma)")};
@@ -321,7 +283,7 @@ Command add_render_command(CLI::App& app) {
                 "or trilinear (mip-mapped over the pixel's footprint; docs/textures.md)")
       ->check(CLI::IsMember(enum_names<TextureFilter>()));
   c->add_option("--max-depth", a->max_depth, "maximum path depth (-1 unlimited, 0 emission, 1 direct)")
-      ->check(CLI::Range(-1, 1 << 20));
+      ->check(CLI::Range(kMaxDepthRange.lo, kMaxDepthRange.hi));
   c->add_option("--png", a->png, "also write a tonemapped sRGB PNG preview");
   c->add_option("--exposure", a->exposure, "PNG exposure in stops")->check(finite_number());
   c->add_option("--stats", a->stats, "write render statistics as JSON");

@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "cli/signals.hpp"
 #include "cli/usage.hpp"
+#include "rendeq/app/render_options.hpp"
 #include "rendeq/dist/mpi.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/input.hpp"
@@ -85,6 +86,9 @@ int run_cli(int argc, char** argv) {
     std::cerr << "rendeq: " << printable(e.what()) << "\n";
     return 2;
   } catch (const SceneError& e) {
+    std::cerr << "rendeq: " << printable(e.what()) << "\n";
+    return 2;
+  } catch (const OptionError& e) {  // app/render_options.hpp: a bad option value is bad usage
     std::cerr << "rendeq: " << printable(e.what()) << "\n";
     return 2;
   } catch (const IoError& e) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "rendeq/app/exr_header.hpp"  // local_description, specular_name
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/io/partial.hpp"
 
@@ -36,10 +37,6 @@ struct RenderArgs {
   bool classic_specular = false;
   std::vector<CLI::Option*> local_opts;
 };
-
-const char* specular_name(const LocalSettings& ls);
-// The local model's settings as the EXR header and the sample key record them ("" for the path tracer).
-std::string local_description(const RenderSettings& st);
 
 // --samples A:B: st.sample_begin and st.spp; returns B (0 without --samples).
 std::uint64_t parse_sample_range(const RenderArgs& a, RenderSettings& st);

@@ -23,16 +23,6 @@ std::string sample_key(const Scene& scene, const RenderArgs& a, const RenderSett
 
 }  // namespace
 
-const char* specular_name(const LocalSettings& ls) { return ls.normalized_specular ? "normalized" : "classic"; }
-
-std::string local_description(const RenderSettings& st) {
-  if (st.integrator != IntegratorKind::kLocal) return "";
-  const LocalSettings& ls = st.local;
-  return std::string("lighting=") + enum_name(ls.lighting) + " shading=" + enum_name(ls.shading) +
-         " tessellation=" + std::to_string(ls.tessellation) + " ambient=" + enum_name(ls.ambient) +
-         " specular=" + specular_name(ls);
-}
-
 std::uint64_t parse_sample_range(const RenderArgs& a, RenderSettings& st) {
   if (a.samples.empty()) return 0;
   const auto colon = a.samples.find(':');

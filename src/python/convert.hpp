@@ -1,9 +1,13 @@
 #pragma once
 // Images between rendeq and numpy (docs/python.md, "Images"): an Image moved into a numpy array
-// without a copy (the array owns it), and a numpy array H x W x 3 copied into an Image.
+// without a copy (the array owns it), and a numpy array H x W x 3 copied into an Image; and the
+// library's JSON documents as Python objects.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -35,6 +39,33 @@ inline Image from_numpy(const py::handle& obj, const std::string& what) {
   Image img(int(arr.shape(1)), int(arr.shape(0)));
   std::memcpy(img.px.data(), arr.data(), img.px.size() * sizeof(Color));
   return img;
+}
+
+// A JSON document as the dicts, lists, strings, numbers, bools and None that json.loads of its text
+// gives (non-finite numbers as None, as nlohmann::json writes them: null).
+inline py::object to_python(const nlohmann::json& j) {
+  using T = nlohmann::json::value_t;
+  switch (j.type()) {
+    case T::boolean: return py::bool_(j.get<bool>());
+    case T::number_integer: return py::int_(j.get<std::int64_t>());
+    case T::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case T::number_float: {
+      const double d = j.get<double>();
+      return std::isfinite(d) ? py::object(py::float_(d)) : py::object(py::none());
+    }
+    case T::string: return py::str(j.get_ref<const std::string&>());
+    case T::array: {
+      py::list l;
+      for (const auto& x : j) l.append(to_python(x));
+      return l;
+    }
+    case T::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = to_python(v);
+      return d;
+    }
+    default: return py::none();  // null (and the binary and discarded values rendeq never makes)
+  }
 }
 
 }  // namespace rendeq::python

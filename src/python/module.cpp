@@ -64,8 +64,8 @@ void write_exr_file(const std::string& path, const py::handle& image, const py::
   write_exr(path, layers, attrs);
 }
 
-// The metrics of `rendeq compare` (JSON text), and its heat map if `heatmap` is a path.
-std::string compare_arrays(const py::handle& a, const py::handle& ref, const std::string& heatmap,
+// The metrics of `rendeq compare` (its JSON as a dict), and its heat map if `heatmap` is a path.
+py::object compare_arrays(const py::handle& a, const py::handle& ref, const std::string& heatmap,
                            double heatmap_max) {
   const Image img = from_numpy(a, "a"), r = from_numpy(ref, "b");
   if (img.width != r.width || img.height != r.height)
@@ -80,11 +80,11 @@ std::string compare_arrays(const py::handle& a, const py::handle& ref, const std
     js["heatmap"] = {{"file", heatmap}, {"error", "mean over channels of |a-b|"}, {"max", vmax}};
   }
   make_utf8(js);
-  return js.dump();
+  return to_python(js);
 }
 
-// `rendeq brdf-test --brdf NAME [--param k=v ...] [--theta ...]`: the results JSON of its --json.
-std::string brdf_test(const std::string& name, const std::map<std::string, std::vector<double>>& params,
+// `rendeq brdf-test --brdf NAME [--param k=v ...] [--theta ...]`: the results JSON of its --json, as a dict.
+py::object brdf_test(const std::string& name, const std::map<std::string, std::vector<double>>& params,
                       const std::vector<double>& thetas, std::uint64_t samples, std::uint64_t seed) {
   using namespace bsdftest;
   TestOptions opt;
@@ -111,7 +111,7 @@ std::string brdf_test(const std::string& name, const std::map<std::string, std::
       all = run_bsdf_tests<B>(grid, opt);
     });
   }
-  return results_json(all, opt);
+  return to_python(nlohmann::json::parse(results_json(all, opt)));  // the text of the tester (bsdf/testing.hpp)
 }
 
 }  // namespace
@@ -134,6 +134,8 @@ PYBIND11_MODULE(_rendeq, m) {
       PyErr_SetString(PyExc_OSError, e.what());
     } catch (const WriteError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const OptionError& e) {  // app/render_options.hpp: the message names the option
+      PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
   py::class_<SceneHandle>(m, "SceneHandle")
@@ -146,29 +148,7 @@ PYBIND11_MODULE(_rendeq, m) {
         py::arg("allow_paths") = std::vector<std::string>{});
   m.def("load_text", &load_text, py::arg("text"), py::arg("name"), py::arg("resolution") = py::none(),
         py::arg("allow_paths") = std::vector<std::string>{});
-  py::class_<RenderOptions>(m, "RenderOptions")
-      .def(py::init<>())
-      .def_readwrite("integrator", &RenderOptions::integrator)
-      .def_readwrite("estimator", &RenderOptions::estimator)
-      .def_readwrite("sampler", &RenderOptions::sampler)
-      .def_readwrite("texture_filter", &RenderOptions::texture_filter)
-      .def_readwrite("effects", &RenderOptions::effects)
-      .def_readwrite("kernel", &RenderOptions::kernel)
-      .def_readwrite("spp", &RenderOptions::spp)
-      .def_readwrite("seed", &RenderOptions::seed)
-      .def_readwrite("time", &RenderOptions::time)
-      .def_readwrite("target_error", &RenderOptions::target_error)
-      .def_readwrite("max_depth", &RenderOptions::max_depth)
-      .def_readwrite("threads", &RenderOptions::threads)
-      .def_readwrite("adaptive", &RenderOptions::adaptive)
-      .def_readwrite("debug_nan", &RenderOptions::debug_nan)
-      .def_readwrite("lighting", &RenderOptions::lighting)
-      .def_readwrite("shading", &RenderOptions::shading)
-      .def_readwrite("ambient", &RenderOptions::ambient)
-      .def_readwrite("tessellation", &RenderOptions::tessellation)
-      .def_readwrite("classic_specular", &RenderOptions::classic_specular);
-  m.def("check_options", [](const RenderOptions& o) { make_settings(o); });
-  m.def("render", &render_scene, py::arg("scene"), py::arg("options"), py::arg("progress") = py::none());
+  bind_render(m);  // render.hpp: _rendeq.render with typed keyword arguments
   m.def("read_exr", &read_exr_file, py::arg("path"), py::arg("prefix") = "");
   m.def("write_exr", &write_exr_file, py::arg("path"), py::arg("image"), py::arg("variance"), py::arg("attributes"));
   m.def("compare", &compare_arrays, py::arg("a"), py::arg("b"), py::arg("heatmap") = "", py::arg("heatmap_max") = 0.0);

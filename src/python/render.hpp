@@ -3,8 +3,8 @@
 #include <pybind11/pybind11.h>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <string>
+#include "rendeq/app/render_options.hpp"
 #include "rendeq/integrators/render.hpp"
 
 namespace rendeq::python {
@@ -17,27 +17,12 @@ struct SceneHandle {
   std::string name;
 };
 
-// rendeq.render's keyword arguments: the options of `rendeq render` of the same names
-// (docs/rendering.md); the local model's are unset unless given.
-struct RenderOptions {
-  std::string integrator = "path", estimator = "mis", sampler = "sobol", effects, kernel = "planned";
-  std::string texture_filter = "auto";  // docs/textures.md, "Mip-mapping"
-  std::optional<int> spp;
-  std::uint64_t seed = 0;
-  double time = 0, target_error = 0;
-  int max_depth = -1, threads = 0;
-  bool adaptive = false, debug_nan = false;
-  std::optional<std::string> lighting, shading, ambient;
-  std::optional<int> tessellation;
-  std::optional<bool> classic_specular;
-};
-
-// The RenderSettings of the options (ValueError naming the option for a bad value).
-RenderSettings make_settings(const RenderOptions& o);
+// Binds _rendeq.render(scene, progress, *, the options of rendeq.render by name, typed).
+void bind_render(py::module_& m);
 
 // Renders with the GIL released; returns {"raised": the exception Ctrl-C or `progress` raised, or
-// None; "spp"; and unless spp is 0: "image", "variance" (float32 H x W x 3), "stats" (JSON text),
-// "max_depth"}. `progress(spp, seconds)` is called after each pass (None: not called).
+// None; "spp"; and unless spp is 0: "image", "variance" (float32 H x W x 3), "stats" (the stats
+// JSON as a dict), "attributes" (the EXR header of `rendeq render`, app/exr_header.hpp), "max_depth"}. `progress(spp, seconds)` is called after each pass (None: not called).
 py::dict render_scene(SceneHandle& s, const RenderOptions& o, py::object progress);
 
 }  // namespace rendeq::python

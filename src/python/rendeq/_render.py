@@ -1,9 +1,8 @@
 """rendeq.render (docs/python.md, "Rendering"): the render loop of `rendeq render`, its options by
-the same names, its result as numpy arrays and the stats JSON as a dict."""
-import json
-import numbers
-import os
+the same names (typed keyword arguments, checked by the library as the CLI's are), its result as
+numpy arrays and the stats JSON as a dict."""
 import warnings
+from typing import Callable, Optional
 
 from . import _rendeq
 from ._scene import RenderWarning, Scene, load
@@ -11,13 +10,16 @@ from ._scene import RenderWarning, Scene, load
 
 class RenderResult:
     """`image` and `variance` (per-pixel variance of the mean): float32 arrays H x W x 3 that own the
-    render's memory (no copy); `stats`: the stats JSON of `rendeq render --stats` as a dict."""
+    render's memory (no copy); `stats`: the stats JSON of `rendeq render --stats` as a dict;
+    `attributes`: the header of `rendeq render`'s EXR (the library's exr_attributes), which
+    write_exr writes."""
 
-    def __init__(self, image, variance, stats, scene):
+    def __init__(self, image, variance, stats, scene, attributes=None):
         self.image = image
         self.variance = variance
         self.stats = stats
         self.scene = scene
+        self.attributes = dict(attributes or {})
 
     spp = property(lambda self: self.stats["spp"])
 
@@ -36,33 +38,13 @@ class Interrupted(KeyboardInterrupt):
         super().__init__(f"render interrupted {what}")
 
 
-_OPTIONS = ("integrator", "estimator", "sampler", "texture_filter", "spp", "seed", "time", "target_error", "max_depth",
-            "threads", "adaptive", "debug_nan", "effects", "kernel", "lighting", "shading", "ambient",
-            "tessellation", "classic_specular")
-
-
-# The integer options and their ranges (the CLI's: docs/rendering.md); checked here, so that a value
-# pybind11 cannot convert (2**40, -1 for the seed) or a bool (True is an int in Python) is a
-# ValueError naming the option, not a TypeError about the binding's signature.
-_INTEGERS = {"spp": (1, 1 << 24, "[1, 2^24]"), "seed": (0, (1 << 64) - 1, "[0, 2^64 - 1]"),
-             "max_depth": (-1, 1 << 20, "[-1, 2^20]"), "threads": (0, 4096, "[0, 4096]"),
-             "tessellation": (0, 1024, "[0, 1024]")}
-
-
-def _check_integer(name, value):
-    if value is None:
-        return
-    lo, hi, text = _INTEGERS[name]
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"{name} must be an integer in {text}, got {value!r}")
-    if not lo <= value <= hi:
-        raise ValueError(f"{name} must be in {text}, got {value}")
-
-
-def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimator="mis", time=0.0,
-           target_error=0.0, max_depth=-1, threads=0, adaptive=False, effects="", kernel="planned",
-           lighting=None, shading=None, ambient=None, tessellation=None, classic_specular=None,
-           debug_nan=False, texture_filter="auto", progress=None, allow_paths=None):
+def render(scene, spp: Optional[int] = None, seed: int = 0, integrator: str = "path", sampler: str = "sobol",
+           estimator: str = "mis", time: float = 0.0, target_error: float = 0.0, max_depth: int = -1,
+           threads: int = 0, adaptive: bool = False, effects: str = "", kernel: str = "planned",
+           lighting: Optional[str] = None, shading: Optional[str] = None, ambient: Optional[str] = None,
+           tessellation: Optional[int] = None, classic_specular: Optional[bool] = None, debug_nan: bool = False,
+           texture_filter: str = "auto", progress: Optional[Callable[[int, float], None]] = None,
+           allow_paths=None) -> "RenderResult":
     """Renders `scene` (a Scene or a scene file's path). The options are `rendeq render`'s
     (docs/rendering.md): spp (default 16; the most with time/target_error), seed, integrator
     ("path", "direct", "local"), sampler ("sobol", "independent"), texture_filter ("auto",
@@ -74,22 +56,20 @@ def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimato
         scene = load(scene, allow_paths=allow_paths)
     elif allow_paths is not None:
         raise ValueError("render: allow_paths applies to a scene given by its path (load() takes it for a Scene)")
-    opts = _rendeq.RenderOptions()
-    given = locals()
-    for name in _OPTIONS:
-        if name in _INTEGERS:
-            _check_integer(name, given[name])
-        setattr(opts, name, given[name])
     handle = scene.handle()
     load_warnings = list(handle.warnings)
-    out = _rendeq.render(handle, opts, progress)
+    # Every option by name; the library checks them all (app/render_options.hpp), with the CLI's ranges.
+    out = _rendeq.render(handle, progress, integrator=integrator, estimator=estimator, sampler=sampler,
+                         texture_filter=texture_filter, spp=spp, seed=seed, time=time, target_error=target_error,
+                         max_depth=max_depth, threads=threads, adaptive=adaptive, debug_nan=debug_nan,
+                         effects=effects, kernel=kernel, lighting=lighting, shading=shading, ambient=ambient,
+                         tessellation=tessellation, classic_specular=classic_specular)
     raised = out["raised"]
     while True:
         try:
             result = None
             if out["spp"] > 0:
-                stats = json.loads(out["stats"])
-                result = RenderResult(out["image"], out["variance"], stats, scene.name)
+                result = RenderResult(out["image"], out["variance"], out["stats"], scene.name, out["attributes"])
             break
         except KeyboardInterrupt:
             # A further Ctrl-C while the partial result is assembled is the same request as the one

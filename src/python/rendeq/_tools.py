@@ -1,34 +1,15 @@
 """EXR files, `rendeq compare` and `rendeq brdf-test` from Python (docs/python.md, "Images and tools")."""
-import json
 import os
 
 from . import _rendeq
 from ._render import RenderResult
 
 
-def _exr_attributes(result):
-    """The header of `rendeq render`'s EXR (src/cli/cmd_render.cpp, write_image) from a result's stats."""
-    s = result.stats
-    attrs = {"rendeq:spp": str(s["spp"]), "rendeq:stop_reason": s["stop_reason"],
-             "rendeq:estimated_relative_rmse": f"{s['estimated_relative_rmse']:f}",
-             "rendeq:seed": str(s["seed"]), "rendeq:sampler": s["sampler"],
-             "rendeq:render_seconds": f"{s['seconds']:f}", "rendeq:scene": result.scene,
-             "rendeq:integrator": s["integrator"], "rendeq:max_depth": str(s["max_depth"]),
-             "rendeq:version": _rendeq.version, "rendeq:command_line": "python: rendeq.render"}
-    if "local" in s:
-        l = s["local"]
-        attrs["rendeq:local"] = (f"lighting={l['lighting']} shading={l['shading']} tessellation="
-                                 f"{l['tessellation']} ambient={l['ambient']} specular={l['specular']}")
-    if "adaptive" in s:
-        attrs["rendeq:adaptive"] = f"pilot_spp={s['adaptive']['pilot_spp']}"
-    return attrs
-
-
 def write_exr(path, result, variance=True, attributes=None):
     """Writes a RenderResult (with its variance layer unless variance=False, and the CLI's header) or
     an H x W x 3 array as a linear float32 EXR, atomically (docs/rendering.md)."""
     if isinstance(result, RenderResult):
-        attrs = _exr_attributes(result)
+        attrs = dict(result.attributes)
         var = result.variance if variance else None
         image = result.image
     else:
@@ -56,8 +37,7 @@ def compare(a, b, heatmap=None, heatmap_max=None):
     """The metrics of `rendeq compare A B --json` (docs/local-models.md, "Comparing images") of image a
     against reference b (each a RenderResult, an array or an EXR path) as a dict; `heatmap`: also
     write the error map PNG there."""
-    js = json.loads(_rendeq.compare(_image(a), _image(b), os.fspath(heatmap) if heatmap else "",
-                                    float(heatmap_max or 0.0)))
+    js = _rendeq.compare(_image(a), _image(b), os.fspath(heatmap) if heatmap else "", float(heatmap_max or 0.0))
     for key, x in (("image", a), ("reference", b)):
         if isinstance(x, (str, os.PathLike)):
             js[key] = os.fspath(x)
@@ -75,4 +55,4 @@ def brdf_test(brdf, theta=None, samples=100000, seed=1, **params):
     r, g, b; without any, the BRDF's test grid."""
     p = {k: [float(x) for x in (v if hasattr(v, "__len__") else [v])] for k, v in params.items()}
     thetas = [] if theta is None else [float(t) for t in (theta if hasattr(theta, "__len__") else [theta])]
-    return json.loads(_rendeq.brdf_test(brdf, p, thetas, int(samples), int(seed)))
+    return _rendeq.brdf_test(brdf, p, thetas, int(samples), int(seed))
