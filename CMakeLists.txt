@@ -75,8 +75,17 @@ endif()
 
 add_executable(rendeq ${RENDEQ_CLI_SOURCES})
 target_include_directories(rendeq PRIVATE src)
-target_compile_definitions(rendeq PRIVATE RENDEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# An installed rendeq finds its data (the plot scripts) at RENDEQ_DATA_FROM_BIN from its own directory;
+# the rendeq in RENDEQ_BUILD_DIR, in the sources (src/cli/common.cpp, data_dir).
+include(GNUInstallDirs)
+file(RELATIVE_PATH RENDEQ_DATA_FROM_BIN "/p/${CMAKE_INSTALL_BINDIR}" "/p/${CMAKE_INSTALL_DATADIR}/rendeq")
+target_compile_definitions(rendeq PRIVATE RENDEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RENDEQ_BUILD_DIR="$<TARGET_FILE_DIR:rendeq>" RENDEQ_DATA_FROM_BIN="${RENDEQ_DATA_FROM_BIN}")
 target_link_libraries(rendeq PRIVATE rendeq_lib)
+# cmake --install B --prefix P: P/bin/rendeq and its data, P/share/rendeq/scripts (docs/python.md, "Installing").
+install(TARGETS rendeq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
+install(FILES scripts/plot_convergence.py scripts/plot_ladder.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/rendeq/scripts COMPONENT cli)
 # The probe of scripts/bench.py mesh (docs/speed.md, "Big meshes"): tinyobjloader + Embree alone, built on
 # request (cmake --build B --target mesh_probe), never installed.
 add_executable(mesh_probe EXCLUDE_FROM_ALL bench/mesh_probe.cpp)

@@ -16,3 +16,6 @@ endif()
 if(RENDEQ_MPIEXEC)
   target_compile_definitions(rendeq_tests PRIVATE RENDEQ_MPIEXEC="${RENDEQ_MPIEXEC}")
 endif()
+# The install (docs/python.md, "Installing"): cmake --install into a temporary prefix, the installed
+# binary rendering and plotting without the source tree's scripts.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

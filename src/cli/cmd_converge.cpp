@@ -293,8 +293,10 @@ int run(const ConvergeArgs& a) {
   std::cout << md;
   write_text((dir / "summary.json").string(), study_json(study).dump(2) + "\n");
 
-  run_plot_script("plot_convergence.py", {(fs::path(a.out_dir) / "convergence.csv").string(),
-                                          (fs::path(a.out_dir) / "convergence.png").string(), a.scene});
+  // The plot is an output like the others: without it the study failed (exit 1; the tables are written).
+  if (!run_plot_script("plot_convergence.py", {(fs::path(a.out_dir) / "convergence.csv").string(),
+                                               (fs::path(a.out_dir) / "convergence.png").string(), a.scene}))
+    return 1;
   return 0;
 }
 

@@ -188,7 +188,7 @@ int run(const LadderArgs& a) {
   write_ladder(a, dir, rows, ref, vmax);
   std::ostringstream v;
   v << vmax;
-  run_plot_script("plot_ladder.py", {dir.string(), v.str()});
+  if (!run_plot_script("plot_ladder.py", {dir.string(), v.str()})) return 1;  // the plot is an output: exit 1
   return 0;
 }
 

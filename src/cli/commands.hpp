@@ -3,6 +3,7 @@
 // returning the function that runs it once the command line is parsed. Exit codes: 0 success,
 // 1 failure during the work, 2 bad usage or bad input (docs/robustness.md, "Errors and exit codes").
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <utility>
@@ -33,7 +34,11 @@ void print_warnings(const std::vector<std::string>& warnings);
 void remove_stale_temporaries_of(const std::string& output);
 // Is every pixel of the image 0 (a render that saw no light)?
 bool is_black_image(const Image& img);
-// Runs scripts/NAME (python3-matplotlib) from the source tree with the arguments; false on failure.
+// rendeq's data: the source tree for the binary in its build tree, else (installed)
+// PREFIX/share/rendeq beside PREFIX/bin/rendeq, found from /proc/self/exe.
+std::filesystem::path data_dir();
+// Runs /usr/bin/python3 DATA/scripts/NAME ARGS... (python3-matplotlib) as an argument vector (no shell)
+// and waits; false, and a message naming the script and its exit status, unless it exited with 0.
 bool run_plot_script(const std::string& name, const std::vector<std::string>& args);
 
 Command add_render_command(CLI::App& app);

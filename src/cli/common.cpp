@@ -1,12 +1,16 @@
 // Helpers shared by the subcommands.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <cerrno>
 #include <charconv>
 #include <cstdio>
-#include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <iostream>
 #include "cli/commands.hpp"
 #include "rendeq/io/output.hpp"
 #include "rendeq/scene/input.hpp"
+
+extern char** environ;  // unistd(3p): the process's environment, for posix_spawn
 
 namespace rendeq::cli {
 
@@ -55,11 +59,41 @@ bool is_black_image(const Image& img) {
   return !img.px.empty();
 }
 
+std::filesystem::path data_dir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);  // proc(5): the running executable
+  if (!ec && fs::equivalent(exe.parent_path(), RENDEQ_BUILD_DIR, ec)) return RENDEQ_SOURCE_DIR;  // the build tree
+  // Installed (or /proc unreadable): never the sources, which may be gone.
+  return (exe.parent_path() / RENDEQ_DATA_FROM_BIN).lexically_normal();
+}
+
 bool run_plot_script(const std::string& name, const std::vector<std::string>& args) {
-  std::string cmd = "/usr/bin/python3 '" + (std::filesystem::path(RENDEQ_SOURCE_DIR) / "scripts" / name).string() + "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  if (std::system(cmd.c_str()) == 0) return true;
-  std::cerr << "rendeq: the plot was not made (" << cmd << ")\n";
+  const std::string python = "/usr/bin/python3", script = (data_dir() / "scripts" / name).string();
+  std::vector<std::string> words{python, script};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  // An argument vector, no shell: any byte of a path (a quote, a space) reaches the script as it is.
+  pid_t pid = 0;
+  if (const int err = posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ); err != 0) {
+    std::fprintf(stderr, "rendeq: the plot was not made: cannot run %s %s: %s\n", python.c_str(),
+                 rendeq::printable(script).c_str(), std::strerror(err));
+    return false;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) {
+      std::fprintf(stderr, "rendeq: the plot was not made: waiting for %s: %s\n", rendeq::printable(script).c_str(),
+                   std::strerror(errno));
+      return false;
+    }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
+  const std::string how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                            : "was killed by signal " + std::to_string(WTERMSIG(status));
+  std::fprintf(stderr, "rendeq: the plot was not made: %s %s %s\n", python.c_str(), rendeq::printable(script).c_str(),
+               how.c_str());
   return false;
 }
 
