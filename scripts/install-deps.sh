@@ -13,6 +13,7 @@ PKGS=(
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
   pybind11-dev python3-pybind11 python3-pytest  # the Python module (docs/python.md)
+  python3-pip python3-setuptools python3-wheel  # pip install --no-build-isolation . (pyproject.toml)
   chromium  # tests/python/test_report.py: the HTML report in headless Chromium (docs/report.md)
   clang libclang-rt-14-dev  # scripts/ci-extra.sh: libFuzzer targets and their sanitizer runtimes
 )

@@ -1,5 +1,6 @@
 # The Python module (docs/python.md): _rendeq (C++, pybind11) inside the package rendeq, assembled in
-# ${CMAKE_BINARY_DIR}/python/rendeq, which scripts/install-python.sh puts on Debian's python3 path.
+# ${CMAKE_BINARY_DIR}/python/rendeq for the tests (PYTHONPATH); `pip install .` (setup.py) installs it
+# with the component `python`.
 # Built for Debian's interpreter, /usr/bin/python3 (what a fresh Debian 12 has as python3), not the
 # first python3 on PATH (which may be another installation without numpy).
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -22,6 +23,8 @@ pybind11_add_module(_rendeq NO_EXTRAS ${RENDEQ_PY_SOURCES})  # NO_EXTRAS: no LTO
 target_link_libraries(_rendeq PRIVATE rendeq_lib)
 target_include_directories(_rendeq PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(_rendeq PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RENDEQ_PY_DIR})
+# Into the package directory setup.py names as the prefix; not part of a plain cmake --install.
+install(TARGETS _rendeq LIBRARY DESTINATION . COMPONENT python EXCLUDE_FROM_ALL)
 # The pure-Python part of the package, copied beside the module (re-copied when it changes).
 file(GLOB RENDEQ_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rendeq/*.py)
 foreach(f ${RENDEQ_PY_FILES})

@@ -8,7 +8,7 @@ import pytest
 
 import rendeq
 
-# The module under test is the build's (PYTHONPATH), not one that rendeq.pth puts on the path.
+# The module under test is the build's (PYTHONPATH), not one pip installed.
 if os.environ.get("PYTHONPATH"):
     assert os.path.realpath(rendeq.__file__).startswith(os.path.realpath(os.environ["PYTHONPATH"].split(":")[0])), rendeq.__file__
 SOURCE_DIR = os.environ.get("RENDEQ_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))

@@ -12,8 +12,14 @@ from ._scene import Scene
 
 
 def _binary():
-    """The `rendeq` executable of this build: $RENDEQ_BINARY, else BUILD/rendeq beside BUILD/python."""
-    exe = os.environ.get("RENDEQ_BINARY") or os.path.join(os.path.dirname(__file__), "..", "..", "rendeq")
+    """The `rendeq` executable of this package: $RENDEQ_BINARY, else the package's own bin/rendeq (pip
+    install, setup.py), else BUILD/rendeq beside BUILD/python (the build tree)."""
+    here = os.path.dirname(__file__)
+    exe = os.environ.get("RENDEQ_BINARY")
+    if not exe:
+        exe = os.path.join(here, "bin", "rendeq")
+        if not os.path.exists(exe):
+            exe = os.path.join(here, "..", "..", "rendeq")
     if not os.access(exe, os.X_OK):
         raise RuntimeError(f"converge: the rendeq executable is not at {exe} (build it, or set RENDEQ_BINARY)")
     return os.path.realpath(exe)
