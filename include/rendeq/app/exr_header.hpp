@@ -1,5 +1,5 @@
 #pragma once
-// The rendeq: attributes of an EXR's header (docs/rendering.md, "The EXR header"), built in one place
+// The rendeq: attributes of an EXR's header (docs/rendering.md, "EXR output"), built in one place
 // for `rendeq render`, rendeq.write_exr, `rendeq merge`, `rendeq ladder` and `rendeq converge`.
 #include <cstdint>
 #include <map>
