@@ -88,6 +88,11 @@ TEST_CASE("converge --samplers compares both samplers, one series per (estimator
   CHECK(j["study"]["samplers"] == nlohmann::json({"independent", "sobol"}));
   CHECK(j["study"]["estimators"] == nlohmann::json({"nee", "mis"}));
   REQUIRE(j["series"].size() == 4);
+  // "blocks": convergence.md's text and tables (what `rendeq report` shows), the series table first.
+  REQUIRE(j["blocks"].size() == 4);
+  CHECK_THAT(m, Catch::StartsWith(j["blocks"][0]["text"].get<std::string>() + "\n\n| series |"));
+  CHECK(j["blocks"][1]["rows"].size() == 4);
+  CHECK(j["blocks"][3]["header"][0] == "estimator");
   for (const char* name : {"mis/independent", "mis/sobol", "nee/independent", "nee/sobol"}) {
     INFO(name);
     const auto& s = j["series"][name];

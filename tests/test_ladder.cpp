@@ -6,6 +6,7 @@
 #include <filesystem>
 #include "rendeq/io/output.hpp"
 #include <map>
+#include <nlohmann/json.hpp>
 #include "cli_support.hpp"
 #include "support.hpp"
 
@@ -23,6 +24,17 @@ TEST_CASE("ladder: seven rungs, the last equals the plain path-traced render", "
   CHECK(fs::exists(dir / "ladder.md"));
   CHECK(fs::exists(dir / "ladder.csv"));
   CHECK(fs::exists(dir / "ladder-strip.png"));
+  // ladder.json (what `rendeq report` reads) holds ladder.md's text and table, cell for cell.
+  const auto js = nlohmann::json::parse(rendeq::testing::read_text((dir / "ladder.json").string()));
+  const std::string md = rendeq::testing::read_text((dir / "ladder.md").string());
+  REQUIRE(js["blocks"].size() == 2);
+  CHECK(md.rfind(js["blocks"][0]["text"].get<std::string>() + "\n\n| rung |", 0) == 0);
+  CHECK(js["blocks"][1]["rows"].size() == 7);
+  for (const auto& row : js["blocks"][1]["rows"]) {
+    std::string line = "\n|";
+    for (const auto& c : row) line += " " + c.get<std::string>() + " |";
+    CHECK(md.find(line + "\n") != std::string::npos);
+  }
   for (int i = 1; i <= 7; ++i) {
     bool found = false;
     for (auto& e : fs::directory_iterator(dir))

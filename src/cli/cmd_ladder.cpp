@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 #include "cli/commands.hpp"
+#include "cli/text_blocks.hpp"
 #include "cli/values.hpp"
 #include "rendeq/film/metrics.hpp"
 #include "rendeq/integrators/bdpt.hpp"
@@ -15,6 +16,7 @@
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/heatmap.hpp"
 #include "rendeq/io/output.hpp"
+#include "rendeq/io/stats.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::cli {
@@ -36,8 +38,8 @@ const std::vector<Rung>& rungs() { return ladder_rungs(); }
 
 // Every file the ladder writes into dir (checked against the inputs before the renders).
 std::vector<std::string> ladder_outputs(const fs::path& dir, bool have_ref) {
-  std::vector<std::string> out{(dir / "ladder.md").string(), (dir / "ladder.csv").string(),
-                               (dir / "ladder-strip.png").string()};
+  std::vector<std::string> out{(dir / "ladder.md").string(), (dir / "ladder.json").string(),
+                               (dir / "ladder.csv").string(), (dir / "ladder-strip.png").string()};
   if (!have_ref) out.push_back((dir / "reference.exr").string()), out.push_back((dir / "reference.png").string());
   for (std::size_t i = 0; i < rungs().size(); ++i) {
     const std::string stem = std::to_string(i + 1) + "-" + rungs()[i].id;
@@ -149,22 +151,29 @@ double error_scale(const std::vector<Row>& rows, const Image& ref) {
   return vmax;
 }
 
-// ladder.md and ladder.csv (the table also goes to stdout), and each rung's EXR, PNG and error map.
+// A number as the ladder's table shows it: 3 significant digits.
+std::string cell(double v) {
+  std::ostringstream os;
+  os << std::setprecision(3) << v;
+  return os.str();
+}
+
+// ladder.md, ladder.json (its blocks, read by `rendeq report`) and ladder.csv (the table also goes to
+// stdout), and each rung's EXR, PNG and error map.
 void write_ladder(const LadderArgs& a, const fs::path& dir, const std::vector<Row>& rows, const Reference& ref,
                   double vmax) {
   const double full = rows.back().seconds;
-  std::ostringstream md, csv;
-  md << "Effect ladder of `" << a.scene << "` (" << ref.image.width << "x" << ref.image.height << ", " << a.spp
-     << " spp per rung), errors against " << ref.origin << "; error maps from 0 to " << vmax
-     << " (mean over RGB of |error|).\n\n"
-     << "| rung | what it simulates | time (s) | time / full | rel. RMSE | relMSE | PSNR (dB) |\n"
-     << "| --- | --- | --- | --- | --- | --- | --- |\n";
+  std::ostringstream caption, csv;
+  caption << "Effect ladder of `" << a.scene << "` (" << ref.image.width << "x" << ref.image.height << ", " << a.spp
+          << " spp per rung), errors against " << ref.origin << "; error maps from 0 to " << vmax
+          << " (mean over RGB of |error|).";
+  TextBlock table{"", {"rung", "what it simulates", "time (s)", "time / full", "rel. RMSE", "relMSE", "PSNR (dB)"}, {}};
   csv << "rung,description,seconds,time_fraction,rel_rmse,relmse,psnr\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
-    md << std::setprecision(3) << "| " << i + 1 << ". " << r.rung->id << " | " << r.rung->description << " | "
-       << r.seconds << " | " << r.seconds / full << " | " << r.m.overall.rel_rmse << " | " << r.m.overall.relmse
-       << " | " << r.m.overall.psnr << " |\n";
+    table.rows.push_back({std::to_string(i + 1) + ". " + r.rung->id, r.rung->description, cell(r.seconds),
+                          cell(r.seconds / full), cell(r.m.overall.rel_rmse), cell(r.m.overall.relmse),
+                          cell(r.m.overall.psnr)});
     csv << std::setprecision(9) << r.rung->id << ",\"" << r.rung->description << "\"," << r.seconds << ","
         << r.seconds / full << "," << r.m.overall.rel_rmse << "," << r.m.overall.relmse << "," << r.m.overall.psnr
         << "\n";
@@ -173,9 +182,14 @@ void write_ladder(const LadderArgs& a, const fs::path& dir, const std::vector<Ro
     write_png((dir / (stem + ".png")).string(), r.img, a.exposure);
     write_error_heatmap((dir / (stem + "-error.png")).string(), r.img, ref.image, vmax);
   }
-  write_text((dir / "ladder.md").string(), md.str());
+  const std::vector<TextBlock> blocks{{caption.str(), {}, {}}, table};
+  const std::string md = blocks_markdown(blocks);
+  nlohmann::json js{{"scene", a.scene}, {"blocks", blocks_json(blocks)}};
+  make_utf8(js);  // paths are bytes
+  write_text((dir / "ladder.md").string(), md);
+  write_text((dir / "ladder.json").string(), js.dump(2) + "\n");
   write_text((dir / "ladder.csv").string(), csv.str());
-  std::cout << md.str();
+  std::cout << md;
 }
 
 int run(const LadderArgs& a) {

@@ -33,37 +33,37 @@ std::string study_csv(const Study& st) {
 
 }
 
-std::string study_markdown(const Study& st) {
-  std::ostringstream md;
-  md << "Convergence of `" << st.scene << "` (" << st.width << "x" << st.height
-     << ") against " << st.origin << " (its own estimated relative RMSE " << fmt(st.ref_err, 3) << ").\n\n"
-     << "| series | sampler | slope (log rel. RMSE / log time) | time to 10% | 5% | 2% | 1% | efficiency 1/(MSE·s) | "
-        "last point | rel. RMSE | relMSE | note |\n"
-     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+std::vector<TextBlock> study_blocks(const Study& st) {
+  std::vector<TextBlock> blocks;
+  blocks.push_back({"Convergence of `" + st.scene + "` (" + std::to_string(st.width) + "x" + std::to_string(st.height) +
+                    ") against " + st.origin + " (its own estimated relative RMSE " + fmt(st.ref_err, 3) + ").", {}, {}});
+  TextBlock t{"", {"series", "sampler", "slope (log rel. RMSE / log time)", "time to 10%", "5%", "2%", "1%",
+                   "efficiency 1/(MSE·s)", "last point", "rel. RMSE", "relMSE", "note"}, {}};
   for (std::size_t i = 0; i < st.sums.size(); ++i) {
     const EstimatorSummary& s = st.sums[i];
     std::ostringstream slope;
     slope << std::setprecision(3) << s.slope;
-    md << "| " << s.estimator << " | " << s.sampler << " | "
-       << (s.biased || s.fitted < 2 ? "not fitted" : slope.str());
-    for (double t : s.time_to) md << " | " << (s.biased ? "-" : t < 0 ? "not reached" : fmt(t, 3) + " s");
-    md << " | " << (s.fitted > 0 ? fmt(s.efficiency, 3) : "-");
+    std::vector<std::string> r{s.estimator, s.sampler, s.biased || s.fitted < 2 ? "not fitted" : slope.str()};
+    for (double time : s.time_to) r.push_back(s.biased ? "-" : time < 0 ? "not reached" : fmt(time, 3) + " s");
+    r.push_back(s.fitted > 0 ? fmt(s.efficiency, 3) : "-");
     if (st.series[i].pts.empty()) {
-      md << " | - | - | -";
+      r.insert(r.end(), {"-", "-", "-"});
     } else {
       const ConvergencePoint& last = st.series[i].pts.back();
-      md << " | " << last.spp << " spp, " << fmt(last.seconds, 3) << " s | " << fmt(last.rel_rmse, 3) << " | "
-         << fmt(last.relmse, 3);
+      r.insert(r.end(), {std::to_string(last.spp) + " spp, " + fmt(last.seconds, 3) + " s", fmt(last.rel_rmse, 3),
+                         fmt(last.relmse, 3)});
     }
-    md << " | " << (s.biased ? "biased: misses " + s.misses : "unbiased") << " |\n";
+    r.push_back(s.biased ? "biased: misses " + s.misses : "unbiased");
+    t.rows.push_back(r);
   }
+  blocks.push_back(t);
   // With independent samples and another sampler (sobol, or a +adaptive variant): how much each
   // estimator gains from it, against independent samples as the baseline.
   const bool baseline = std::find(st.samplers.begin(), st.samplers.end(), "independent") != st.samplers.end();
   if (baseline && st.samplers.size() > 1) {
-    md << "\nEach sampler against independent samples, per estimator (ratios of the rows above):\n\n"
-       << "| estimator | sampler | efficiency sampler / independent | rel. RMSE independent / sampler at the last common spp |\n"
-       << "| --- | --- | --- | --- |\n";
+    blocks.push_back({"Each sampler against independent samples, per estimator (ratios of the rows above):", {}, {}});
+    TextBlock ratios{"", {"estimator", "sampler", "efficiency sampler / independent",
+                          "rel. RMSE independent / sampler at the last common spp"}, {}};
     for (const std::string& e : st.estimators) {
       std::size_t in = st.sums.size();
       for (std::size_t i = 0; i < st.sums.size(); ++i)
@@ -72,27 +72,29 @@ std::string study_markdown(const Study& st) {
         if (st.series[i].estimator != e || i == in) continue;
         const EstimatorSummary &so = st.sums[i], &si = st.sums[in];
         const Series &sso = st.series[i], &sin = st.series[in];
-        md << "| " << e << " | " << sso.sampler << " | "
-           << (so.fitted > 0 && si.fitted > 0 && si.efficiency > 0 ? fmt(so.efficiency / si.efficiency, 3) : "-") << " | ";
-        std::size_t n = std::min(sso.pts.size(), sin.pts.size());
-        if (n > 0 && sso.pts[n - 1].rel_rmse > 0)
-          md << fmt(sin.pts[n - 1].rel_rmse / sso.pts[n - 1].rel_rmse, 3) << " (" << sso.pts[n - 1].spp << " spp)";
-        else
-          md << "-";
-        md << " |\n";
+        const std::size_t n = std::min(sso.pts.size(), sin.pts.size());
+        ratios.rows.push_back(
+            {e, sso.sampler,
+             so.fitted > 0 && si.fitted > 0 && si.efficiency > 0 ? fmt(so.efficiency / si.efficiency, 3) : "-",
+             n > 0 && sso.pts[n - 1].rel_rmse > 0 ? fmt(sin.pts[n - 1].rel_rmse / sso.pts[n - 1].rel_rmse, 3) + " (" +
+                                                        std::to_string(sso.pts[n - 1].spp) + " spp)"
+                                                  : "-"});
       }
     }
+    blocks.push_back(ratios);
   }
   if (!st.local_pts.empty()) {
-    md << "\nThe classic local models, one point each (" << st.local_spp
-       << " spp; biased: no shadows, no interreflection):\n\n| model | time (s) | rel. RMSE | relMSE |\n| --- | --- | --- | --- |\n";
+    blocks.push_back({"The classic local models, one point each (" + std::to_string(st.local_spp) +
+                      " spp; biased: no shadows, no interreflection):", {}, {}});
+    TextBlock local{"", {"model", "time (s)", "rel. RMSE", "relMSE"}, {}};
     for (const auto& p : st.local_pts)
-      md << "| " << p.estimator << " | " << fmt(p.seconds, 3) << " | " << fmt(p.rel_rmse, 3) << " | " << fmt(p.relmse, 3)
-         << " |\n";
+      local.rows.push_back({p.estimator, fmt(p.seconds, 3), fmt(p.rel_rmse, 3), fmt(p.relmse, 3)});
+    blocks.push_back(local);
   }
-  return md.str();
-
+  return blocks;
 }
+
+std::string study_markdown(const Study& st) { return blocks_markdown(study_blocks(st)); }
 
 nlohmann::json study_json(const Study& st) {
   // summary.json: per series; a target not reached is null, as is the slope of fewer than two points.
@@ -128,6 +130,7 @@ nlohmann::json study_json(const Study& st) {
   for (const auto& p : st.local_pts)
     j["local"][p.estimator] = {{"spp", p.spp}, {"seconds", p.seconds}, {"rmse", p.rmse}, {"relmse", p.relmse},
                                {"rel_rmse", p.rel_rmse}};
+  j["blocks"] = blocks_json(study_blocks(st));  // convergence.md's text and tables, for `rendeq report`
   make_utf8(j);  // paths are bytes
   return j;
 

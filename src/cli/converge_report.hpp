@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 #include "rendeq/analysis/convergence.hpp"
+#include "cli/text_blocks.hpp"
 #include "rendeq/integrators/render.hpp"
 
 namespace rendeq::cli {
@@ -38,7 +39,9 @@ struct Study {
 
 // "series,estimator,sampler,spp,seconds,rmse,relmse,rel_rmse", one row per point.
 std::string study_csv(const Study& st);
-// The table per series, the sobol/independent ratios when both ran, the local models' points.
+// The table per series, the sobol/independent ratios when both ran, the local models' points: the
+// blocks of convergence.md (study_markdown) and of summary.json's "blocks".
+std::vector<TextBlock> study_blocks(const Study& st);
 std::string study_markdown(const Study& st);
 // Per series; a target not reached is null, as is the slope of fewer than two points.
 nlohmann::json study_json(const Study& st);
