@@ -73,7 +73,13 @@ else()
   message(STATUS "rendeq: MPI support off")
 endif()
 
-add_executable(rendeq ${RENDEQ_CLI_SOURCES})
+# The report's page (src/cli/report_template.html) compiled in as a string: no file looked up at run time.
+set(RENDEQ_REPORT_TEMPLATE_CPP ${CMAKE_BINARY_DIR}/generated/report_template.cpp)
+add_custom_command(OUTPUT ${RENDEQ_REPORT_TEMPLATE_CPP}
+  COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/src/cli/report_template.html
+          -DOUT=${RENDEQ_REPORT_TEMPLATE_CPP} -DNAME=kReportTemplate -P ${PROJECT_SOURCE_DIR}/src/cli/embed_text.cmake
+  DEPENDS src/cli/report_template.html src/cli/embed_text.cmake VERBATIM)
+add_executable(rendeq ${RENDEQ_CLI_SOURCES} ${RENDEQ_REPORT_TEMPLATE_CPP})
 target_include_directories(rendeq PRIVATE src)
 target_compile_definitions(rendeq PRIVATE RENDEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rendeq PRIVATE rendeq_lib)

@@ -1,7 +1,7 @@
 // libFuzzer target: the inputs `rendeq report DIR` parses (src/cli/cmd_report.cpp, report_page.cpp):
 // a compare JSON, the PNG heat map it names (only its signature is checked; the bytes are inlined) and
-// a ladder.md table. The input is the JSON, optionally followed by a line "#PNG" and the bytes of
-// x-error.png, then optionally a line "#MD" and the text of ladder.md; they are written to a private
+// a ladder.json's blocks. The input is the JSON, optionally followed by a line "#PNG" and the bytes of
+// x-error.png, then optionally a line "#LADDER" and the text of ladder.json; they are written to a private
 // directory beside two fixed 4x4 EXRs (a.exr, b.exr: what a compare JSON names; OpenEXR's decoder is
 // not the target) and the report command runs on it as on the command line. Any input must give a
 // page or throw IoError; anything else (a crash, a sanitizer report, another exception) is a bug.
@@ -44,13 +44,14 @@ void put(const fs::path& p, const std::string* text) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string in(reinterpret_cast<const char*>(data), size);
-  std::string json = in, png, md;
-  bool has_png = false, has_md = false;
-  if (auto m = json.find("\n#MD\n"); m != std::string::npos) md = json.substr(m + 5), json.resize(m), has_md = true;
+  std::string json = in, png, ladder;
+  bool has_png = false, has_ladder = false;
+  if (auto m = json.find("\n#LADDER\n"); m != std::string::npos)
+    ladder = json.substr(m + 9), json.resize(m), has_ladder = true;
   if (auto p = json.find("\n#PNG\n"); p != std::string::npos) png = json.substr(p + 6), json.resize(p), has_png = true;
   put(dir() / "c.json", &json);
   put(dir() / "x-error.png", has_png ? &png : nullptr);
-  put(dir() / "ladder.md", has_md ? &md : nullptr);
+  put(dir() / "ladder.json", has_ladder ? &ladder : nullptr);
   const std::string d = dir().string(), out = (dir().parent_path() / "report.html").string();
   CLI::App app;
   rendeq::cli::Command cmd = rendeq::cli::add_report_command(app);

@@ -1,7 +1,7 @@
 // rendeq report reads only what it found under DIR (issue 29, item 3; docs/report.md): a compare JSON
 // naming a heat map outside DIR, or a file that is no PNG, gets a warning, not its bytes in the page;
 // a compare JSON with a value of the wrong type is skipped with a warning naming it; file names
-// embedded in the page's script cannot end or comment out the script. The "outside" file is made in
+// embedded in the page's data cannot end or comment out the script. The "outside" file is made in
 // the test's temporary directory, beside DIR.
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -43,11 +43,11 @@ TEST_CASE("report: reads only verified images under DIR, skips bad compare JSON,
   CHECK(r.out.find("typed.json: not a compare JSON as rendeq writes it (type must be number, but is string): skipped") !=
         std::string::npos);
   CHECK(r.out.find("[json.exception") == std::string::npos);
-  // The script holds the name as \u003c!--\u003cscript\u003e.exr; the raw name appears only HTML-escaped.
-  const std::size_t script = html.find("const IMAGES = ");
+  // The page's data holds the name as \u003c!--\u003cscript\u003e.exr; the page makes text nodes of it.
+  const std::size_t script = html.find("const DATA = ");
   REQUIRE(script != std::string::npos);
   CHECK(html.find("<!--") == std::string::npos);
   CHECK(html.find("<script>.exr") == std::string::npos);
-  CHECK(html.find(R"(name: "\u003c!--\u003cscript\u003e.exr")", script) != std::string::npos);
-  CHECK(html.find("&lt;!--&lt;script&gt;.exr") != std::string::npos);
+  CHECK(html.find(R"("name":"\u003c!--\u003cscript\u003e.exr")", script) != std::string::npos);
+  CHECK(html.find(R"("title":"a.exr against \u003c!--\u003cscript\u003e.exr")", script) != std::string::npos);
 }

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include "cli/commands.hpp"
@@ -18,18 +19,19 @@ namespace rendeq::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using report::escape;
-
 struct ReportArgs {
   std::string dir, out;
 };
 
 // What the report found under DIR, and what it could not use (said on the page and on stderr).
 struct Found {
-  std::map<std::string, std::string> image_ids;  // EXR path -> id in IMAGES
-  std::string images_js = "{";
-  std::vector<std::string> exrs, compares, tables, pngs;
+  std::map<std::string, std::string> image_ids;  // EXR path -> id in the page's images
+  nlohmann::json data = {{"images", nlohmann::json::object()}, {"groups", nlohmann::json::array()},
+                         {"comparisons", nlohmann::json::array()}, {"tables", nlohmann::json::array()},
+                         {"notes", nlohmann::json::array()}};  // the page's data (report_template.html)
+  std::vector<std::string> exrs, compares, tables, pngs, markdown;
   std::vector<std::string> warnings, unused;
+  std::set<std::string> shown_tables;  // the ladder.json and summary.json shown (paths as found)
   std::set<std::string> files;  // canonical paths of the regular files under DIR: all the report may read
 };
 
@@ -53,8 +55,9 @@ void scan(const ReportArgs& a, Found& f) {
     f.files.insert(fs::weakly_canonical(p).string());
     const std::string ext = p.extension().string(), name = p.filename().string(), s = p.string();
     if (ext == ".exr") f.exrs.push_back(s);
-    else if (ext == ".json") f.compares.push_back(s);  // checked below: compare metrics or not
-    else if (name == "ladder.md" || name == "convergence.md") f.tables.push_back(s);
+    else if (name == "ladder.json") f.tables.push_back(s);
+    else if (ext == ".json") f.compares.push_back(s);  // checked below: compare metrics, converge's summary
+    else if (name == "ladder.md" || name == "convergence.md") f.markdown.push_back(s);  // its JSON is read
     else if (ext == ".png") f.pngs.push_back(s);
     else f.unused.push_back(s);
   }
@@ -70,9 +73,9 @@ std::string caption_of(const std::map<std::string, std::string>& attrs) {
   return c;
 }
 
-// Inlines every RGB EXR; one that is not (a partial render, a checkpoint) is a warning.
-std::string images_section(Found& f) {
-  std::string html, dir = "\x01";
+// Inlines every RGB EXR, grouped by directory; one that is not (a partial render, a checkpoint) is a warning.
+void images(Found& f) {
+  std::string dir;
   for (const std::string& path : f.exrs) {
     std::map<std::string, std::string> attrs;
     Image img;
@@ -82,22 +85,16 @@ std::string images_section(Found& f) {
       f.warnings.push_back(std::string(e.what()) + " (not shown)");
       continue;
     }
-    const std::string id = "i" + std::to_string(f.image_ids.size());
+    const std::string id = "i" + std::to_string(f.image_ids.size()), name = fs::path(path).filename().string();
     f.image_ids[fs::weakly_canonical(path).string()] = id;
-    f.images_js += (f.images_js.size() > 1 ? ",\n" : "\n") + id + ": {name: " +
-                   report::script_string(fs::path(path).filename().string()) +
-                   ", w: " + std::to_string(img.width) + ", h: " + std::to_string(img.height) + ", data: \"" +
-                   report::half_base64(img) + "\"}";
+    f.data["images"][id] = {{"name", name}, {"w", img.width}, {"h", img.height}, {"data", report::half_base64(img)}};
     const std::string parent = fs::path(path).parent_path().string();
-    if (parent != dir) html += std::string(dir == "\x01" ? "" : "</div>\n") + "<h3>" + escape(parent) +
-                               "</h3>\n<div class=\"grid\">\n", dir = parent;
-    html += "<figure><canvas class=\"hdr\" data-image=\"" + id + "\" width=\"" + std::to_string(img.width) +
-            "\" height=\"" + std::to_string(img.height) + "\"></canvas><figcaption><b>" +
-            escape(fs::path(path).filename().string()) + "</b> " + std::to_string(img.width) + "x" +
-            std::to_string(img.height) + " " + escape(caption_of(attrs)) + "</figcaption></figure>\n";
+    if (f.data["groups"].empty() || parent != dir)
+      f.data["groups"].push_back({{"dir", parent}, {"figures", nlohmann::json::array()}}), dir = parent;
+    f.data["groups"].back()["figures"].push_back(
+        {{"id", id}, {"name", name},
+         {"caption", std::to_string(img.width) + "x" + std::to_string(img.height) + " " + caption_of(attrs)}});
   }
-  if (!html.empty()) html = "<section><h2>Images</h2>\n" + html + "</div></section>\n";
-  return html;
 }
 
 // A path named in a compare JSON: as given (relative to where compare ran), else beside the JSON; only
@@ -112,42 +109,38 @@ std::string locate(const Found& f, const std::string& named, const std::string& 
   return "";
 }
 
-std::string metrics_table(const nlohmann::json& js) {
-  std::string t = "<table><tr><th>channel</th><th>RMSE</th><th>rel. RMSE</th><th>relMSE</th><th>MAE</th>"
-                  "<th>PSNR (dB)</th></tr>\n";
+nlohmann::json metrics_table(const nlohmann::json& js) {
+  nlohmann::json t = {{"header", {"channel", "RMSE", "rel. RMSE", "relMSE", "MAE", "PSNR (dB)"}},
+                      {"rows", nlohmann::json::array()}};
   auto row = [&](const std::string& name, const nlohmann::json& s) {
-    t += "<tr><td>" + name + "</td>";
+    std::vector<std::string> r{name};
     for (const char* k : {"rmse", "rel_rmse", "relmse", "mae", "psnr"}) {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.6g", s.value(k, 0.0));
-      t += std::string("<td>") + (s.contains(k) && s[k].is_number() ? buf : "inf") + "</td>";
+      r.push_back(s.contains(k) && s[k].is_number() ? buf : "inf");
     }
-    t += "</tr>\n";
+    t["rows"].push_back(r);
   };
   for (const char* c : {"R", "G", "B"})
     if (js.contains("channels") && js["channels"].contains(c)) row(c, js["channels"][c]);
   row("overall", js["overall"]);
-  return t + "</table>\n";
+  return t;
 }
 
 // One comparison: the swipe/flip between the image and its reference, the metrics, the error map. What
 // can throw (a value of the wrong type: nlohmann::json::exception) comes before any change to `f`.
-std::string comparison(Found& f, const std::string& json_path, const nlohmann::json& js) {
-  const std::string table = metrics_table(js), image = js.value("image", ""), ref = js.value("reference", "");
+void comparison(Found& f, const std::string& json_path, const nlohmann::json& js) {
+  const nlohmann::json table = metrics_table(js);
+  const std::string image = js.value("image", ""), ref = js.value("reference", "");
   const bool has_heatmap = js.contains("heatmap") && js["heatmap"].is_object();
   const std::string heatmap = has_heatmap ? js["heatmap"].value("file", "") : "";
   const std::string heatmap_error = has_heatmap ? js["heatmap"].value("error", "") : "";
   const double heatmap_max = has_heatmap ? js["heatmap"].value("max", 0.0) : 0.0;
   const std::string a = locate(f, image, json_path), b = locate(f, ref, json_path);
-  std::string html = "<h3>" + escape(image.empty() ? "?" : image) + " against " + escape(ref.empty() ? "?" : ref) +
-                     "</h3>\n<div class=\"grid\">\n";
-  if (f.image_ids.count(a) && f.image_ids.count(b))
-    html += "<figure class=\"wide swipe\" data-a=\"" + f.image_ids[a] + "\" data-b=\"" + f.image_ids[b] +
-            "\"><canvas></canvas><input class=\"split\" type=\"range\" min=\"0\" max=\"100\" value=\"50\" "
-            "aria-label=\"swipe\"> <button data-mode=\"a\">image</button><button data-mode=\"b\">reference"
-            "</button><button data-mode=\"swipe\">swipe</button><figcaption class=\"shown\"></figcaption></figure>\n";
-  else
-    f.warnings.push_back(json_path + ": its images are not among the EXRs shown: metrics only");
+  nlohmann::json c = {{"title", (image.empty() ? "?" : image) + " against " + (ref.empty() ? "?" : ref)},
+                      {"a", nullptr}, {"b", nullptr}, {"heatmap", nullptr}, {"metrics", table}};
+  if (f.image_ids.count(a) && f.image_ids.count(b)) c["a"] = f.image_ids[a], c["b"] = f.image_ids[b];
+  else f.warnings.push_back(json_path + ": its images are not among the EXRs shown: metrics only");
   if (has_heatmap) {
     const std::string h = locate(f, heatmap, json_path);
     std::string uri;
@@ -161,18 +154,22 @@ std::string comparison(Found& f, const std::string& json_path, const nlohmann::j
     if (!uri.empty()) {
       char scale[64];
       std::snprintf(scale, sizeof scale, "%.6g", heatmap_max);
-      html += "<figure><img alt=\"error map\" src=\"" + uri + "\"><figcaption>error map: " +
-              escape(heatmap_error) + ", colour bar from 0 to " + scale + "</figcaption></figure>\n";
+      c["heatmap"] = {{"uri", uri}, {"caption", "error map: " + heatmap_error + ", colour bar from 0 to " + scale}};
       f.pngs.erase(std::remove_if(f.pngs.begin(), f.pngs.end(), [&](const std::string& p) {
                      return fs::weakly_canonical(p).string() == h;
                    }), f.pngs.end());
     }
   }
-  return html + "</div>\n" + table;
+  f.data["comparisons"].push_back(c);
 }
 
-std::string comparisons_section(Found& f) {
-  std::string html;
+// The blocks of converge's summary.json (a "blocks" array of objects): its tables are shown.
+bool convergence_summary(const nlohmann::json& js) {
+  return js.is_object() && js.contains("series") && js.contains("blocks") && js["blocks"].is_array();
+}
+
+// A JSON that is neither a compare JSON nor converge's summary (a render's stats, ...) is not shown.
+void comparisons(Found& f) {
   for (const std::string& path : f.compares) {
     nlohmann::json js;
     try {
@@ -181,29 +178,64 @@ std::string comparisons_section(Found& f) {
       f.warnings.push_back(path + ": not JSON (" + e.what() + ")");
       continue;
     }
+    if (convergence_summary(js)) {
+      f.tables.push_back(path);
+      continue;
+    }
     if (!js.is_object() || !js.contains("overall") || !js.contains("image")) {
-      f.unused.push_back(path);  // stats of a render, converge's summary, ...: shown elsewhere or not
+      f.unused.push_back(path);
       continue;
     }
     try {
-      html += comparison(f, path, js);
+      comparison(f, path, js);
     } catch (const nlohmann::json::exception& e) {
       std::string what = e.what();  // "[json.exception.type_error.302] type must be number, but is string"
       if (what.rfind("[json.exception.", 0) == 0 && what.find("] ") != std::string::npos) what = what.substr(what.find("] ") + 2);
       f.warnings.push_back(path + ": not a compare JSON as rendeq writes it (" + what + "): skipped");
     }
   }
-  return html.empty() ? "" : "<section><h2>Comparisons</h2>\n" + html + "</section>\n";
 }
 
-// ladder.md and convergence.md with the images beside them (error maps, the strip, the plot).
-std::string tables_section(Found& f) {
-  std::string html;
+// The text blocks of a JSON: paragraphs ({"text"}) and tables ({"header", "rows"}) of strings; anything
+// else is a warning and the section is not shown.
+nlohmann::json text_blocks(const nlohmann::json& js) {
+  const nlohmann::json& bs = js.at("blocks");
+  if (!bs.is_array()) throw std::invalid_argument("\"blocks\" is not an array");
+  auto strings = [](const nlohmann::json& a) {
+    if (!a.is_array()) return false;
+    for (const auto& s : a) if (!s.is_string()) return false;
+    return true;
+  };
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& b : bs) {
+    if (b.is_object() && b.contains("text") && b["text"].is_string()) out.push_back({{"text", b["text"]}});
+    else if (b.is_object() && strings(b.value("header", nlohmann::json())) && b.value("rows", nlohmann::json()).is_array()) {
+      for (const auto& r : b["rows"]) if (!strings(r)) throw std::invalid_argument("a row is not an array of strings");
+      out.push_back({{"header", b["header"]}, {"rows", b["rows"]}});
+    } else {
+      throw std::invalid_argument("a block is neither {\"text\"} nor {\"header\", \"rows\"}");
+    }
+  }
+  return out;
+}
+
+// ladder.json and converge's summary.json as tables, with the images beside them (error maps, the
+// strip, the plot).
+void tables(Found& f) {
+  std::sort(f.tables.begin(), f.tables.end());
   for (const std::string& t : f.tables) {
     const fs::path dir = fs::path(t).parent_path();
-    const bool ladder = fs::path(t).filename() == "ladder.md";
-    html += "<section><h2>" + std::string(ladder ? "Effect ladder" : "Convergence") + ": " + escape(dir.string()) +
-            "</h2>\n" + report::markdown_tables(read_file(t)) + "<div class=\"grid\">\n";
+    const bool ladder = fs::path(t).filename() == "ladder.json";
+    nlohmann::json blocks;
+    try {
+      blocks = text_blocks(nlohmann::json::parse(read_file(t)));
+    } catch (const std::exception& e) {  // nlohmann::json::exception, std::invalid_argument
+      f.warnings.push_back(t + ": not a " + (ladder ? "ladder" : "converge summary") + " JSON as rendeq writes it (" +
+                           e.what() + "): skipped");
+      continue;
+    }
+    nlohmann::json section = {{"heading", std::string(ladder ? "Effect ladder" : "Convergence") + ": " + dir.string()},
+                              {"blocks", blocks}, {"figures", nlohmann::json::array()}};
     std::vector<std::string> rest;
     for (const std::string& p : f.pngs) {
       const std::string name = fs::path(p).filename().string();
@@ -211,14 +243,18 @@ std::string tables_section(Found& f) {
                         (ladder ? name.find("-error.png") != std::string::npos || name == "ladder-strip.png"
                                 : name == "convergence.png");
       if (!mine) rest.push_back(p);
-      else html += std::string("<figure") + (name == "ladder-strip.png" || !ladder ? " class=\"wide\"" : "") +
-                   "><img alt=\"" + escape(name) + "\" src=\"" + report::png_data_uri(p) + "\"><figcaption>" +
-                   escape(name) + "</figcaption></figure>\n";
+      else section["figures"].push_back({{"name", name}, {"uri", report::png_data_uri(p)},
+                                         {"wide", name == "ladder-strip.png" || !ladder}});
     }
     f.pngs = rest;
-    html += "</div></section>\n";
+    f.data["tables"].push_back(section);
+    f.shown_tables.insert(t);
   }
-  return html;
+  for (const std::string& md : f.markdown) {  // shown as its JSON, else not shown
+    const fs::path p(md);
+    if (!f.shown_tables.count((p.parent_path() / (p.filename() == "ladder.md" ? "ladder.json" : "summary.json")).string()))
+      f.unused.push_back(md);
+  }
 }
 
 int run(const ReportArgs& a) {
@@ -229,17 +265,17 @@ int run(const ReportArgs& a) {
   if (fs::path(out).extension() != ".html") throw IoError(out + ": the report is HTML: name it .html");
   Found f;
   scan({a.dir, out}, f);
-  std::string body = images_section(f);
-  body = comparisons_section(f) + body + tables_section(f);
-  if (body.empty())
-    throw IoError(a.dir + ": no outputs of rendeq (EXR images, compare JSON, ladder.md, convergence.md) found");
+  images(f);
+  comparisons(f);
+  tables(f);
+  if (f.image_ids.empty() && f.data["comparisons"].empty() && f.data["tables"].empty())
+    throw IoError(a.dir + ": no outputs of rendeq (EXR images, compare JSON, ladder.json, converge's summary.json) found");
   for (const std::string& p : f.pngs) f.unused.push_back(p);  // previews of the EXRs shown, other pictures
   for (const std::string& w : f.warnings) std::fprintf(stderr, "rendeq: warning: %s\n", utf8_or_escaped(w).c_str());
-  std::string notes;
-  for (const std::string& w : f.warnings) notes += "<li class=\"warn\">" + escape(w) + "</li>\n";
-  for (const std::string& u : f.unused) notes += "<li>not shown: " + escape(u) + "</li>\n";
-  if (!notes.empty()) body += "<section><h2>Notes</h2><ul>\n" + notes + "</ul></section>\n";
-  write_text(out, report::page("rendeq report: " + a.dir, body, f.images_js + "\n}"));
+  for (const std::string& w : f.warnings) f.data["notes"].push_back({{"warn", true}, {"text", w}});
+  for (const std::string& u : f.unused) f.data["notes"].push_back({{"warn", false}, {"text", u}});
+  f.data["title"] = "rendeq report: " + a.dir;
+  write_text(out, report::page(f.data));
   std::fprintf(stderr, "%s: %zu images, %zu warnings, %zu files not shown\n", out.c_str(), f.image_ids.size(),
                f.warnings.size(), f.unused.size());
   return 0;

@@ -2,26 +2,16 @@
 #include <Imath/half.h>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include "rendeq/io/output.hpp"
+#include "rendeq/io/stats.hpp"
+
+namespace rendeq::cli {
+extern const char* const kReportTemplate;  // report_template.html, compiled in (embed_text.cmake)
+}
 
 namespace rendeq::cli::report {
-
-std::string escape(const std::string& raw) {
-  const std::string s = utf8_or_escaped(raw);
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // Base64 with padding [RFC 4648, sec. 4].
 std::string base64(const std::string& in) {
@@ -62,13 +52,14 @@ std::string png_data_uri(const std::string& path) {
   return "data:image/png;base64," + base64(ss.str());
 }
 
-std::string script_string(const std::string& s) {
+std::string script_json(nlohmann::json j) {
+  make_utf8(j);  // file names are bytes
   // JSON is JavaScript; inside <script> the HTML parser ends the element at "</script" and treats "<!--"
   // specially [HTML Living Standard, sec. 4.12.1.3, "Restrictions for contents of script elements"]:
-  // '<', '>' and '&' as \u escapes cannot form either.
-  const std::string j = nlohmann::json(utf8_or_escaped(s)).dump();
+  // '<', '>' and '&' as \u escapes cannot form either (outside strings JSON has none of them).
+  const std::string dump = j.dump();
   std::string out;
-  for (char c : j) {
+  for (char c : dump) {
     if (c == '<') out += "\\u003c";
     else if (c == '>') out += "\\u003e";
     else if (c == '&') out += "\\u0026";
@@ -77,44 +68,12 @@ std::string script_string(const std::string& s) {
   return out;
 }
 
-namespace {
-
-std::vector<std::string> cells(const std::string& row) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (std::size_t i = 1; i < row.size(); ++i) {  // after the leading '|'
-    if (row[i] == '|') out.push_back(cur), cur.clear();
-    else cur += row[i];
-  }
-  for (auto& c : out) {
-    const auto b = c.find_first_not_of(' '), e = c.find_last_not_of(' ');
-    c = b == std::string::npos ? "" : c.substr(b, e - b + 1);
-  }
-  return out;
-}
-
-}  // namespace
-
-std::string markdown_tables(const std::string& md) {
-  std::istringstream in(md);
-  std::string line, out;
-  bool in_table = false, header = false;
-  while (std::getline(in, line)) {
-    const bool row = !line.empty() && line[0] == '|';
-    if (row && !in_table) out += "<table>", in_table = true, header = true;
-    if (!row && in_table) out += "</table>\n", in_table = false;
-    if (row) {
-      if (line.find("---") != std::string::npos && line.find_first_not_of("|- :") == std::string::npos) continue;
-      out += "<tr>";
-      for (const auto& c : cells(line)) out += (header ? "<th>" : "<td>") + escape(c) + (header ? "</th>" : "</td>");
-      out += "</tr>\n";
-      header = false;
-    } else if (!line.empty()) {
-      out += "<p>" + escape(line) + "</p>\n";
-    }
-  }
-  if (in_table) out += "</table>\n";
-  return out;
+std::string page(const nlohmann::json& data) {
+  static const std::string kPlaceholder = "/*REPORT_DATA*/null";
+  std::string p = kReportTemplate;
+  const std::size_t at = p.find(kPlaceholder);
+  if (at == std::string::npos) throw std::logic_error("report_template.html has no " + kPlaceholder);
+  return p.replace(at, kPlaceholder.size(), script_json(data));
 }
 
 }  // namespace rendeq::cli::report

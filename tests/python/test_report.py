@@ -71,9 +71,10 @@ def test_report_in_chromium(tmp_path):
     run_cli("report", d, "-o", page)
     html = page.read_text()
     assert "http://" not in html and "https://" not in html  # self-contained
+    dom, _ = browse(page, tmp_path, "--dump-dom", fragment="")  # the page as its script builds it
     for section in ("<h2>Comparisons</h2>", "<h2>Images</h2>", "<h2>Effect ladder: ", "<h2>Convergence: ",
                     "colour bar from 0 to ", "<td>7. full</td>"):
-        assert section in html
+        assert section in dom
     rec, console_errors = selftest(page, tmp_path)
     # <img>: the heat map, 7 rung error maps, the ladder strip, the convergence plot; canvases: 9 EXRs + the swipe
     assert rec["images"] == 10 and rec["canvases"] == 10
