@@ -14,7 +14,7 @@ samples each (default 256; --max-depth 2 as the oracle, 128x128, 2 threads, seed
 -1 stop): the path
 tracer renders the direct light alone, bdpt the floor lit by the light's mirror image too.
 
-  scripts/make_bdpt_figure.py [--figure equal-time|mirror] [--bin build/rendeq] [--seconds 10] [--spp 64] [-o PNG]
+  scripts/make_bdpt_figure.py [--figure equal-time|mirror] [--bin build/rendeq] [--seconds 10] [--spp 256] [-o PNG]
 """
 import argparse, json, os, subprocess, sys, tempfile
 

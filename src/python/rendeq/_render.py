@@ -65,7 +65,8 @@ def render(scene, spp=None, seed=0, integrator="path", sampler="sobol", estimato
            debug_nan=False, texture_filter="auto", progress=None, allow_paths=None):
     """Renders `scene` (a Scene or a scene file's path). The options are `rendeq render`'s
     (docs/rendering.md): spp (default 16; the most with time/target_error), seed, integrator
-    ("path", "direct", "local"), sampler ("sobol", "independent"), texture_filter ("auto",
+    ("path", "direct", "local", "bdpt", "lighttrace" or "auto": docs/bdpt.md), sampler ("sobol",
+    "independent"), texture_filter ("auto",
     "bilinear", "trilinear"), ...; the local models take
     lighting, shading, ambient, tessellation, classic_specular. `progress(spp, seconds)` is called
     after each pass; what it raises stops the render. The GIL is released while rendering.
