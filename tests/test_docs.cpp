@@ -1,356 +1,62 @@
 // The documentation resolves (issue 13): README.md is the front page, and every repository path,
 // link, image and anchor in README.md and docs/*.md points at something that exists
-// (docs/testing.md, "Documentation"). Reads the source tree only.
-//
-// The rule for a repository path mentioned in the text (in backticks, in a code block or bare): a
-// token that starts, at a word boundary, with one of the tracked top-level directories and a '/'
-// (kTopDirs), or is README.md or CMakeLists.txt, and ends at white space or one of `'"()[]|;,:=#
-// (a link's #anchor is checked by the link rule below).
-// It is relative to the repository root, wherever it is written. Outputs and user files (out/...,
-// build/..., part-*.exr, mesh.obj) do not start with a tracked directory and are not references.
-// Skipped as patterns or placeholders: a token with * { } < > $ "..." or "…", and one with a
-// component whose stem is all capitals (NAME.hpp, DIR), README excepted.
-// A markdown link or image, [text](target) or ![alt](target), outside code: a target that is not a
-// URL is relative to the page that holds it and must exist; a #anchor must be a heading of the
-// target page (GitHub's rule: lowercase, spaces to '-', punctuation other than '-' and '_' dropped,
-// "-1", "-2" for repeats) or an explicit <a id="..."> in it.
+// (docs/testing.md, "Documentation"; the rules: tests/docs_support.hpp). Reads the source tree only.
 #include <catch2/catch.hpp>
-#include <algorithm>
-#include <cctype>
-#include <filesystem>
-#include <fstream>
-#include <optional>
 #include <map>
-#include <regex>
-#include <set>
-#include <sstream>
-#include <string>
-#include <utility>
-#include <vector>
+#include "docs_support.hpp"
 
-namespace fs = std::filesystem;
+using namespace rendeq::testing::docs;
 
 namespace {
 
-const fs::path kRoot = RENDEQ_SOURCE_DIR;
-const std::vector<std::string> kTopDirs = {"docs",  "scripts",   "scenes", "tests", "include",
-                                           "src",   "reference", "fuzz",   ".ci"};
-const std::vector<std::string> kTopFiles = {"README.md", "CMakeLists.txt"};
-
-std::vector<std::string> read_lines(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  REQUIRE(in);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line);
+// The packages of the PKGS=( ... ) list of scripts/install-deps.sh (a '#' starts a comment).
+std::vector<std::string> installed_packages(const std::vector<std::string>& script) {
+  std::vector<std::string> pkgs;
+  bool in = false;
+  for (const std::string& line : script) {
+    if (line.rfind("PKGS=(", 0) == 0) { in = true; continue; }
+    if (in && line.rfind(")", 0) == 0) break;
+    if (!in) continue;
+    std::istringstream words(line.substr(0, line.find('#')));
+    for (std::string w; words >> w;) pkgs.push_back(w);
   }
-  return lines;
+  return pkgs;
 }
 
-bool is_fence(const std::string& line) { return line.rfind("```", 0) == 0; }
+// How README.md names each Debian package (a package missing here is a failure: add it, and name it).
+const std::map<std::string, std::string> kReadmeName = {
+    {"build-essential", "build-essential"}, {"cmake", "CMake"}, {"pkg-config", "pkg-config"},
+    {"libembree-dev", "Embree 3"}, {"libopenexr-dev", "OpenEXR 3.1"}, {"libglm-dev", "GLM"},
+    {"libtbb-dev", "oneTBB"}, {"catch2", "Catch2 v2"}, {"nlohmann-json3-dev", "nlohmann-json"},
+    {"libtinyobjloader-dev", "tinyobjloader"}, {"libcli11-dev", "CLI11"}, {"libassimp-dev", "Assimp"},
+    {"libpng-dev", "libpng"}, {"libpcg-cpp-dev", "pcg-cpp"}, {"libbenchmark-dev", "Google Benchmark"},
+    {"libstb-dev", "stb_image"}, {"libopenmpi-dev", "OpenMPI"}, {"openmpi-bin", "OpenMPI"},
+    {"python3", "Python 3"}, {"python3-matplotlib", "matplotlib"}, {"python3-numpy", "numpy"},
+    {"pybind11-dev", "pybind11"}, {"python3-pybind11", "pybind11"}, {"python3-pytest", "pytest"},
+    {"python3-setuptools", "setuptools"}, {"python3-pip", "pip"}, {"chromium", "Chromium"},
+    {"clang", "clang"}, {"libclang-rt-14-dev", "libclang-rt-14-dev"}};
 
-bool is_terminator(char c) {
-  return std::isspace(static_cast<unsigned char>(c)) || std::string_view("`'\"()[]|;,:=#").find(c) !=
-                                                            std::string_view::npos;
-}
-
-// A token may start here: at the start of the line or after a character that cannot be part of a
-// path (so "../scripts/x", "a/tests/x" and "https://x/src/y" do not yield "scripts/x", "tests/x", "src/y").
-bool at_boundary(const std::string& s, std::size_t i) {
-  if (i == 0) return true;
-  const unsigned char c = static_cast<unsigned char>(s[i - 1]);
-  return !(std::isalnum(c) || c == '_' || c == '.' || c == '/' || c == '-' || c == '~' || c == '$' ||
-           c >= 0x80);
-}
-
-bool placeholder(const std::string& t) {
-  if (t.find_first_of("*{}<>$") != std::string::npos) return true;
-  if (t.find("...") != std::string::npos || t.find("\xE2\x80\xA6") != std::string::npos) return true;
-  std::stringstream ss(t);
-  for (std::string comp; std::getline(ss, comp, '/');) {
-    const std::string stem = comp.substr(0, comp.find('.'));
-    if (stem.size() >= 2 && stem != "README" &&
-        std::all_of(stem.begin(), stem.end(), [](char c) { return std::isupper(static_cast<unsigned char>(c)) || c == '_'; }))
-      return true;
+// The README's paragraph of dependencies: from "Both install their dependencies" to the empty line.
+std::string dependency_paragraph(const std::vector<std::string>& readme) {
+  std::string par;
+  bool in = false;
+  for (const std::string& l : readme) {
+    if (l.rfind("Both install their dependencies", 0) == 0) in = true;
+    if (in && l.empty()) break;
+    if (in) par += l + " ";
   }
-  return false;
+  return par;
 }
 
-// The repository paths a line mentions, by the rule above.
-std::vector<std::string> repo_paths(const std::string& line) {
+// The packages of `pkgs` that the paragraph does not name (or that have no README name).
+std::vector<std::string> unnamed(const std::vector<std::string>& pkgs, const std::string& paragraph) {
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    if (!at_boundary(line, i)) continue;
-    bool starts = false;
-    for (const auto& d : kTopDirs)
-      if (line.compare(i, d.size() + 1, d + "/") == 0) starts = true;
-    for (const auto& f : kTopFiles)
-      if (line.compare(i, f.size(), f) == 0 && (i + f.size() == line.size() || is_terminator(line[i + f.size()]) || line[i + f.size()] == '.'))
-        starts = true;
-    if (!starts) continue;
-    std::size_t j = i;
-    while (j < line.size() && !is_terminator(line[j])) ++j;
-    std::string tok = line.substr(i, j - i);
-    i = j;
-    if (placeholder(tok)) continue;
-    while (!tok.empty() && tok.back() == '.') tok.pop_back();  // the end of a sentence
-    out.push_back(tok);
+  for (const std::string& p : pkgs) {
+    const auto it = kReadmeName.find(p);
+    if (it == kReadmeName.end()) out.push_back(p + " (no README name in tests/test_docs.cpp's table)");
+    else if (paragraph.find(it->second) == std::string::npos) out.push_back(p + " (\"" + it->second + "\")");
   }
   return out;
-}
-
-// GitHub's anchor of a heading's text.
-std::string slug(const std::string& heading) {
-  std::string s;
-  for (char ch : heading) {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    if (std::isalnum(c) || c == '-' || c == '_' || c >= 0x80)  // non-ASCII letters are kept
-      s += static_cast<char>(std::tolower(c));
-    else if (c == ' ')
-      s += '-';
-  }
-  return s;
-}
-
-// The line with its inline code spans blanked (a [x](y) inside backticks is not a link).
-std::string without_code_spans(const std::string& line) {
-  std::string s = line;
-  std::size_t i = 0;
-  while ((i = s.find('`', i)) != std::string::npos) {
-    std::size_t n = 1;
-    while (i + n < s.size() && s[i + n] == '`') ++n;
-    const std::size_t end = s.find(std::string(n, '`'), i + n);
-    if (end == std::string::npos) break;
-    std::fill(s.begin() + static_cast<std::ptrdiff_t>(i), s.begin() + static_cast<std::ptrdiff_t>(end + n), ' ');
-    i = end + n;
-  }
-  return s;
-}
-
-struct Link {
-  std::string target;
-  int line;
-};
-
-// The targets of [text](target) and ![alt](target) outside code.
-std::vector<Link> links(const std::vector<std::string>& lines) {
-  std::vector<Link> out;
-  bool fence = false;
-  for (std::size_t n = 0; n < lines.size(); ++n) {
-    if (is_fence(lines[n])) fence = !fence;
-    if (fence || is_fence(lines[n])) continue;
-    const std::string s = without_code_spans(lines[n]);
-    for (std::size_t i = 0; (i = s.find("](", i)) != std::string::npos; i += 2) {
-      const std::size_t end = s.find(')', i + 2);
-      if (end == std::string::npos) break;
-      out.push_back({s.substr(i + 2, end - i - 2), static_cast<int>(n + 1)});
-    }
-  }
-  return out;
-}
-
-// The anchors of a page: its headings' slugs (outside code) and explicit <a id="..."> / <a name="...">.
-// Calls f(line) for every line outside fenced code.
-template <class F> void for_each_prose_line(const std::vector<std::string>& lines, F&& f) {
-  bool fence = false;
-  for (const auto& line : lines) {
-    if (is_fence(line)) { fence = !fence; continue; }
-    if (!fence) f(line);
-  }
-}
-// The text of a markdown heading line ("## Text"), or nullopt.
-std::optional<std::string> heading_text(const std::string& line) {
-  std::size_t h = 0;
-  while (h < line.size() && line[h] == '#') ++h;
-  if (h >= 1 && h <= 6 && h < line.size() && line[h] == ' ') return line.substr(h + 1);
-  return std::nullopt;
-}
-
-std::set<std::string> anchors(const std::vector<std::string>& lines) {
-  std::set<std::string> out;
-  std::map<std::string, int> seen;
-  for_each_prose_line(lines, [&](const std::string& line) {
-    if (const auto t = heading_text(line)) {
-      const std::string base = slug(*t);
-      const int k = seen[base]++;
-      out.insert(k == 0 ? base : base + "-" + std::to_string(k));
-    }
-    for (const char* attr : {"<a id=\"", "<a name=\""}) {
-      for (std::size_t i = 0; (i = line.find(attr, i)) != std::string::npos;) {
-        i += std::string(attr).size();
-        const std::size_t end = line.find('"', i);
-        if (end == std::string::npos) break;
-        out.insert(line.substr(i, end - i));
-      }
-    }
-  });
-  return out;
-}
-
-std::vector<fs::path> doc_files() {
-  std::vector<fs::path> files = {kRoot / "README.md"};
-  std::vector<fs::path> pages;
-  for (const auto& e : fs::directory_iterator(kRoot / "docs"))
-    if (e.is_regular_file() && e.path().extension() == ".md") pages.push_back(e.path());
-  std::sort(pages.begin(), pages.end());
-  files.insert(files.end(), pages.begin(), pages.end());
-  return files;
-}
-
-std::string rel(const fs::path& p) { return p.lexically_relative(kRoot).generic_string(); }
-
-bool is_url(const std::string& t) {
-  return t.rfind("http://", 0) == 0 || t.rfind("https://", 0) == 0 || t.rfind("mailto:", 0) == 0;
-}
-
-// Every broken reference and link of a page, as "FILE:LINE: problem".
-std::vector<std::string> problems_of(const fs::path& file, const std::vector<std::string>& lines, int& checked) {
-  std::vector<std::string> problems;
-  const std::string name = rel(file);
-  for (std::size_t n = 0; n < lines.size(); ++n)
-    for (const auto& p : repo_paths(lines[n])) {
-      ++checked;
-      if (!fs::exists(kRoot / p))
-        problems.push_back(name + ":" + std::to_string(n + 1) + ": '" + p + "' does not exist in the repository");
-    }
-  for (const auto& l : links(lines)) {
-    if (is_url(l.target)) continue;
-    ++checked;
-    const std::size_t hash = l.target.find('#');
-    const std::string path = l.target.substr(0, hash);
-    const std::string anchor = hash == std::string::npos ? "" : l.target.substr(hash + 1);
-    const fs::path target = path.empty() ? file : (file.parent_path() / path).lexically_normal();
-    const std::string where = name + ":" + std::to_string(l.line) + ": link '" + l.target + "': ";
-    if (!fs::exists(target)) {
-      problems.push_back(where + rel(target) + " does not exist");
-      continue;
-    }
-    if (anchor.empty()) continue;
-    if (target.extension() != ".md") {
-      problems.push_back(where + "an anchor into a file that is not a markdown page");
-      continue;
-    }
-    const auto a = anchors(path.empty() ? lines : read_lines(target));
-    if (!a.count(anchor)) problems.push_back(where + "no heading or <a id> '" + anchor + "' in " + rel(target));
-  }
-  return problems;
-}
-
-
-// Citations of the docs in comments and help texts: `docs/<page>.md, "<Section>"`, more sections
-// following as `, "<Other>"` or ` and "<Other>"` (in a C++ string literal the quotes are `\"`). The
-// page must exist and each section must be one of its headings: a markdown heading outside code, or
-// a run-in heading, the bold text that opens a paragraph or list item (`**Stats JSON.** ...`,
-// `- <a id="x"></a>**Stopping a render.**`) without its final '.' or ':'. A citation may go on to the
-// next comment line. The README is the front page only: a citation of it (its name, then a quoted
-// section) is an error.
-std::set<std::string> headings(const std::vector<std::string>& lines) {
-  std::set<std::string> out;
-  for_each_prose_line(lines, [&](const std::string& line) {
-    if (const auto t = heading_text(line)) out.insert(*t);
-    std::string s = line.rfind("- ", 0) == 0 ? line.substr(2) : line;
-    if (s.rfind("<a id=\"", 0) == 0 && s.find("</a>") != std::string::npos) s = s.substr(s.find("</a>") + 4);
-    if (s.rfind("**", 0) != 0) return;
-    const std::size_t end = s.find("**", 2);
-    if (end == std::string::npos) return;
-    std::string t = s.substr(2, end - 2);
-    if (!t.empty() && (t.back() == '.' || t.back() == ':')) t.pop_back();
-    out.insert(t);
-  });
-  return out;
-}
-
-struct Citation {
-  std::size_t pos;  // where `docs/` starts
-  std::string page;
-  std::vector<std::string> sections;
-  std::string problem;  // not empty: a malformed citation
-};
-
-// The quoted text at s[i] ("X" or \"X\"), i moved past it; false if no quote starts there.
-bool quoted(const std::string& s, std::size_t& i, std::string& text, bool& unclosed) {
-  const std::string q = s.compare(i, 2, "\\\"") == 0 ? "\\\"" : "\"";
-  if (s.compare(i, q.size(), q) != 0) return false;
-  const std::size_t e = s.find(q, i + q.size());
-  unclosed = e == std::string::npos;
-  if (!unclosed) text = s.substr(i + q.size(), e - i - q.size()), i = e + q.size();
-  return true;
-}
-
-// The citations in a text (a `docs/<page>.md,` followed by no quote mentions the page, it cites no section).
-std::vector<Citation> citations(const std::string& line) {
-  static const std::regex start(R"(docs/([A-Za-z0-9_-]+)\.md,)");
-  std::vector<Citation> out;
-  for (auto it = std::sregex_iterator(line.begin(), line.end(), start); it != std::sregex_iterator(); ++it) {
-    Citation c{static_cast<std::size_t>(it->position()), (*it)[1].str(), {}, ""};
-    std::size_t i = static_cast<std::size_t>(it->position() + it->length());
-    for (std::string sep = " "; c.problem.empty() && line.compare(i, sep.size(), sep) == 0;
-         sep = line.compare(i, 2, ", ") == 0 ? ", " : " and ") {
-      std::size_t j = i + sep.size();
-      std::string sec;
-      bool unclosed = false;
-      if (!quoted(line, j, sec, unclosed)) break;
-      if (unclosed) c.problem = "the section's quote is not closed";
-      else c.sections.push_back(sec), i = j;
-    }
-    if (!c.problem.empty() || !c.sections.empty()) out.push_back(c);
-  }
-  return out;
-}
-
-bool cites_readme(const std::string& line) {
-  static const std::regex readme(R"(README([,;]\s*|\s+)\\?"|\(README[;,)]|README,\s*$)");
-  return std::regex_search(line, readme);
-}
-
-// The source files that may cite the docs: src/, include/, tests/, scripts/, fuzz/, CMakeLists.txt.
-std::vector<fs::path> source_files() {
-  std::vector<fs::path> out = {kRoot / "CMakeLists.txt"};
-  const std::set<std::string> ext = {".cpp", ".hpp", ".h", ".py", ".sh", ".txt", ".cmake"};
-  for (const char* d : {"src", "include", "tests", "scripts", "fuzz"})
-    for (const auto& e : fs::recursive_directory_iterator(kRoot / d))
-      if (e.is_regular_file() && ext.count(e.path().extension().string())) out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-// A line with its comment leader (white space, then //, # or *) removed.
-std::string comment_text(const std::string& line) {
-  static const std::regex leader(R"(^\s*(//+|#+|\*+)?\s*)");
-  return std::regex_replace(line, leader, "", std::regex_constants::format_first_only);
-}
-
-// Every bad citation of the docs and every citation of the README in `lines`, as "FILE:LINE: problem".
-std::vector<std::string> citation_problems(const std::string& name, const std::vector<std::string>& lines,
-                                           int& checked) {
-  static const std::regex mention(R"(docs/([A-Za-z0-9_-]+)\.md)");
-  std::vector<std::string> problems;
-  for (std::size_t n = 0; n < lines.size(); ++n) {
-    const std::string& line = lines[n];
-    const std::string where = name + ":" + std::to_string(n + 1) + ": ";
-    if (cites_readme(line)) problems.push_back(where + "cites the README; cite the docs page that holds the section");
-    for (auto it = std::sregex_iterator(line.begin(), line.end(), mention); it != std::sregex_iterator(); ++it)
-      if (!fs::exists(kRoot / "docs" / ((*it)[1].str() + ".md")))
-        problems.push_back(where + "docs/" + (*it)[1].str() + ".md does not exist");
-    // A citation that starts on this line, read on into the next one.
-    const std::string text = n + 1 < lines.size() ? line + " " + comment_text(lines[n + 1]) : line;
-    for (const auto& c : citations(text)) {
-      if (c.pos >= line.size()) continue;  // the next line's
-      if (!c.problem.empty()) {
-        problems.push_back(where + "citation of docs/" + c.page + ".md: " + c.problem);
-        continue;
-      }
-      const fs::path page = kRoot / "docs" / (c.page + ".md");
-      if (!fs::exists(page)) continue;  // said above
-      const auto h = headings(read_lines(page));
-      for (const auto& s : c.sections) {
-        ++checked;
-        if (!h.count(s)) problems.push_back(where + "docs/" + c.page + ".md has no heading \"" + s + "\"");
-      }
-    }
-  }
-  return problems;
 }
 
 }  // namespace
@@ -411,59 +117,13 @@ TEST_CASE("docs: README.md is the front page", "[docs]") {
   }
 }
 
-TEST_CASE("docs: the citation rule", "[docs]") {
-  const std::string d = "docs/", readme = "READ" "ME";  // split: this file's own text cites nothing
-  auto c = citations("// (" + d + "a.md, \"X y\" and \"Z\"; " + d + "b.md, \"W\")");
-  REQUIRE(c.size() == 2);
-  CHECK(c[0].page == "a");
-  CHECK(c[0].sections == std::vector<std::string>{"X y", "Z"});
-  CHECK(c[1].sections == std::vector<std::string>{"W"});
-  c = citations("\"help (" + d + "a.md, \\\"X\\\", \\\"Y\\\")\"");  // in a string literal
-  REQUIRE(c.size() == 1);
-  CHECK(c[0].sections == std::vector<std::string>{"X", "Y"});
-  CHECK(citations("see " + d + "a.md, the page, and " + d + "b.md").empty());
-  c = citations("// (" + d + "a.md, \"X and");
-  REQUIRE(c.size() == 1);
-  CHECK(c[0].problem.find("not closed") != std::string::npos);
-  CHECK(cites_readme("// (" + readme + ", \"X\")"));
-  CHECK(cites_readme("// (" + readme + " \"X\")"));
-  CHECK(cites_readme("\"(" + readme + ", \\\"X\\\")\""));
-  CHECK(cites_readme("// (" + readme + "; issue 12)"));
-  CHECK(cites_readme("// checkpoints (" + readme + ","));
-  CHECK_FALSE(cites_readme("# The " + readme + "'s first command; " + readme + ".md"));
-  const auto h = headings({"# A b", "```", "# not a heading", "```", "**Run in.** text",
-                           "- <a id=\"x\"></a>**Item** (y)", "text **not** a heading", "  **indented** no"});
-  CHECK(h == std::set<std::string>{"A b", "Run in", "Item"});
-  CHECK(comment_text("   // x // y") == "x // y");
-  CHECK(comment_text("# x") == "x");
-  CHECK(comment_text(" * x") == "x");
-  int checked = 0;
-  const std::vector<std::string> lines = {"// (" + d + "effects.md, \"Effect plan\")",
-                                          "// (" + d + "effects.md, \"Effect plans\")",
-                                          "// " + d + "nowhere.md",
-                                          "// (" + readme + ", \"Effect plan\")",
-                                          "// (" + d + "effects.md, \"The effect",
-                                          "// ladder\"), (" + d + "effects.md,",
-                                          "// \"Effect plan\" and \"Effect ladder\")",
-                                          "// (" + d + "effects.md, \"Effect"};
-  const auto p = citation_problems("f.cpp", lines, checked);
-  CHECK(checked == 5);
-  CHECK(p == std::vector<std::string>{"f.cpp:2: docs/effects.md has no heading \"Effect plans\"",
-                                      "f.cpp:3: " + d + "nowhere.md does not exist",
-                                      "f.cpp:4: cites the README; cite the docs page that holds the section",
-                                      "f.cpp:6: docs/effects.md has no heading \"Effect ladder\"",
-                                      "f.cpp:8: citation of docs/effects.md: the section's quote is not closed"});
-}
-
-TEST_CASE("docs: every docs citation in the code names a page and a heading in it, none cites the README",
-          "[docs]") {
-  int checked = 0;
-  std::vector<std::string> problems;
-  for (const auto& f : source_files()) {
-    const std::string name = rel(f);
-    for (const auto& p : citation_problems(name, read_lines(f), checked)) problems.push_back(p);
-  }
-  for (const auto& p : problems) FAIL_CHECK(p);
-  CHECK(problems.empty());
-  CHECK(checked > 50);  // the rule finds the citations (it is not silently matching nothing)
+TEST_CASE("docs: README.md names every package scripts/install-deps.sh installs", "[docs]") {
+  const std::vector<std::string> pkgs = installed_packages(read_lines(kRoot / "scripts" / "install-deps.sh"));
+  const std::string paragraph = dependency_paragraph(read_lines(kRoot / "README.md"));
+  CHECK(pkgs.size() > 20);  // the list is found
+  for (const std::string& p : unnamed(pkgs, paragraph)) FAIL_CHECK("README.md does not name " << p);
+  // The check fails when a name is missing or a package is new.
+  CHECK(unnamed({"libassimp-dev", "libfoo-dev"}, "Embree 3") ==
+        std::vector<std::string>{"libassimp-dev (\"Assimp\")", "libfoo-dev (no README name in tests/test_docs.cpp's table)"});
+  CHECK(installed_packages({"X=1", "PKGS=(", "  a b  # c d", "e", ")", "f"}) == std::vector<std::string>{"a", "b", "e"});
 }
