@@ -17,7 +17,7 @@
 #include "rendeq/integrators/local.hpp"
 #include "rendeq/io/heatmap.hpp"
 #include "rendeq/io/output.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 #include "rendeq/scene/loader.hpp"
 
 namespace rendeq::cli {

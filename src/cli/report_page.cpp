@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 #include "rendeq/io/output.hpp"
-#include "rendeq/io/stats.hpp"
+#include "rendeq/app/stats.hpp"
 
 namespace rendeq::cli {
 extern const char* const kReportTemplate;  // report_template.html, compiled in (embed_text.cmake)
