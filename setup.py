@@ -25,13 +25,17 @@ class CMakeBuild(build_ext):
     module) and `cli` (the executable and its data) into the package directory."""
 
     def build_extension(self, ext):
-        build = os.path.abspath(os.path.join(self.build_temp, "cmake"))
+        # RENDEQ_CMAKE_BUILD: an existing CMake build directory of this tree (scripts/build.sh passes
+        # build/), built and installed from as it is configured; else a fresh one in build_temp.
+        given = os.environ.get("RENDEQ_CMAKE_BUILD")
+        build = os.path.abspath(given or os.path.join(self.build_temp, "cmake"))
         package = os.path.abspath(os.path.dirname(self.get_ext_fullpath(ext.name)))
-        configure = ["cmake", "-S", ROOT, "-B", build, "-DCMAKE_BUILD_TYPE=Release", "-DBUILD_TESTING=OFF",
-                     f"-DPython_EXECUTABLE={sys.executable}"]
-        if shutil.which("ccache"):
-            configure.append("-DCMAKE_CXX_COMPILER_LAUNCHER=ccache")
-        subprocess.run(configure, check=True)
+        if not given:
+            configure = ["cmake", "-S", ROOT, "-B", build, "-DCMAKE_BUILD_TYPE=Release", "-DBUILD_TESTING=OFF",
+                         f"-DPython_EXECUTABLE={sys.executable}"]
+            if shutil.which("ccache"):
+                configure.append("-DCMAKE_CXX_COMPILER_LAUNCHER=ccache")
+            subprocess.run(configure, check=True)
         jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 1))
         subprocess.run(["cmake", "--build", build, "--target", "_rendeq", "rendeq", "-j", jobs], check=True)
         for component in ("python", "cli"):

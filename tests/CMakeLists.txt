@@ -19,3 +19,7 @@ endif()
 # The install (docs/python.md, "Installing"): cmake --install into a temporary prefix, the installed
 # binary rendering and plotting without the source tree's scripts.
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# The pip install of the Python package into a temporary prefix, from this build (no second build).
+if(TARGET _rendeq)
+  add_test(NAME pip_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+endif()

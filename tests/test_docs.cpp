@@ -33,7 +33,7 @@ const std::map<std::string, std::string> kReadmeName = {
     {"libstb-dev", "stb_image"}, {"libopenmpi-dev", "OpenMPI"}, {"openmpi-bin", "OpenMPI"},
     {"python3", "Python 3"}, {"python3-matplotlib", "matplotlib"}, {"python3-numpy", "numpy"},
     {"pybind11-dev", "pybind11"}, {"python3-pybind11", "pybind11"}, {"python3-pytest", "pytest"},
-    {"python3-setuptools", "setuptools"}, {"python3-pip", "pip"}, {"chromium", "Chromium"},
+    {"python3-setuptools", "setuptools"}, {"python3-pip", "pip"}, {"python3-wheel", "wheel"}, {"chromium", "Chromium"},
     {"clang", "clang"}, {"libclang-rt-14-dev", "libclang-rt-14-dev"}};
 
 // The README's paragraph of dependencies: from "Both install their dependencies" to the empty line.
