@@ -1,9 +1,11 @@
 #pragma once
-// The small scenes of the bdpt tests (test_bdpt.cpp, test_bdpt_auto.cpp): JSON texts and their loader.
+// The small scenes of the bdpt tests (test_bdpt.cpp, test_bdpt_auto.cpp): JSON texts, their loader,
+// and the settings both render them with.
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include "rendeq/integrators/render.hpp"
 #include "support.hpp"
 
 namespace rendeq::test {
@@ -13,6 +15,15 @@ inline std::string scene_text(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
+}
+
+inline RenderSettings settings(IntegratorKind k, int spp, std::uint64_t seed) {
+  RenderSettings st;
+  st.integrator = k;
+  st.spp = spp;
+  st.seed = seed;
+  st.threads = 2;
+  return st;
 }
 
 inline std::unique_ptr<Scene> load_small(const std::string& json, int w, int h) {

@@ -18,15 +18,6 @@ using namespace rendeq::test;
 
 namespace {
 
-RenderSettings settings(IntegratorKind k, int spp, std::uint64_t seed) {
-  RenderSettings st;
-  st.integrator = k;
-  st.spp = spp;
-  st.seed = seed;
-  st.threads = 2;
-  return st;
-}
-
 // The smallest Welch p-value between bdpt and path over the blocks, and the Bonferroni level.
 std::pair<WelchResult, double> compare(const Scene& scene, int spp_bdpt, int spp_path, int R, int block,
                                        PathKernel bdpt = nullptr, IntegratorKind kind = IntegratorKind::kBdpt) {

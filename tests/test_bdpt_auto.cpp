@@ -9,15 +9,6 @@ using namespace rendeq::test;
 
 namespace {
 
-RenderSettings settings(IntegratorKind k, int spp, std::uint64_t seed) {
-  RenderSettings st;
-  st.integrator = k;
-  st.spp = spp;
-  st.seed = seed;
-  st.threads = 2;
-  return st;
-}
-
 // A point light (or a directional light, `light`) over a floor, with a sphere of material `sphere`.
 std::string light_and_sphere(const std::string& light, const std::string& sphere) {
   return R"({"camera": {"position": [0,1,4], "look_at": [0,0.5,0], "fov": 40, "resolution": [8,8]},
