@@ -116,6 +116,9 @@ target_link_libraries(ray_probe PRIVATE rendeq_lib)
 # request (cmake --build B --target packet_probe), never installed, not a test.
 add_executable(packet_probe EXCLUDE_FROM_ALL bench/packet_probe.cpp)
 target_link_libraries(packet_probe PRIVATE rendeq_lib)
+# Packets for the first two bounces' rays (bench/bounce_probe.cpp), on request as packet_probe.
+add_executable(bounce_probe EXCLUDE_FROM_ALL bench/bounce_probe.cpp)
+target_link_libraries(bounce_probe PRIVATE rendeq_lib)
 
 include(CTest)
 # The Python module `rendeq` (pybind11, for Debian's /usr/bin/python3; docs/python.md). Not in the
