@@ -14,18 +14,13 @@ std::size_t bdpt_bytes_per_thread() { return 2 * bdpt::kMaxVertices * sizeof(bdp
 // camera, so where the camera sees a delta BSDF lighttrace renders black.
 std::vector<std::string> light_trace_warnings(const Scene& scene) {
   std::vector<std::string> w;
-  const std::vector<bool> used = used_materials(scene);
-  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-    const Material& m = scene.materials[i];
-    if (!used[i]) continue;
-    const unsigned flags = std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf);
+  for_each_used_material(scene, [&](const Material& m, unsigned flags) {
     if (flags & kSpecular)
       w.push_back(scene.path + ": material '" + m.name + "' has a delta BSDF: --integrator lighttrace renders it " +
                   "black where the camera sees it (no light path connects to it; docs/bdpt.md, \"Light tracing\")");
-  }
+  });
   return w;
 }
-
 
 namespace {
 // Light tracing reaches the camera by t = 1 connections only: a pinhole camera, and lights that

@@ -62,9 +62,7 @@ void plan_scene_contents(const Scene& scene, EffectPlan& p) {
     else if (l.type == Light::Type::kEnvironment) p.environment = true;
     else p.area_lights = true;
   }
-  const std::vector<bool> used = used_materials(scene);
-  for (std::size_t i = 0; i < used.size(); ++i)
-    if (used[i]) p.lobes |= std::visit([](const auto& b) { return unsigned(b.flags()); }, scene.materials[i].bsdf);
+  for_each_used_material(scene, [&](const Material&, unsigned flags) { p.lobes |= flags; });
   p.reflects = p.lobes != 0;
   std::ostringstream lights;
   lights << (p.delta_lights ? "delta " : "") << (p.area_lights ? "area " : "")

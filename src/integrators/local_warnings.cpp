@@ -10,11 +10,7 @@ namespace rendeq {
 
 std::vector<std::string> local_warnings(const Scene& scene) {
   std::vector<std::string> w;
-  const std::vector<bool> used = used_materials(scene);
-  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-    const Material& m = scene.materials[i];
-    if (!used[i]) continue;
-    const unsigned flags = std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf);
+  for_each_used_material(scene, [&](const Material& m, unsigned flags) {
     if (flags & kTransmission)
       w.push_back(scene.path + ": material '" + m.name + "' (" + std::string(bsdf_name(m.bsdf)) + ") transmits: " +
                   "the local models have no transmission and light it as its Fresnel reflection at normal " +
@@ -22,7 +18,7 @@ std::vector<std::string> local_warnings(const Scene& scene) {
     if (const std::string loss = bsdf_local_model_loss(m.bsdf); !loss.empty())
       w.push_back(scene.path + ": material '" + m.name + "' (" + std::string(bsdf_name(m.bsdf)) + ") " + loss +
                   " (docs/local-models.md, \"The lighting models\")");
-  }
+  });
   // Texture coordinates on spheres exist only for Phong shading of the analytic sphere (local.cpp).
   for (const Sphere& sp : scene.spheres)
     if (const Material& m = scene.materials[sp.material]; m.alpha && m.alpha->needs_uv()) {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 #include "rendeq/bsdf/list.hpp"
 #include "rendeq/math/frame.hpp"
@@ -167,5 +168,15 @@ class Scene {
 // The materials that shapes use, by material index (a mesh's own, a sphere's, an instance's
 // override): a material the scene only defines changes no plan, choice, refusal or warning.
 std::vector<bool> used_materials(const Scene& scene);
+
+// Calls f(material, flags) for each used material, flags its BSDF's lobes (the rules that warn of a material).
+template <class F> void for_each_used_material(const Scene& scene, F&& f) {
+  const std::vector<bool> used = used_materials(scene);
+  for (std::size_t i = 0; i < scene.materials.size(); ++i)
+    if (used[i]) {
+      const Material& m = scene.materials[i];
+      f(m, std::visit([](const auto& b) { return unsigned(b.flags()); }, m.bsdf));
+    }
+}
 
 }  // namespace rendeq
