@@ -3,7 +3,9 @@
 // with tolerances derived from their own per-pixel variance.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
+#include <unistd.h>
 #include "rendeq/bsdf/test_stats.hpp"
 #include "rendeq/integrators/render.hpp"
 #include "rendeq/scene/loader.hpp"
@@ -11,6 +13,15 @@
 namespace rendeq::test {
 
 inline std::string source_path(const std::string& rel) { return std::string(RENDEQ_SOURCE_DIR) + "/" + rel; }
+
+// A path in the temporary directory that no other process running the suite uses: `name` with this
+// process's id before its extension (two runs of the suite at once, two clones or two users, must not
+// remove or overwrite each other's files).
+inline std::filesystem::path test_temp_path(const std::string& name) {
+  const std::filesystem::path n(name);
+  return std::filesystem::temp_directory_path() /
+         (n.stem().string() + "-" + std::to_string(::getpid()) + n.extension().string());
+}
 
 inline RenderResult render_json(const std::string& json, const RenderSettings& st) {
   auto scene = load_scene_from_string(json, "test-scene.json");

@@ -7,6 +7,7 @@
 #include "rendeq/bsdf/testing.hpp"
 #include "bsdf_test_support.hpp"
 #include "rendeq/math/frame.hpp"
+#include "support.hpp"
 
 using namespace rendeq;
 using namespace rendeq::bsdftest;
@@ -276,7 +277,7 @@ TEST_CASE("a sampler whose exponent differs from its pdf's fails the chi-square 
 }
 
 TEST_CASE("a failed chi-square test writes the histogram PNG", "[bsdf][power]") {
-  auto dir = std::filesystem::temp_directory_path() / "rendeq-brdf-test-png";
+  auto dir = rendeq::test::test_temp_path("rendeq-brdf-test-png");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   TestOptions o = options({0.0});

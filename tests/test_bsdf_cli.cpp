@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include "support.hpp"
 
 namespace {
 int run(const std::string& args, const std::string& out) {
@@ -22,7 +23,7 @@ std::string slurp(const std::string& path) {
 }  // namespace
 
 TEST_CASE("rendeq brdf-test: exit codes, errors and JSON", "[bsdf][cli]") {
-  auto dir = std::filesystem::temp_directory_path() / "rendeq-brdf-test-cli";
+  auto dir = rendeq::test::test_temp_path("rendeq-brdf-test-cli");
   std::filesystem::create_directories(dir);
   std::string out = (dir / "out.txt").string(), js = (dir / "r.json").string();
 
@@ -52,7 +53,7 @@ TEST_CASE("rendeq brdf-test at the smallest --samples passes a correct BRDF", "[
   // 1000 samples: the chart shrinks from 16 x 24 cells (2.6 expected each; all pooled into one bin,
   // 0 dof and p = 0 before) to 11 x 17 (5.3 each), and the chi-square keeps ~186 dof. Fixed seed 1;
   // a correct BRDF fails a case with probability <= the Sidak per-test level (~7e-6).
-  auto dir = std::filesystem::temp_directory_path() / "rendeq-brdf-test-small";
+  auto dir = rendeq::test::test_temp_path("rendeq-brdf-test-small");
   std::filesystem::create_directories(dir);
   std::string out = (dir / "out.txt").string(), js = (dir / "r.json").string();
   CHECK(run("--brdf lambert --samples 1000 --histograms none --json " + js, out) == 0);

@@ -12,6 +12,7 @@
 #include "rendeq/film/metrics.hpp"
 #include "rendeq/io/heatmap.hpp"
 #include "rendeq/io/output.hpp"
+#include "support.hpp"
 
 using namespace rendeq;
 namespace fs = std::filesystem;
@@ -114,7 +115,7 @@ TEST_CASE("the error heatmap has the map, a colour bar and labels", "[compare]")
   Image ref = constant(40, 30, Color(0.5f)), a = ref;
   a.at(5, 5) = Color(1.5f);  // the largest error
   for (int x = 0; x < 40; ++x) a.at(x, 20) = Color(0.7f);
-  fs::path out = fs::temp_directory_path() / "rendeq_test_heatmap.png";
+  fs::path out = rendeq::test::test_temp_path("rendeq_test_heatmap.png");
   double vmax = write_error_heatmap(out.string(), a, ref, 0.4);
   CHECK(vmax == 0.4);
   Rgb8 img = read_png_rgb(out);
@@ -157,7 +158,7 @@ TEST_CASE("the heatmap's colour bar has a tick with a label at each tick value a
   Image ref = constant(N, N, Color(0.5f)), a = ref;
   for (int y = 0; y < N; ++y)
     for (int x = 0; x < N; ++x) a.at(x, y) = Color(0.5f + 0.16f * float(x) / float(N - 1));
-  fs::path out = fs::temp_directory_path() / "rendeq_test_heatmap_ticks.png";
+  fs::path out = rendeq::test::test_temp_path("rendeq_test_heatmap_ticks.png");
   REQUIRE(write_error_heatmap(out.string(), a, ref, 0.16) == 0.16);
   Rgb8 img = read_png_rgb(out);
   REQUIRE(img.h == N);  // the label fits beside a 128-pixel map
@@ -186,7 +187,7 @@ TEST_CASE("the heatmap's colour bar has a tick with a label at each tick value a
 
 TEST_CASE("rendeq compare on the command line", "[compare]") {
   const std::string bin = RENDEQ_BINARY;
-  fs::path dir = fs::temp_directory_path() / "rendeq_test_compare";
+  fs::path dir = rendeq::test::test_temp_path("rendeq_test_compare");
   fs::create_directories(dir);
   Image ref = constant(16, 8, Color(0.5f)), a = constant(16, 8, Color(0.6f)), small = constant(8, 8, Color(0.5f));
   write_exr((dir / "ref.exr").string(), {{"", &ref}});

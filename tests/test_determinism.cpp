@@ -42,7 +42,7 @@ TEST_CASE("EXR round trip: write, read back, equal, with metadata", "[io]") {
       img.at(x, y) = Color(x * 0.25f, y * 1e-3f, 1e6f + x);
       var.at(x, y) = Color(1e-8f * (x + y));
     }
-  auto dir = std::filesystem::temp_directory_path() / "rendeq-test-exr";
+  auto dir = rendeq::test::test_temp_path("rendeq-test-exr");
   std::filesystem::create_directories(dir);
   std::string path = (dir / "rt.exr").string();
   write_exr(path, {{"", &img}, {"variance.", &var}}, {{"rendeq:spp", "12"}});

@@ -15,7 +15,7 @@ using namespace rendeq::test;
 namespace fs = std::filesystem;
 
 TEST_CASE("ladder: seven rungs, the last equals the plain path-traced render", "[ladder][cli]") {
-  fs::path dir = fs::temp_directory_path() / "rendeq-test-ladder";
+  fs::path dir = rendeq::test::test_temp_path("rendeq-test-ladder");
   fs::remove_all(dir);
   const std::string scene = source_path("scenes/cornell-box-spheres.json");
   std::string cmd = std::string(RENDEQ_BINARY) + " ladder " + scene + " -o " + dir.string() +

@@ -18,6 +18,7 @@
 #include "rendeq/scene/loader.hpp"
 #include "rendeq/scene/tessellate.hpp"
 #include "local_models_support.hpp"
+#include "support.hpp"
 
 using namespace rendeq;
 using namespace rendeq::test_local;
@@ -92,7 +93,7 @@ TEST_CASE("local diffuse equals the unshadowed direct path tracer, directional l
 
 TEST_CASE("local diffuse equals the unshadowed direct path tracer with interpolated vertex normals", "[local]") {
   // A bumpy height field in OBJ with smooth vertex normals (Phong shading interpolates them).
-  fs::path dir = fs::temp_directory_path() / "rendeq_test_local_obj";
+  fs::path dir = rendeq::test::test_temp_path("rendeq_test_local_obj");
   fs::create_directories(dir);
   {
     std::ofstream obj(dir / "bump.obj");
@@ -282,7 +283,7 @@ TEST_CASE("local renders do not depend on the thread count", "[local]") {
 
 TEST_CASE("rendeq render --integrator local on the command line", "[local]") {
   const std::string bin = RENDEQ_BINARY, scn = std::string(RENDEQ_SOURCE_DIR) + "/scenes/cornell-box-spheres.json";
-  fs::path out = fs::temp_directory_path() / "rendeq_test_local_cli.exr";
+  fs::path out = rendeq::test::test_temp_path("rendeq_test_local_cli.exr");
   auto run = [&](const std::string& args) {
     return std::system((bin + " render " + scn + " -q --resolution 24x24 --spp 1 -o " + out.string() + " " + args +
                         " > /dev/null 2>&1").c_str());

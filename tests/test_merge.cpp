@@ -20,7 +20,7 @@ int sh(const std::string& args) {
 }  // namespace
 
 TEST_CASE("merge of three uneven sample ranges equals the single run, bit for bit", "[merge][cli]") {
-  fs::path d = fs::temp_directory_path() / "rendeq-test-merge";
+  fs::path d = rendeq::test::test_temp_path("rendeq-test-merge");
   fs::remove_all(d);
   fs::create_directories(d);
   const std::string scene = source_path("scenes/cornell-box-spheres.json");

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 #ifdef RENDEQ_MPIEXEC
 TEST_CASE("mpirun -np 2 renders the single-process image bit for bit", "[mpi][cli]") {
-  fs::path d = fs::temp_directory_path() / "rendeq-test-mpi";
+  fs::path d = rendeq::test::test_temp_path("rendeq-test-mpi");
   fs::remove_all(d);
   fs::create_directories(d);
   const std::string scene = source_path("scenes/cornell-box-spheres.json");
@@ -50,7 +50,7 @@ TEST_CASE("mpirun -np 2 renders the single-process image bit for bit", "[mpi][cl
 
 TEST_CASE("mpirun -np 2 renders bdpt and lighttrace images bit for bit, splats included", "[mpi][cli][bdpt]") {
   // The ranks' splat films are reduced as exact integer sums (docs/bdpt.md, "Splats and determinism").
-  fs::path d = fs::temp_directory_path() / "rendeq-test-mpi-bdpt";
+  fs::path d = rendeq::test::test_temp_path("rendeq-test-mpi-bdpt");
   fs::remove_all(d);
   fs::create_directories(d);
   const std::string scene = source_path("scenes/cornell-box-spheres.json");
